@@ -1,0 +1,2 @@
+//! Simulation core (work in progress).
+#![warn(missing_docs)]

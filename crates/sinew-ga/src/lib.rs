@@ -1,0 +1,2 @@
+//! Genetic algorithm (work in progress).
+#![warn(missing_docs)]

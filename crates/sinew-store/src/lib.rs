@@ -1,0 +1,2 @@
+//! Run store (work in progress).
+#![warn(missing_docs)]
