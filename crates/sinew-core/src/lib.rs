@@ -1,2 +1,28 @@
-//! Simulation core (work in progress).
+//! The deterministic heart of sinew: creatures, physics, programs and playback.
+//!
+//! - [`Creature`]: a body of particles, bones, joints, springs, torsion springs
+//!   and claws, read from TOML with [`Creature::from_toml`] and validated.
+//! - [`Simulation`]: Verlet integration with iterative constraint relaxation
+//!   after Jakobsen (2001), at a fixed step.
+//! - [`Program`]: the brain, a list of op-codes decoded by an [`OpcodeTable`].
+//! - [`Playback`] and [`play`]: the paper's fixed-frequency deterministic loop;
+//!   [`GameTick`] for real-time viewers.
+//!
+//! This crate does no I/O, reads no clock and has no global random state: the
+//! same inputs give bit-identical results on every run and every machine.
+//! Transcendental functions come from `libm`, never from the platform.
 #![warn(missing_docs)]
+
+pub mod creature;
+mod opcode;
+pub mod physics;
+mod playback;
+mod program;
+mod vec2;
+
+pub use creature::{Creature, CreatureError, Problem, ProblemKind};
+pub use opcode::{Action, ClawCommand, MuscleState, OpcodeTable};
+pub use physics::Simulation;
+pub use playback::{GameTick, Playback, RunReport, play, steps_for_seconds};
+pub use program::{DEFAULT_NOTHING_RATIO, Program, ProgramError, opcode_bound, random_opcode};
+pub use vec2::{Vec2, signed_angle, wrap_angle};

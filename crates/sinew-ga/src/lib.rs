@@ -1,2 +1,91 @@
-//! Genetic algorithm (work in progress).
+//! The genetic algorithm of sinew: variable-length genomes bred by selection, crossover and mutation.
+//!
+//! This crate follows section 6 of Feijó, Pacheco and Luchini, *Procedural
+//! Animation with Genetic Algorithms and Physics Simulation*: a chromosome is
+//! a variable-length sequence of op-codes, the first generation is random,
+//! parents are chosen in proportion to their fitness, one-point crossover
+//! (each parent cut at its own random point) makes two children that replace
+//! their parents, and four mutators (constructive, destructive, replacing,
+//! swapping) perturb the children with low probability. Nothing here knows
+//! about physics: the caller evaluates fitness.
+//!
+//! # Driving the algorithm
+//!
+//! The core is two pure functions, so the caller keeps control of (parallel)
+//! evaluation and checkpointing:
+//!
+//! - [`initial_population`] makes generation 0;
+//! - [`next_generation`] turns a population and its fitness values into the
+//!   next population of the same size.
+//!
+//! [`Evolution`] wraps both, owning the configuration, the generator and the
+//! current [`Population`]; [`Evolution::step`] takes an evaluation closure.
+//!
+//! # Fitness
+//!
+//! Fitness values are `f64`, higher is better, and may be any finite number,
+//! negative included. Non-finite values (NaN, `-inf` and also `+inf`, which in
+//! a physics simulation usually means a blown-up body) are treated as the
+//! worst possible fitness: they get zero weight on the roulette wheel, lose
+//! every tournament against a finite value, are ranked last, are never chosen
+//! as elites ahead of a finite value, and are left out of the statistics
+//! (counted in [`GenerationStats::non_finite`]).
+//!
+//! # Determinism and draw order
+//!
+//! All randomness comes from a [`SinewRng`](sinew_rng::SinewRng) passed in by
+//! the caller; no hash-map iteration or global state affects results. The same
+//! configuration, inputs and generator state give the same population bit for
+//! bit. [`next_generation`] draws in this fixed order:
+//!
+//! 1. Elites (the best `elitism` individuals, ties broken by lower index) are
+//!    copied first, without drawing.
+//! 2. Parent selection: all `2 * ceil((population_size - elitism) / 2)` parent
+//!    indices are drawn at once by the selection strategy (roulette and rank:
+//!    one [`unit`](sinew_rng::SinewRng::unit) per pick; tournament:
+//!    `tournament_size` [`index`](sinew_rng::SinewRng::index) draws per pick).
+//! 3. For each pair of parents, in order: one
+//!    [`chance`](sinew_rng::SinewRng::chance)`(crossover_rate)`; if it
+//!    crosses, the cut point in the first parent, then in the second.
+//! 4. For the first child, then the second: padding genes if it is shorter
+//!    than `min_length` (one gene-sampler call each), then the mutators in the
+//!    fixed order insert, remove, replace, swap, each as one
+//!    `chance(rate)` followed, if it fires and applies, by its position and
+//!    gene draws (see each mutator). When the offspring count is odd the
+//!    second child of the last pair is discarded before step 4, without draws.
+//!
+//! [`SinewRng::chance`](sinew_rng::SinewRng::chance) consumes no draw when the
+//! probability is exactly 0 or 1.
 #![warn(missing_docs)]
+
+mod bounds;
+mod breed;
+mod config;
+mod crossover;
+mod error;
+mod evolution;
+mod fitness;
+mod genome;
+mod mutation;
+mod population;
+mod sampler;
+mod scaling;
+mod selection;
+mod stats;
+
+pub use bounds::LengthBounds;
+pub use breed::{initial_population, next_generation, random_genome};
+pub use config::{GaConfig, ScalingKind, SelectionKind, Termination};
+pub use crossover::{Crossover, OnePointCrossover};
+pub use error::{GaConfigError, GaError};
+pub use evolution::{Checkpoint, Evolution};
+pub use fitness::{compare_fitness, rank_order};
+pub use genome::{Genome, OpcodeGenome};
+pub use mutation::{
+    InsertMutation, MutationRates, Mutator, RemoveMutation, ReplaceMutation, SwapMutation,
+};
+pub use population::Population;
+pub use sampler::{GeneSampler, OpcodeSampler};
+pub use scaling::{FitnessScaling, LinearScaling, NoScaling};
+pub use selection::{RankSelection, RouletteWheelSelection, Selection, TournamentSelection};
+pub use stats::GenerationStats;

@@ -1,0 +1,76 @@
+//! `sinew check`: validate a creature file and summarise it.
+
+use std::path::Path;
+
+use serde::Serialize;
+use sinew_core::OpcodeTable;
+
+use super::{json_line, print_out};
+use crate::error::CliResult;
+use crate::input::load_creature;
+
+#[derive(Serialize)]
+struct Summary<'a> {
+    name: &'a str,
+    particles: usize,
+    bones: usize,
+    joints: usize,
+    springs: usize,
+    torsion_springs: usize,
+    claws: usize,
+    segments: usize,
+    opcodes: u32,
+    total_mass: f64,
+    body_length: f64,
+    physics_hz: u32,
+    opcode_hz: u32,
+    iterations: u32,
+}
+
+pub fn run(path: &Path, json: bool) -> CliResult {
+    let (creature, _) = load_creature(path)?;
+    let table = OpcodeTable::new(&creature);
+    let s = creature.simulation();
+    let summary = Summary {
+        name: creature.name(),
+        particles: creature.particles().len(),
+        bones: creature.bones().len(),
+        joints: creature.joints().len(),
+        springs: creature.springs().len(),
+        torsion_springs: creature.torsion_springs().len(),
+        claws: creature.claws().len(),
+        segments: creature.world().segments.len(),
+        opcodes: table.len(),
+        total_mass: creature.total_mass(),
+        body_length: creature.body_length(),
+        physics_hz: s.physics_hz,
+        opcode_hz: s.opcode_hz,
+        iterations: s.iterations,
+    };
+    if json {
+        return print_out(&json_line(&summary)?);
+    }
+    let mut out = format!(
+        "{}: ok\n  {} particles, {} bones, {} joints, {} springs, {} torsion springs, {} claws, {} segments\n  mass {:.3} kg, body length {:.3} m\n  physics {} Hz, op-codes {} Hz, {} relaxation passes\n  {} valid op-codes:\n",
+        summary.name,
+        summary.particles,
+        summary.bones,
+        summary.joints,
+        summary.springs,
+        summary.torsion_springs,
+        summary.claws,
+        summary.segments,
+        summary.total_mass,
+        summary.body_length,
+        summary.physics_hz,
+        summary.opcode_hz,
+        summary.iterations,
+        summary.opcodes,
+    );
+    for line in table.to_string().lines() {
+        out.push_str("    ");
+        out.push_str(line);
+        out.push('\n');
+    }
+    print_out(&out)
+}

@@ -1,0 +1,96 @@
+//! The subcommands, one file each; [`run`] dispatches to them.
+
+mod check;
+mod program;
+mod run;
+mod trace;
+
+use clap::Parser;
+
+use crate::cli::{Cli, Command, ProgramCommand};
+use crate::error::{CliError, CliResult};
+
+/// Parses the arguments and runs the chosen command.
+pub fn run() -> CliResult {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // --help and --version print and succeed; usage errors exit 2.
+            let code = e.exit_code();
+            let _ = e.print();
+            if code == 0 {
+                return Ok(());
+            }
+            return Err(CliError::Input(Vec::new()));
+        }
+    };
+    match cli.command {
+        Command::Check { creature, json } => check::run(&creature, json),
+        Command::Run {
+            creature,
+            program,
+            seconds,
+            json,
+        } => run::run(&creature, &program, seconds, json),
+        Command::Trace {
+            creature,
+            program,
+            seconds,
+            every,
+            output,
+        } => trace::run(&creature, &program, seconds, every, &output),
+        Command::Program(ProgramCommand::Random {
+            creature,
+            length,
+            seed,
+            nothing_ratio,
+            once,
+        }) => program::random(&creature, length, seed, nothing_ratio, once),
+        Command::Program(ProgramCommand::Explain { creature, program }) => {
+            program::explain(&creature, &program)
+        }
+    }
+}
+
+/// Formats a time in seconds with at least three decimals and no float noise (`0.005`, `0.010`, `0.0033`).
+pub fn format_seconds(t: f64) -> String {
+    let s = format!("{t:.6}");
+    let trimmed = s.trim_end_matches('0');
+    let decimals = trimmed.split_once('.').map_or(0, |(_, d)| d.len());
+    if decimals < 3 {
+        format!("{t:.3}")
+    } else {
+        trimmed.to_owned()
+    }
+}
+
+/// Writes text to stdout, treating a closed pipe as success.
+pub fn print_out(text: &str) -> CliResult {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError::failure(format!("could not write to stdout: {e}"))),
+    }
+}
+
+/// Serializes a value as pretty JSON followed by a newline.
+pub fn json_line<T: serde::Serialize>(value: &T) -> CliResult<String> {
+    serde_json::to_string_pretty(value)
+        .map(|s| s + "\n")
+        .map_err(|e| CliError::failure(format!("could not encode JSON: {e}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::format_seconds;
+
+    #[test]
+    fn seconds_format() {
+        assert_eq!(format_seconds(0.005), "0.005");
+        assert_eq!(format_seconds(0.01), "0.010");
+        assert_eq!(format_seconds(1.0 / 300.0), "0.003333");
+        assert_eq!(format_seconds(2.0), "2.000");
+    }
+}

@@ -1,0 +1,70 @@
+//! `sinew program random` and `sinew program explain`.
+
+use std::path::Path;
+
+use sinew_core::{OpcodeTable, Program};
+use sinew_rng::SinewRng;
+
+use super::{format_seconds, print_out};
+use crate::error::{CliError, CliResult};
+use crate::input::{load_creature, load_program};
+
+/// Longest random program `program random` makes.
+const MAX_LENGTH: usize = 1_000_000;
+
+pub fn random(
+    creature: &Path,
+    length: usize,
+    seed: u64,
+    nothing_ratio: f64,
+    once: bool,
+) -> CliResult {
+    if !(0.0..1.0).contains(&nothing_ratio) {
+        return Err(CliError::input(
+            format!("--nothing-ratio must be at least 0 and below 1, not {nothing_ratio}"),
+            Some("the paper's ratio is one third: --nothing-ratio 0.3333".to_owned()),
+        ));
+    }
+    if length > MAX_LENGTH {
+        return Err(CliError::input(
+            format!("--length must be at most {MAX_LENGTH}, not {length}"),
+            None,
+        ));
+    }
+    let (creature, _) = load_creature(creature)?;
+    let mut rng = SinewRng::from_seed(seed);
+    let program = Program::random(
+        &mut rng,
+        creature.opcode_count(),
+        nothing_ratio,
+        length,
+        !once,
+    );
+    print_out(&(program.to_json() + "\n"))
+}
+
+pub fn explain(creature: &Path, program: &Path) -> CliResult {
+    let (creature, _) = load_creature(creature)?;
+    let program = load_program(program)?;
+    let table = OpcodeTable::new(&creature);
+    let hz = f64::from(creature.simulation().opcode_hz);
+    let mut out = String::new();
+    for (i, &op) in program.opcodes.iter().enumerate() {
+        let t = (i as f64 + 1.0) / hz;
+        out.push_str(&format!(
+            "t={} s  {}\n",
+            format_seconds(t),
+            table.describe(op)
+        ));
+    }
+    let period = program.opcodes.len() as f64 / hz;
+    if program.looped && !program.opcodes.is_empty() {
+        out.push_str(&format!(
+            "(loops: repeats every {} s)\n",
+            format_seconds(period)
+        ));
+    } else {
+        out.push_str("(plays once, then does nothing)\n");
+    }
+    print_out(&out)
+}

@@ -1,0 +1,106 @@
+//! Reading the user's files (creatures, programs) and turning their problems into diagnostics.
+
+use std::path::Path;
+
+use miette::{LabeledSpan, MietteDiagnostic, NamedSource, Report};
+use sinew_core::{Creature, Program};
+
+use crate::error::{CliError, CliResult};
+
+/// Reads a file's bytes, with an error that names the file and says what to check.
+pub fn read_bytes(path: &Path, what: &str) -> CliResult<Vec<u8>> {
+    std::fs::read(path).map_err(|e| {
+        let help = match e.kind() {
+            std::io::ErrorKind::NotFound => {
+                Some(format!("check the path; example {what}s are in examples/"))
+            }
+            std::io::ErrorKind::PermissionDenied => Some("check the file's permissions".to_owned()),
+            _ if path.is_dir() => Some(format!("give the path of a {what} file, not a folder")),
+            _ => None,
+        };
+        CliError::input(
+            format!("could not read {what} file `{}`: {e}", path.display()),
+            help,
+        )
+    })
+}
+
+/// Reads and validates a creature file; returns the creature and its source text.
+pub fn load_creature(path: &Path) -> CliResult<(Creature, String)> {
+    let bytes = read_bytes(path, "creature")?;
+    let name = path.display().to_string();
+    match Creature::from_toml_bytes(&bytes) {
+        Ok(c) => {
+            // from_toml_bytes succeeded, so the bytes are UTF-8.
+            let text = String::from_utf8_lossy(&bytes).into_owned();
+            Ok((c, text))
+        }
+        Err(err) => {
+            let text = String::from_utf8_lossy(&bytes).into_owned();
+            let reports = err
+                .problems
+                .iter()
+                .map(|p| {
+                    let mut d = MietteDiagnostic::new(format!("{name}: {}", p.message))
+                        .with_code(format!("sinew::creature::{:?}", p.kind).to_lowercase());
+                    if let Some(span) = &p.span {
+                        let label = if p.label.is_empty() {
+                            None
+                        } else {
+                            Some(p.label.clone())
+                        };
+                        d = d.with_label(LabeledSpan::new(label, span.start, span.len()));
+                    }
+                    if let Some(h) = &p.help {
+                        d = d.with_help(h.clone());
+                    }
+                    let place = p
+                        .line_column(&text)
+                        .map(|(l, c)| format!(" (at {name}:{l}:{c})"))
+                        .unwrap_or_default();
+                    d.message.push_str(&place);
+                    Report::new(d).with_source_code(NamedSource::new(name.clone(), text.clone()))
+                })
+                .collect();
+            Err(CliError::Input(reports))
+        }
+    }
+}
+
+/// Reads a program file.
+pub fn load_program(path: &Path) -> CliResult<Program> {
+    let bytes = read_bytes(path, "program")?;
+    let text = String::from_utf8(bytes).map_err(|_| {
+        CliError::input(
+            format!("program file `{}` is not UTF-8 text", path.display()),
+            Some(
+                "a program is a JSON file such as {\"opcodes\": [0, 1, 2], \"loop\": true}"
+                    .to_owned(),
+            ),
+        )
+    })?;
+    Program::from_json(&text).map_err(|e| {
+        CliError::input(
+            format!(
+                "{}:{}:{}: invalid program: {}",
+                path.display(),
+                e.line,
+                e.column,
+                e.message
+            ),
+            e.help.clone(),
+        )
+    })
+}
+
+/// Checks a `--seconds` value: finite and in `(0, 1e6]`.
+pub fn check_seconds(seconds: f64) -> CliResult<f64> {
+    if seconds.is_finite() && seconds > 0.0 && seconds <= 1.0e6 {
+        Ok(seconds)
+    } else {
+        Err(CliError::input(
+            format!("--seconds must be a number greater than 0 and at most 1000000, not {seconds}"),
+            Some("for example --seconds 5".to_owned()),
+        ))
+    }
+}

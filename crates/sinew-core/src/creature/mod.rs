@@ -1,0 +1,16 @@
+//! Creatures: the TOML file format, its validation, and the validated model.
+//!
+//! The file format is documented key by key in `docs/creature-format.md`.
+
+mod error;
+mod file;
+mod model;
+mod parse;
+
+pub use error::{CreatureError, Problem, ProblemKind};
+pub use model::{
+    Bone, Claw, Creature, DEFAULT_CONTRACTED_RATIO, DEFAULT_FRICTION, DEFAULT_GRAVITY,
+    DEFAULT_GRIP_DISTANCE, DEFAULT_ITERATIONS, DEFAULT_OPCODE_HZ, DEFAULT_PHYSICS_HZ,
+    DEFAULT_STRETCHED_RATIO, DEFAULT_TORSION_SWING_DEGREES, Joint, Particle, Segment,
+    SimulationSettings, Spring, TorsionSpring, World, bend_angle,
+};

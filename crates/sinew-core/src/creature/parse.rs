@@ -1,0 +1,792 @@
+//! Turning creature-file text into a validated [`Creature`], collecting every problem with its place.
+
+use core::ops::Range;
+use std::collections::BTreeMap;
+
+use toml::Spanned;
+
+use super::error::{CreatureError, Problem, ProblemKind};
+use super::file::{CreatureFile, Name, Names, Numbers};
+use super::model::{
+    Bone, Claw, Creature, DEFAULT_CONTRACTED_RATIO, DEFAULT_FRICTION, DEFAULT_GRIP_DISTANCE,
+    DEFAULT_ITERATIONS, DEFAULT_OPCODE_HZ, DEFAULT_PHYSICS_HZ, DEFAULT_STRETCHED_RATIO,
+    DEFAULT_TORSION_SWING_DEGREES, Joint, Particle, Segment, SimulationSettings, Spring,
+    TorsionSpring, World, bend_angle, clamp_angle,
+};
+use crate::vec2::Vec2;
+
+/// Largest accepted `physics_hz` / `opcode_hz`.
+const MAX_HZ: i64 = 100_000;
+/// Largest accepted `iterations`.
+const MAX_ITERATIONS: i64 = 1000;
+/// Largest accepted stretched ratio of a spring.
+const MAX_STRETCHED: f64 = 100.0;
+/// Largest accepted coordinate magnitude, m: far beyond any creature, well inside f64's exact range.
+const MAX_COORDINATE: f64 = 1.0e6;
+
+impl Creature {
+    /// Reads and validates a creature from TOML text.
+    ///
+    /// # Errors
+    /// A [`CreatureError`] listing every problem found, each with its byte span.
+    pub fn from_toml(source: &str) -> Result<Self, CreatureError> {
+        let file: CreatureFile = toml::from_str(source).map_err(|e| toml_problem(&e))?;
+        let mut v = Validator::default();
+        let creature = v.creature(file);
+        if v.problems.is_empty() {
+            Ok(creature)
+        } else {
+            v.problems
+                .sort_by_key(|p| p.span.as_ref().map_or(usize::MAX, |s| s.start));
+            Err(CreatureError {
+                problems: v.problems,
+            })
+        }
+    }
+
+    /// Like [`Creature::from_toml`] for raw bytes, refusing anything that is not UTF-8 text.
+    ///
+    /// # Errors
+    /// [`ProblemKind::NotText`] at the first invalid byte, or any error of [`Creature::from_toml`].
+    pub fn from_toml_bytes(bytes: &[u8]) -> Result<Self, CreatureError> {
+        match core::str::from_utf8(bytes) {
+            Ok(text) => Self::from_toml(text),
+            Err(e) => {
+                let at = e.valid_up_to();
+                Err(CreatureError::single(
+                    Problem::new(
+                        ProblemKind::NotText,
+                        format!("the file is not UTF-8 text (invalid byte at offset {at})"),
+                    )
+                    .help("a creature file is a TOML text file; see docs/creature-format.md"),
+                ))
+            }
+        }
+    }
+}
+
+/// Translates a TOML/serde error into a [`Problem`], with a "did you mean" for unknown keys.
+fn toml_problem(e: &toml::de::Error) -> CreatureError {
+    let message = e.message().trim().to_owned();
+    let span = e.span();
+    let problem = if let Some(rest) = message.strip_prefix("unknown field `") {
+        let (key, expected) = rest.split_once('`').unwrap_or((rest, ""));
+        let candidates: Vec<&str> = expected
+            .split('`')
+            .skip(1)
+            .step_by(2)
+            .filter(|c| !c.is_empty())
+            .collect();
+        let mut p = Problem::new(ProblemKind::UnknownKey, format!("unknown key `{key}`"));
+        let help = match closest(key, &candidates) {
+            Some(best) => format!("did you mean `{best}`?"),
+            None if candidates.is_empty() => "remove this key".to_owned(),
+            None => format!("the keys allowed here are: {}", candidates.join(", ")),
+        };
+        p = p.help(help);
+        p
+    } else if let Some(rest) = message.strip_prefix("missing field `") {
+        let key = rest.split('`').next().unwrap_or(rest);
+        Problem::new(
+            ProblemKind::MissingKey,
+            format!("missing required key `{key}`"),
+        )
+        .help(format!(
+            "add `{key} = ...` to this table; see docs/creature-format.md"
+        ))
+    } else if message.starts_with("invalid type") || message.starts_with("invalid value") {
+        Problem::new(ProblemKind::WrongType, message.clone())
+            .help("check the value's type against docs/creature-format.md")
+    } else {
+        Problem::new(ProblemKind::Syntax, format!("TOML syntax error: {message}"))
+    };
+    let problem = match span {
+        Some(s) => problem.at(s, "here"),
+        None => problem,
+    };
+    CreatureError::single(problem)
+}
+
+/// The candidate most like `key`, if any is close enough to be a plausible typo.
+fn closest<'a>(key: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    candidates
+        .iter()
+        .map(|c| (strsim::damerau_levenshtein(key, c), *c))
+        .filter(|(d, c)| *d <= 2.max(c.len() / 3))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+#[derive(Default)]
+struct Validator {
+    problems: Vec<Problem>,
+    particle_index: BTreeMap<String, usize>,
+    positions: Vec<Vec2>,
+}
+
+impl Validator {
+    fn push(&mut self, p: Problem) {
+        self.problems.push(p);
+    }
+
+    fn creature(&mut self, file: CreatureFile) -> Creature {
+        let name = file.name.get_ref().trim().to_owned();
+        if name.is_empty() {
+            self.push(
+                Problem::new(ProblemKind::OutOfRange, "the creature's `name` is empty")
+                    .at(file.name.span(), "empty name")
+                    .help("give the creature a name, e.g. name = \"inchworm\""),
+            );
+        }
+        let world = self.world(file.world.as_ref());
+        let simulation = self.simulation(file.simulation.as_ref());
+        let particles = self.particles(&file.particles);
+        if particles.is_empty() {
+            self.push(
+                Problem::new(ProblemKind::Empty, "the creature has no particles")
+                    .at(file.name.span(), "this creature")
+                    .help("add at least one [[particle]] table with a name and a position"),
+            );
+        }
+        let bones = file.bones.iter().filter_map(|b| self.bone(b)).collect();
+        let joints = file.joints.iter().filter_map(|j| self.joint(j)).collect();
+        let mut springs: Vec<Spring> = file.springs.iter().filter_map(|s| self.spring(s)).collect();
+        let mut torsion_springs: Vec<TorsionSpring> = file
+            .torsion_springs
+            .iter()
+            .filter_map(|t| self.torsion_spring(t))
+            .collect();
+        let mut claws: Vec<Claw> = file.claws.iter().filter_map(|c| self.claw(c)).collect();
+        let names = |particles: &[Particle], i: usize| particles[i].name.clone();
+        self.unique_names(
+            "spring",
+            file.springs.iter().map(|s| s.get_ref().name.as_ref()),
+            springs.iter_mut().map(|s| {
+                let default = format!("{}-{}", names(&particles, s.a), names(&particles, s.b));
+                (&mut s.name, default)
+            }),
+        );
+        self.unique_names(
+            "torsion spring",
+            file.torsion_springs
+                .iter()
+                .map(|s| s.get_ref().name.as_ref()),
+            torsion_springs.iter_mut().map(|s| {
+                let default = names(&particles, s.particles[1]);
+                (&mut s.name, default)
+            }),
+        );
+        self.claw_particles_unique(&file.claws);
+        self.unique_names(
+            "claw",
+            file.claws.iter().map(|s| s.get_ref().name.as_ref()),
+            claws.iter_mut().map(|c| {
+                let default = names(&particles, c.particle);
+                (&mut c.name, default)
+            }),
+        );
+        Creature {
+            name,
+            world,
+            simulation,
+            particles,
+            bones,
+            joints,
+            springs,
+            torsion_springs,
+            claws,
+        }
+    }
+
+    /// Assigns names (explicit or default) and reports explicit duplicates.
+    ///
+    /// Only runs when every part parsed (otherwise indices would not line up).
+    fn unique_names<'a>(
+        &mut self,
+        kind: &str,
+        explicit: impl Iterator<Item = Option<&'a Name>>,
+        slots: impl Iterator<Item = (&'a mut String, String)>,
+    ) {
+        let explicit: Vec<Option<&Name>> = explicit.collect();
+        let slots: Vec<(&mut String, String)> = slots.collect();
+        if explicit.len() != slots.len() {
+            return;
+        }
+        let mut seen: BTreeMap<String, Range<usize>> = BTreeMap::new();
+        for (given, _) in explicit.iter().zip(&slots) {
+            if let Some(n) = given {
+                let text = n.get_ref().trim().to_owned();
+                if text.is_empty() {
+                    self.push(
+                        Problem::new(ProblemKind::OutOfRange, format!("empty {kind} name"))
+                            .at(n.span(), "empty")
+                            .help("give it a name or remove the `name` key to use the default"),
+                    );
+                } else if let Some(first) = seen.get(&text) {
+                    let line_hint =
+                        format!("the first {kind} named `{text}` is at byte {}", first.start);
+                    self.push(
+                        Problem::new(
+                            ProblemKind::DuplicateName,
+                            format!("duplicate {kind} name `{text}`"),
+                        )
+                        .at(n.span(), "used again here")
+                        .help(format!("{line_hint}; names of {kind}s must be unique")),
+                    );
+                } else {
+                    seen.insert(text, n.span());
+                }
+            }
+        }
+        let mut taken: BTreeMap<String, ()> = seen.keys().map(|k| (k.clone(), ())).collect();
+        for (i, (given, (slot, default))) in explicit.iter().zip(slots).enumerate() {
+            let name = match given {
+                Some(n) if !n.get_ref().trim().is_empty() => n.get_ref().trim().to_owned(),
+                _ => {
+                    let mut name = default;
+                    if taken.contains_key(&name) {
+                        name = format!("{name}#{}", i + 1);
+                    }
+                    taken.insert(name.clone(), ());
+                    name
+                }
+            };
+            *slot = name;
+        }
+    }
+
+    fn claw_particles_unique(&mut self, claws: &[Spanned<crate::creature::file::ClawFile>]) {
+        let mut seen: BTreeMap<&str, ()> = BTreeMap::new();
+        for c in claws {
+            let p = c.get_ref().particle.get_ref().as_str();
+            if seen.insert(p, ()).is_some() && self.particle_index.contains_key(p) {
+                self.push(
+                    Problem::new(
+                        ProblemKind::DuplicateName,
+                        format!("particle `{p}` has more than one claw"),
+                    )
+                    .at(c.get_ref().particle.span(), "second claw here")
+                    .help("a particle can carry at most one claw; remove one of them"),
+                );
+            }
+        }
+    }
+
+    fn number(&mut self, n: &Spanned<f64>, what: &str) -> Option<f64> {
+        let v = *n.get_ref();
+        if v.is_finite() {
+            Some(v)
+        } else {
+            self.push(
+                Problem::new(
+                    ProblemKind::NotFinite,
+                    format!("{what} is {v}, not a finite number"),
+                )
+                .at(n.span(), "not finite")
+                .help("use an ordinary number; nan and inf are not allowed"),
+            );
+            None
+        }
+    }
+
+    /// A finite number that satisfies `ok`, else a problem saying `range`.
+    fn ranged(
+        &mut self,
+        n: &Spanned<f64>,
+        what: &str,
+        range: &str,
+        ok: impl Fn(f64) -> bool,
+    ) -> Option<f64> {
+        let v = self.number(n, what)?;
+        if ok(v) {
+            Some(v)
+        } else {
+            self.push(
+                Problem::new(
+                    ProblemKind::OutOfRange,
+                    format!("{what} is {v}, but it must be {range}"),
+                )
+                .at(n.span(), "out of range")
+                .help(format!("set {what} to a value {range}")),
+            );
+            None
+        }
+    }
+
+    fn optional(
+        &mut self,
+        n: Option<&Spanned<f64>>,
+        default: f64,
+        what: &str,
+        range: &str,
+        ok: impl Fn(f64) -> bool,
+    ) -> f64 {
+        match n {
+            Some(n) => self.ranged(n, what, range, ok).unwrap_or(default),
+            None => default,
+        }
+    }
+
+    fn point(&mut self, n: &Numbers, what: &str) -> Option<Vec2> {
+        let values = n.get_ref();
+        if values.len() != 2 {
+            self.push(
+                Problem::new(
+                    ProblemKind::WrongCount,
+                    format!(
+                        "{what} must be two numbers [x, y], but it has {}",
+                        values.len()
+                    ),
+                )
+                .at(n.span(), "expected [x, y]")
+                .help(format!("write {what} as [x, y], e.g. [0.0, 0.5]")),
+            );
+            return None;
+        }
+        let x = self.number(&values[0], what)?;
+        let y = self.number(&values[1], what)?;
+        if x.abs() > MAX_COORDINATE || y.abs() > MAX_COORDINATE {
+            self.push(
+                Problem::new(
+                    ProblemKind::OutOfRange,
+                    format!("{what} [{x}, {y}] is farther than {MAX_COORDINATE} m from the origin"),
+                )
+                .at(n.span(), "too far")
+                .help("keep coordinates within ±1e6 m"),
+            );
+            return None;
+        }
+        Some(Vec2::new(x, y))
+    }
+
+    fn integer(&mut self, n: Option<&Spanned<i64>>, default: u32, what: &str, max: i64) -> u32 {
+        let Some(n) = n else { return default };
+        let v = *n.get_ref();
+        match u32::try_from(v) {
+            Ok(u) if v >= 1 && v <= max => u,
+            _ => {
+                self.push(
+                    Problem::new(
+                        ProblemKind::OutOfRange,
+                        format!("{what} is {v}, but it must be a whole number from 1 to {max}"),
+                    )
+                    .at(n.span(), "out of range"),
+                );
+                default
+            }
+        }
+    }
+
+    fn world(&mut self, file: Option<&Spanned<crate::creature::file::WorldFile>>) -> World {
+        let mut world = World::default();
+        let Some(file) = file.map(Spanned::get_ref) else {
+            return world;
+        };
+        if let Some(g) = &file.gravity {
+            world.gravity = self.point(g, "gravity").unwrap_or(world.gravity);
+        }
+        if let Some(g) = &file.ground {
+            world.ground = self.number(g, "ground").unwrap_or(0.0);
+        }
+        world.friction = self.optional(
+            file.friction.as_ref(),
+            DEFAULT_FRICTION,
+            "friction",
+            "from 0 to 1",
+            |v| (0.0..=1.0).contains(&v),
+        );
+        world.air_damping = self.optional(
+            file.air_damping.as_ref(),
+            0.0,
+            "air_damping",
+            "0 or more (per second)",
+            |v| v >= 0.0,
+        );
+        world.grip_distance = self.optional(
+            file.grip_distance.as_ref(),
+            DEFAULT_GRIP_DISTANCE,
+            "grip_distance",
+            "0 or more (metres)",
+            |v| v >= 0.0,
+        );
+        for seg in &file.segments {
+            let s = seg.get_ref();
+            let from = self.point(&s.from, "segment `from`");
+            let to = self.point(&s.to, "segment `to`");
+            let friction = self.optional(
+                s.friction.as_ref(),
+                world.friction,
+                "segment friction",
+                "from 0 to 1",
+                |v| (0.0..=1.0).contains(&v),
+            );
+            if let (Some(from), Some(to)) = (from, to) {
+                if from == to {
+                    self.push(
+                        Problem::new(
+                            ProblemKind::ZeroLength,
+                            "segment has zero length (`from` equals `to`)",
+                        )
+                        .at(seg.span(), "zero-length segment")
+                        .help("give the segment two different end points"),
+                    );
+                } else {
+                    world.segments.push(Segment { from, to, friction });
+                }
+            }
+        }
+        world
+    }
+
+    fn simulation(
+        &mut self,
+        file: Option<&Spanned<crate::creature::file::SimulationFile>>,
+    ) -> SimulationSettings {
+        let Some(file) = file.map(Spanned::get_ref) else {
+            return SimulationSettings::default();
+        };
+        SimulationSettings {
+            physics_hz: self.integer(
+                file.physics_hz.as_ref(),
+                DEFAULT_PHYSICS_HZ,
+                "physics_hz",
+                MAX_HZ,
+            ),
+            opcode_hz: self.integer(
+                file.opcode_hz.as_ref(),
+                DEFAULT_OPCODE_HZ,
+                "opcode_hz",
+                MAX_HZ,
+            ),
+            iterations: self.integer(
+                file.iterations.as_ref(),
+                DEFAULT_ITERATIONS,
+                "iterations",
+                MAX_ITERATIONS,
+            ),
+        }
+    }
+
+    fn particles(
+        &mut self,
+        file: &[Spanned<crate::creature::file::ParticleFile>],
+    ) -> Vec<Particle> {
+        let mut out = Vec::with_capacity(file.len());
+        let mut first_span: BTreeMap<String, Range<usize>> = BTreeMap::new();
+        for p in file {
+            let f = p.get_ref();
+            let name = f.name.get_ref().trim().to_owned();
+            let position = self.point(&f.position, &format!("position of particle `{name}`"));
+            let mass = match &f.mass {
+                Some(m) => self.number(m, "mass").and_then(|v| {
+                    if v > 0.0 {
+                        Some(v)
+                    } else {
+                        self.push(
+                            Problem::new(
+                                ProblemKind::NonPositiveMass,
+                                format!("particle `{name}` has mass {v}, but mass must be greater than 0"),
+                            )
+                            .at(m.span(), "not positive")
+                            .help("give the particle a positive mass in kg (the default is 1)"),
+                        );
+                        None
+                    }
+                }),
+                None => Some(1.0),
+            };
+            if name.is_empty() {
+                self.push(
+                    Problem::new(ProblemKind::OutOfRange, "particle name is empty")
+                        .at(f.name.span(), "empty")
+                        .help("every particle needs a unique, non-empty name"),
+                );
+                continue;
+            }
+            if let Some(first) = first_span.get(&name) {
+                let first = first.clone();
+                self.push(
+                    Problem::new(
+                        ProblemKind::DuplicateName,
+                        format!("duplicate particle name `{name}`"),
+                    )
+                    .at(f.name.span(), "defined again here")
+                    .help(format!(
+                        "particle names must be unique; `{name}` is first defined at byte {}",
+                        first.start
+                    )),
+                );
+                continue;
+            }
+            first_span.insert(name.clone(), f.name.span());
+            // A particle with a bad position or mass still gets an index, so
+            // references to it are not reported as unknown.
+            self.particle_index.insert(name.clone(), out.len());
+            let position = position.unwrap_or(Vec2::ZERO);
+            self.positions.push(position);
+            out.push(Particle {
+                name,
+                position,
+                mass: mass.unwrap_or(1.0),
+            });
+        }
+        out
+    }
+
+    /// Resolves a list of particle names that must have exactly `N` distinct entries.
+    fn resolve<const N: usize>(&mut self, names: &Names, what: &str) -> Option<[usize; N]> {
+        let list = names.get_ref();
+        if list.len() != N {
+            let noun = if N == 2 { "two" } else { "three" };
+            self.push(
+                Problem::new(
+                    ProblemKind::WrongCount,
+                    format!("a {what} names exactly {noun} particles, but this one names {}", list.len()),
+                )
+                .at(names.span(), format!("expected {noun} names"))
+                .help(if N == 2 {
+                    format!("write the {what} as between = [\"a\", \"b\"]")
+                } else {
+                    format!("write the {what} as particles = [\"a\", \"b\", \"c\"] with the joint particle in the middle")
+                }),
+            );
+            return None;
+        }
+        let mut out = [0usize; N];
+        let mut ok = true;
+        for (slot, n) in out.iter_mut().zip(list) {
+            let key = n.get_ref().trim();
+            if let Some(&i) = self.particle_index.get(key) {
+                *slot = i;
+            } else {
+                ok = false;
+                let known: Vec<&str> = self.particle_index.keys().map(String::as_str).collect();
+                let help = match closest(key, &known) {
+                    Some(c) => format!("did you mean `{c}`?"),
+                    None if known.is_empty() => {
+                        "define the particle with a [[particle]] table first".to_owned()
+                    }
+                    None => format!("the particles are: {}", known.join(", ")),
+                };
+                self.push(
+                    Problem::new(
+                        ProblemKind::UnknownParticle,
+                        format!("{what} refers to unknown particle `{key}`"),
+                    )
+                    .at(n.span(), "unknown particle")
+                    .help(help),
+                );
+            }
+        }
+        if !ok {
+            return None;
+        }
+        for i in 0..N {
+            for j in i + 1..N {
+                if out[i] == out[j] {
+                    self.push(
+                        Problem::new(
+                            ProblemKind::SelfReference,
+                            format!("{what} uses particle `{}` twice", list[j].get_ref().trim()),
+                        )
+                        .at(list[j].span(), "used again here")
+                        .help(format!("a {what} joins different particles")),
+                    );
+                    return None;
+                }
+            }
+        }
+        Some(out)
+    }
+
+    fn length(&mut self, a: usize, b: usize, names: &Names, what: &str) -> Option<f64> {
+        let d = (self.positions[b] - self.positions[a]).length();
+        if d > 0.0 {
+            Some(d)
+        } else {
+            self.push(
+                Problem::new(
+                    ProblemKind::ZeroLength,
+                    format!("{what} has zero length: its particles start at the same position"),
+                )
+                .at(names.span(), "zero length")
+                .help("move one of the particles; rest lengths are the initial distances"),
+            );
+            None
+        }
+    }
+
+    fn bone(&mut self, b: &Spanned<crate::creature::file::BoneFile>) -> Option<Bone> {
+        let between = &b.get_ref().between;
+        let [a, c] = self.resolve::<2>(between, "bone")?;
+        let length = self.length(a, c, between, "bone")?;
+        Some(Bone { a, b: c, length })
+    }
+
+    fn three_arms(&mut self, p: [usize; 3], names: &Names, what: &str) -> Option<()> {
+        self.length(p[0], p[1], names, what)?;
+        self.length(p[1], p[2], names, what)?;
+        Some(())
+    }
+
+    fn joint(&mut self, j: &Spanned<crate::creature::file::JointFile>) -> Option<Joint> {
+        let f = j.get_ref();
+        let p = self.resolve::<3>(&f.particles, "joint");
+        let range = "from -180 to 180 (degrees)";
+        let in_range = |v: f64| (-180.0..=180.0).contains(&v);
+        let min = self.ranged(&f.min_angle, "min_angle", range, in_range);
+        let max = self.ranged(&f.max_angle, "max_angle", range, in_range);
+        let p = p?;
+        self.three_arms(p, &f.particles, "joint")?;
+        let (min, max) = (min?, max?);
+        if min > max {
+            self.push(
+                Problem::new(
+                    ProblemKind::JointRange,
+                    format!("joint min_angle ({min}°) is greater than max_angle ({max}°)"),
+                )
+                .at(f.min_angle.span(), "greater than max_angle")
+                .help("swap the two values: min_angle must be less than or equal to max_angle"),
+            );
+            return None;
+        }
+        Some(Joint {
+            particles: p,
+            min_angle: min.to_radians(),
+            max_angle: max.to_radians(),
+        })
+    }
+
+    fn stiffness_damping(
+        &mut self,
+        k: &Spanned<f64>,
+        c: Option<&Spanned<f64>>,
+        unit_k: &str,
+        unit_c: &str,
+    ) -> (Option<f64>, f64) {
+        let k = self.ranged(k, "stiffness", &format!("greater than 0 ({unit_k})"), |v| {
+            v > 0.0
+        });
+        let c = self.optional(c, 0.0, "damping", &format!("0 or more ({unit_c})"), |v| {
+            v >= 0.0
+        });
+        (k, c)
+    }
+
+    fn spring(&mut self, s: &Spanned<crate::creature::file::SpringFile>) -> Option<Spring> {
+        let f = s.get_ref();
+        let ends = self.resolve::<2>(&f.between, "spring");
+        let (k, damping) = self.stiffness_damping(&f.stiffness, f.damping.as_ref(), "N/m", "N·s/m");
+        let contracted = self.optional(
+            f.contracted.as_ref(),
+            DEFAULT_CONTRACTED_RATIO,
+            "contracted",
+            "greater than 0 and at most 1 (a fraction of the rest length)",
+            |v| v > 0.0 && v <= 1.0,
+        );
+        let stretched = self.optional(
+            f.stretched.as_ref(),
+            DEFAULT_STRETCHED_RATIO,
+            "stretched",
+            "from 1 to 100 (a multiple of the rest length)",
+            |v| (1.0..=MAX_STRETCHED).contains(&v),
+        );
+        let [a, b] = ends?;
+        let rest_length = self.length(a, b, &f.between, "spring")?;
+        Some(Spring {
+            name: String::new(),
+            a,
+            b,
+            stiffness: k?,
+            damping,
+            rest_length,
+            contracted,
+            stretched,
+        })
+    }
+
+    fn torsion_spring(
+        &mut self,
+        t: &Spanned<crate::creature::file::TorsionSpringFile>,
+    ) -> Option<TorsionSpring> {
+        let f = t.get_ref();
+        let p = self.resolve::<3>(&f.particles, "torsion spring");
+        let (k, damping) =
+            self.stiffness_damping(&f.stiffness, f.damping.as_ref(), "N·m/rad", "N·m·s/rad");
+        let range = "from -180 to 180 (degrees)";
+        let in_range = |v: f64| (-180.0..=180.0).contains(&v);
+        let contracted = f
+            .contracted_angle
+            .as_ref()
+            .map(|a| self.ranged(a, "contracted_angle", range, in_range));
+        let stretched = f
+            .stretched_angle
+            .as_ref()
+            .map(|a| self.ranged(a, "stretched_angle", range, in_range));
+        let p = p?;
+        self.three_arms(p, &f.particles, "torsion spring")?;
+        let rest = bend_angle(
+            self.positions[p[0]],
+            self.positions[p[1]],
+            self.positions[p[2]],
+        );
+        let swing = DEFAULT_TORSION_SWING_DEGREES.to_radians();
+        let contracted = match contracted {
+            Some(v) => v?.to_radians(),
+            None => clamp_angle(rest - swing),
+        };
+        let stretched = match stretched {
+            Some(v) => v?.to_radians(),
+            None => clamp_angle(rest + swing),
+        };
+        Some(TorsionSpring {
+            name: String::new(),
+            particles: p,
+            stiffness: k?,
+            damping,
+            rest_angle: rest,
+            contracted_angle: contracted,
+            stretched_angle: stretched,
+        })
+    }
+
+    fn claw(&mut self, c: &Spanned<crate::creature::file::ClawFile>) -> Option<Claw> {
+        let f = c.get_ref();
+        let key = f.particle.get_ref().trim();
+        match self.particle_index.get(key) {
+            Some(&particle) => Some(Claw {
+                name: String::new(),
+                particle,
+            }),
+            None => {
+                let known: Vec<&str> = self.particle_index.keys().map(String::as_str).collect();
+                let help = match closest(key, &known) {
+                    Some(c) => format!("did you mean `{c}`?"),
+                    None => format!("the particles are: {}", known.join(", ")),
+                };
+                self.push(
+                    Problem::new(
+                        ProblemKind::UnknownParticle,
+                        format!("claw refers to unknown particle `{key}`"),
+                    )
+                    .at(f.particle.span(), "unknown particle")
+                    .help(help),
+                );
+                None
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closest_finds_typos_only() {
+        let keys = ["stiffness", "damping", "between", "name"];
+        assert_eq!(closest("stifness", &keys), Some("stiffness"));
+        assert_eq!(closest("dampign", &keys), Some("damping"));
+        assert_eq!(closest("colour", &keys), None);
+    }
+}

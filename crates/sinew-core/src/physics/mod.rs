@@ -1,0 +1,9 @@
+//! The physics: position Verlet with iterative constraint relaxation, after Jakobsen (2001).
+//!
+//! See [`Simulation`] for the step, and `docs/physics.md` for the model and its choices.
+
+mod hash;
+mod simulation;
+
+pub use hash::StateHasher;
+pub use simulation::{MAX_COORDINATE, MAX_SPEED, Simulation};

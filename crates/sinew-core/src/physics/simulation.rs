@@ -1,0 +1,683 @@
+//! The simulation state and its fixed-step update.
+//!
+//! # Layout
+//! Hot data lives in flat arrays indexed by particle or constraint, allocated
+//! once in [`Simulation::new`] and reused by [`Simulation::reset`]: a step
+//! walks each array front to back and allocates nothing. Particles are stored
+//! as arrays of [`Vec2`] (interleaved x, y) rather than separate x and y
+//! arrays: creatures are small (tens of particles), every constraint touches
+//! both coordinates of a particle at once, and a pair in one cache line beats
+//! two streams. Constraints store particle indices and precomputed constants
+//! only; per-step quantities (effective inverse mass, contact push) have their
+//! own arrays so they can be cleared with one `fill`.
+//!
+//! # The step
+//! 1. Forces: gravity, springs (Hooke plus axial damping), torsion springs
+//!    (the gradient of `½k(θ − θ_N)²`, so the three forces sum to zero).
+//! 2. Position Verlet: `x' = x + (x − x_prev)·e^(−c·dt) + F/m·dt²`.
+//! 3. `iterations` passes of relaxation, each: bones (mass-weighted distance
+//!    projection), joint limits (a position-based angle constraint), then
+//!    contacts (floor and segments), so a pass always ends with every particle
+//!    outside every surface.
+//! 4. Coulomb friction on particles that were pushed out of a surface this
+//!    step: the tangential motion of the step is cancelled up to `μ × push`
+//!    (static when it is fully cancelled, kinetic otherwise).
+//! 5. Claws: a sticky claw within `grip_distance` of a surface anchors where
+//!    it is; an anchored particle has infinite mass until released.
+//! 6. Stability check: any coordinate non-finite or beyond [`MAX_COORDINATE`],
+//!    or any speed beyond [`MAX_SPEED`], marks the simulation unstable.
+
+use crate::creature::{Creature, bend_angle};
+use crate::opcode::{Action, ClawCommand, MuscleState};
+use crate::physics::hash::StateHasher;
+use crate::vec2::{Vec2, wrap_angle};
+
+/// A particle farther than this from the origin (m) makes the simulation unstable.
+pub const MAX_COORDINATE: f64 = 1.0e6;
+/// A particle faster than this (m/s) makes the simulation unstable.
+pub const MAX_SPEED: f64 = 1.0e3;
+/// Lengths below this (m) are treated as degenerate and skipped by constraints and forces.
+const EPSILON_LENGTH: f64 = 1.0e-12;
+
+#[derive(Clone, Copy, Debug)]
+struct BoneConstraint {
+    a: usize,
+    b: usize,
+    rest: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct JointConstraint {
+    a: usize,
+    b: usize,
+    c: usize,
+    min: f64,
+    max: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct LinearMuscle {
+    a: usize,
+    b: usize,
+    stiffness: f64,
+    damping: f64,
+    /// Natural length per state, indexed by `MuscleState::code()`.
+    lengths: [f64; 3],
+}
+
+#[derive(Clone, Copy, Debug)]
+struct AngularMuscle {
+    a: usize,
+    b: usize,
+    c: usize,
+    stiffness: f64,
+    damping: f64,
+    /// Natural angle per state, indexed by `MuscleState::code()`.
+    angles: [f64; 3],
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Surface {
+    from: Vec2,
+    dir: Vec2,
+    inv_len2: f64,
+    /// Unit normal, counter-clockwise of `dir` (the segment's "left" side).
+    normal: Vec2,
+    friction: f64,
+}
+
+/// The full dynamic state of one creature in its world.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    // Constants of the run.
+    dt: f64,
+    dt2: f64,
+    inv_dt: f64,
+    velocity_keep: f64,
+    gravity: Vec2,
+    ground: f64,
+    friction: f64,
+    grip_distance: f64,
+    iterations: u32,
+    total_mass: f64,
+
+    // Particles.
+    initial: Vec<Vec2>,
+    pos: Vec<Vec2>,
+    prev: Vec<Vec2>,
+    force: Vec<Vec2>,
+    mass: Vec<f64>,
+    inv_mass: Vec<f64>,
+    /// Inverse mass this step: `inv_mass`, or 0 while anchored by a claw.
+    weight: Vec<f64>,
+    /// Total distance (m) contacts pushed each particle out this step.
+    push: Vec<f64>,
+    /// Normal of the last surface that pushed each particle.
+    contact_normal: Vec<Vec2>,
+    /// Friction coefficient of that surface.
+    contact_friction: Vec<f64>,
+
+    // Constraints and actuators.
+    bones: Vec<BoneConstraint>,
+    joints: Vec<JointConstraint>,
+    springs: Vec<LinearMuscle>,
+    spring_state: Vec<MuscleState>,
+    torsions: Vec<AngularMuscle>,
+    torsion_state: Vec<MuscleState>,
+    claw_particle: Vec<usize>,
+    claw_sticky: Vec<bool>,
+    claw_anchor: Vec<Option<Vec2>>,
+
+    // Surfaces, and for each (particle, segment) the side (+1 or −1) the particle is on.
+    surfaces: Vec<Surface>,
+    side: Vec<f64>,
+
+    steps: u64,
+    unstable: bool,
+}
+
+impl Simulation {
+    /// The simulation of `creature` at rest in its initial pose, all muscles relaxed, all claws released.
+    #[must_use]
+    pub fn new(creature: &Creature) -> Self {
+        let settings = creature.simulation();
+        let world = creature.world();
+        let dt = 1.0 / f64::from(settings.physics_hz);
+        let particles = creature.particles();
+        let initial: Vec<Vec2> = particles.iter().map(|p| p.position).collect();
+        let mass: Vec<f64> = particles.iter().map(|p| p.mass).collect();
+        let inv_mass: Vec<f64> = mass.iter().map(|m| 1.0 / m).collect();
+        let n = particles.len();
+        let surfaces: Vec<Surface> = world
+            .segments
+            .iter()
+            .map(|s| {
+                let dir = s.to - s.from;
+                let len2 = dir.length_squared();
+                Surface {
+                    from: s.from,
+                    dir,
+                    inv_len2: 1.0 / len2,
+                    normal: dir.perp() * (1.0 / len2.sqrt()),
+                    friction: s.friction,
+                }
+            })
+            .collect();
+        let mut sim = Self {
+            dt,
+            dt2: dt * dt,
+            inv_dt: f64::from(settings.physics_hz),
+            velocity_keep: libm::exp(-world.air_damping * dt),
+            gravity: world.gravity,
+            ground: world.ground,
+            friction: world.friction,
+            grip_distance: world.grip_distance,
+            iterations: settings.iterations,
+            total_mass: mass.iter().sum(),
+            pos: initial.clone(),
+            prev: initial.clone(),
+            initial,
+            force: vec![Vec2::ZERO; n],
+            weight: inv_mass.clone(),
+            mass,
+            inv_mass,
+            push: vec![0.0; n],
+            contact_normal: vec![Vec2::ZERO; n],
+            contact_friction: vec![0.0; n],
+            bones: creature
+                .bones()
+                .iter()
+                .map(|b| BoneConstraint {
+                    a: b.a,
+                    b: b.b,
+                    rest: b.length,
+                })
+                .collect(),
+            joints: creature
+                .joints()
+                .iter()
+                .map(|j| JointConstraint {
+                    a: j.particles[0],
+                    b: j.particles[1],
+                    c: j.particles[2],
+                    min: j.min_angle,
+                    max: j.max_angle,
+                })
+                .collect(),
+            springs: creature
+                .springs()
+                .iter()
+                .map(|s| LinearMuscle {
+                    a: s.a,
+                    b: s.b,
+                    stiffness: s.stiffness,
+                    damping: s.damping,
+                    lengths: [
+                        s.rest_length * s.contracted,
+                        s.rest_length,
+                        s.rest_length * s.stretched,
+                    ],
+                })
+                .collect(),
+            spring_state: vec![MuscleState::Relaxed; creature.springs().len()],
+            torsions: creature
+                .torsion_springs()
+                .iter()
+                .map(|t| AngularMuscle {
+                    a: t.particles[0],
+                    b: t.particles[1],
+                    c: t.particles[2],
+                    stiffness: t.stiffness,
+                    damping: t.damping,
+                    angles: [t.contracted_angle, t.rest_angle, t.stretched_angle],
+                })
+                .collect(),
+            torsion_state: vec![MuscleState::Relaxed; creature.torsion_springs().len()],
+            claw_particle: creature.claws().iter().map(|c| c.particle).collect(),
+            claw_sticky: vec![false; creature.claws().len()],
+            claw_anchor: vec![None; creature.claws().len()],
+            side: vec![1.0; n * surfaces.len()],
+            surfaces,
+            steps: 0,
+            unstable: false,
+        };
+        sim.reset();
+        sim
+    }
+
+    /// Returns to the initial state without allocating: the same as a fresh [`Simulation::new`].
+    pub fn reset(&mut self) {
+        self.pos.copy_from_slice(&self.initial);
+        self.prev.copy_from_slice(&self.initial);
+        self.weight.copy_from_slice(&self.inv_mass);
+        self.spring_state.fill(MuscleState::Relaxed);
+        self.torsion_state.fill(MuscleState::Relaxed);
+        self.claw_sticky.fill(false);
+        self.claw_anchor.fill(None);
+        let surfaces = self.surfaces.len();
+        for (i, p) in self.initial.iter().enumerate() {
+            for (s, surface) in self.surfaces.iter().enumerate() {
+                // A particle exactly on a segment's line counts as on its left (normal) side.
+                let d = (*p - surface.from).dot(surface.normal);
+                self.side[i * surfaces + s] = if d < 0.0 { -1.0 } else { 1.0 };
+            }
+        }
+        self.steps = 0;
+        self.unstable = false;
+    }
+
+    /// Physics step length, s.
+    #[must_use]
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Steps taken since the start.
+    #[must_use]
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Simulated time since the start, s (`steps × dt`, computed without accumulation).
+    #[must_use]
+    pub fn time(&self) -> f64 {
+        self.steps as f64 / self.inv_dt
+    }
+
+    /// `true` once the state has become non-finite or exploded; further steps do nothing.
+    #[must_use]
+    pub fn is_unstable(&self) -> bool {
+        self.unstable
+    }
+
+    /// Current particle positions, m, in creature file order.
+    #[must_use]
+    pub fn positions(&self) -> &[Vec2] {
+        &self.pos
+    }
+
+    /// Particle positions one step ago, m.
+    #[must_use]
+    pub fn previous_positions(&self) -> &[Vec2] {
+        &self.prev
+    }
+
+    /// Particle velocities estimated from the last step, m/s.
+    pub fn velocities(&self) -> impl Iterator<Item = Vec2> + '_ {
+        self.pos
+            .iter()
+            .zip(&self.prev)
+            .map(|(p, q)| (*p - *q) * self.inv_dt)
+    }
+
+    /// The centre of mass, m.
+    #[must_use]
+    pub fn center_of_mass(&self) -> Vec2 {
+        let mut sum = Vec2::ZERO;
+        for (p, m) in self.pos.iter().zip(&self.mass) {
+            sum += *p * *m;
+        }
+        sum * (1.0 / self.total_mass)
+    }
+
+    /// Current state of each spring, in file order.
+    #[must_use]
+    pub fn spring_states(&self) -> &[MuscleState] {
+        &self.spring_state
+    }
+
+    /// Current state of each torsion spring, in file order.
+    #[must_use]
+    pub fn torsion_states(&self) -> &[MuscleState] {
+        &self.torsion_state
+    }
+
+    /// Whether each claw is sticky (told to grip), in file order.
+    #[must_use]
+    pub fn claws_sticky(&self) -> &[bool] {
+        &self.claw_sticky
+    }
+
+    /// Where each claw is anchored, if it is, in file order.
+    #[must_use]
+    pub fn claw_anchors(&self) -> &[Option<Vec2>] {
+        &self.claw_anchor
+    }
+
+    /// Kinetic plus gravitational potential energy, J, with the potential zero at the floor.
+    ///
+    /// Spring energy is not included; for a passive body without springs this is the total energy.
+    #[must_use]
+    pub fn mechanical_energy(&self) -> f64 {
+        let mut e = 0.0;
+        for ((p, v), m) in self.pos.iter().zip(self.velocities()).zip(&self.mass) {
+            e += 0.5 * m * v.length_squared()
+                - m * self.gravity.dot(*p - Vec2::new(0.0, self.ground));
+        }
+        e
+    }
+
+    /// Carries out one op-code's command.
+    pub fn apply(&mut self, action: Action) {
+        match action {
+            Action::Spring { index, state } => {
+                if let Some(s) = self.spring_state.get_mut(index) {
+                    *s = state;
+                }
+            }
+            Action::TorsionSpring { index, state } => {
+                if let Some(s) = self.torsion_state.get_mut(index) {
+                    *s = state;
+                }
+            }
+            Action::Claw { index, command } => {
+                if index >= self.claw_particle.len() {
+                    return;
+                }
+                match command {
+                    ClawCommand::Grip => {
+                        self.claw_sticky[index] = true;
+                        self.try_anchor(index);
+                    }
+                    ClawCommand::Release => {
+                        self.claw_sticky[index] = false;
+                        if self.claw_anchor[index].take().is_some() {
+                            let p = self.claw_particle[index];
+                            self.weight[p] = self.inv_mass[p];
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Anchors claw `index` where it is if it is sticky, free and touching a surface.
+    fn try_anchor(&mut self, index: usize) {
+        if !self.claw_sticky[index] || self.claw_anchor[index].is_some() {
+            return;
+        }
+        let p = self.claw_particle[index];
+        if self.touching(p) {
+            let at = self.pos[p];
+            self.claw_anchor[index] = Some(at);
+            self.prev[p] = at;
+            self.weight[p] = 0.0;
+        }
+    }
+
+    /// `true` when particle `i` is within `grip_distance` of the floor or of a segment.
+    fn touching(&self, i: usize) -> bool {
+        let p = self.pos[i];
+        if p.y - self.ground <= self.grip_distance {
+            return true;
+        }
+        self.surfaces.iter().any(|s| {
+            let rel = p - s.from;
+            let t = rel.dot(s.dir) * s.inv_len2;
+            (0.0..=1.0).contains(&t) && rel.dot(s.normal).abs() <= self.grip_distance
+        })
+    }
+
+    /// Advances one fixed step of `dt`. Does nothing once unstable.
+    pub fn step(&mut self) {
+        if self.unstable {
+            return;
+        }
+        self.accumulate_forces();
+        self.integrate();
+        self.push.fill(0.0);
+        for _ in 0..self.iterations {
+            self.relax_bones();
+            self.relax_joints();
+            self.resolve_contacts();
+        }
+        self.apply_friction();
+        self.update_sides();
+        for c in 0..self.claw_particle.len() {
+            self.try_anchor(c);
+        }
+        self.steps += 1;
+        self.unstable = !self.is_sane();
+    }
+
+    fn accumulate_forces(&mut self) {
+        for (f, m) in self.force.iter_mut().zip(&self.mass) {
+            *f = self.gravity * *m;
+        }
+        for (s, state) in self.springs.iter().zip(&self.spring_state) {
+            let d = self.pos[s.b] - self.pos[s.a];
+            let len = d.length();
+            if len < EPSILON_LENGTH {
+                continue;
+            }
+            let n = d * (1.0 / len);
+            let rel_v = ((self.pos[s.b] - self.prev[s.b]) - (self.pos[s.a] - self.prev[s.a]))
+                .dot(n)
+                * self.inv_dt;
+            let magnitude =
+                s.stiffness * (s.lengths[state.code() as usize] - len) - s.damping * rel_v;
+            self.force[s.b] += n * magnitude;
+            self.force[s.a] -= n * magnitude;
+        }
+        for (t, state) in self.torsions.iter().zip(&self.torsion_state) {
+            let (pa, pb, pc) = (self.pos[t.a], self.pos[t.b], self.pos[t.c]);
+            let Some((theta, ga, gb, gc)) = angle_gradients(pa, pb, pc) else {
+                continue;
+            };
+            let va = pa - self.prev[t.a];
+            let vb = pb - self.prev[t.b];
+            let vc = pc - self.prev[t.c];
+            let rate = (ga.dot(va) + gb.dot(vb) + gc.dot(vc)) * self.inv_dt;
+            let torque = t.stiffness * wrap_angle(t.angles[state.code() as usize] - theta)
+                - t.damping * rate;
+            self.force[t.a] += ga * torque;
+            self.force[t.b] += gb * torque;
+            self.force[t.c] += gc * torque;
+        }
+    }
+
+    fn integrate(&mut self) {
+        for i in 0..self.pos.len() {
+            if self.weight[i] == 0.0 {
+                // Anchored: stays exactly where it is, with no velocity.
+                self.prev[i] = self.pos[i];
+                continue;
+            }
+            let p = self.pos[i];
+            let v = (p - self.prev[i]) * self.velocity_keep;
+            self.prev[i] = p;
+            self.pos[i] = p + v + self.force[i] * (self.inv_mass[i] * self.dt2);
+        }
+    }
+
+    fn relax_bones(&mut self) {
+        for b in &self.bones {
+            let (wa, wb) = (self.weight[b.a], self.weight[b.b]);
+            let wsum = wa + wb;
+            if wsum == 0.0 {
+                continue;
+            }
+            let d = self.pos[b.b] - self.pos[b.a];
+            let len = d.length();
+            if len < EPSILON_LENGTH {
+                continue;
+            }
+            let k = (len - b.rest) / (len * wsum);
+            self.pos[b.a] += d * (wa * k);
+            self.pos[b.b] -= d * (wb * k);
+        }
+    }
+
+    fn relax_joints(&mut self) {
+        for j in &self.joints {
+            let (pa, pb, pc) = (self.pos[j.a], self.pos[j.b], self.pos[j.c]);
+            let Some((theta, ga, gb, gc)) = angle_gradients(pa, pb, pc) else {
+                continue;
+            };
+            if theta >= j.min && theta <= j.max {
+                continue;
+            }
+            // Distance to each limit the short way round; move to the nearer one.
+            let to_min = wrap_angle(theta - j.min);
+            let to_max = wrap_angle(theta - j.max);
+            let error = if to_min.abs() < to_max.abs() {
+                to_min
+            } else {
+                to_max
+            };
+            let (wa, wb, wc) = (self.weight[j.a], self.weight[j.b], self.weight[j.c]);
+            let denom =
+                wa * ga.length_squared() + wb * gb.length_squared() + wc * gc.length_squared();
+            if denom < EPSILON_LENGTH {
+                continue;
+            }
+            let lambda = -error / denom;
+            self.pos[j.a] += ga * (wa * lambda);
+            self.pos[j.b] += gb * (wb * lambda);
+            self.pos[j.c] += gc * (wc * lambda);
+        }
+    }
+
+    fn resolve_contacts(&mut self) {
+        let surfaces = self.surfaces.len();
+        for i in 0..self.pos.len() {
+            if self.weight[i] == 0.0 {
+                continue;
+            }
+            let mut p = self.pos[i];
+            if p.y < self.ground {
+                self.push[i] += self.ground - p.y;
+                self.contact_normal[i] = Vec2::new(0.0, 1.0);
+                self.contact_friction[i] = self.friction;
+                p.y = self.ground;
+            }
+            for (s, surface) in self.surfaces.iter().enumerate() {
+                let rel = p - surface.from;
+                let t = rel.dot(surface.dir) * surface.inv_len2;
+                if !(0.0..=1.0).contains(&t) {
+                    continue;
+                }
+                let side = self.side[i * surfaces + s];
+                let depth = -rel.dot(surface.normal) * side;
+                if depth > 0.0 {
+                    let n = surface.normal * side;
+                    p += n * depth;
+                    self.push[i] += depth;
+                    self.contact_normal[i] = n;
+                    self.contact_friction[i] = surface.friction;
+                }
+            }
+            self.pos[i] = p;
+        }
+    }
+
+    fn apply_friction(&mut self) {
+        for i in 0..self.pos.len() {
+            let push = self.push[i];
+            if push <= 0.0 || self.weight[i] == 0.0 {
+                continue;
+            }
+            let n = self.contact_normal[i];
+            let motion = self.pos[i] - self.prev[i];
+            let tangential = motion - n * motion.dot(n);
+            let slide = tangential.length();
+            let limit = self.contact_friction[i] * push;
+            if slide <= limit {
+                self.pos[i] -= tangential;
+            } else {
+                self.pos[i] -= tangential * (limit / slide);
+            }
+        }
+    }
+
+    fn update_sides(&mut self) {
+        let surfaces = self.surfaces.len();
+        if surfaces == 0 {
+            return;
+        }
+        for (i, p) in self.pos.iter().enumerate() {
+            for (s, surface) in self.surfaces.iter().enumerate() {
+                let d = (*p - surface.from).dot(surface.normal);
+                // On the line itself the particle keeps the side it came from.
+                if d > 0.0 {
+                    self.side[i * surfaces + s] = 1.0;
+                } else if d < 0.0 {
+                    self.side[i * surfaces + s] = -1.0;
+                }
+            }
+        }
+    }
+
+    fn is_sane(&self) -> bool {
+        let max_step = MAX_SPEED * self.dt;
+        self.pos.iter().zip(&self.prev).all(|(p, q)| {
+            // Written so that NaN fails every comparison and so counts as insane.
+            p.x.abs() <= MAX_COORDINATE
+                && p.y.abs() <= MAX_COORDINATE
+                && (*p - *q).length() <= max_step
+        })
+    }
+
+    /// A hash of the bit patterns of the full dynamic state: step count,
+    /// positions, previous positions, muscle states and claw states.
+    ///
+    /// Equal hashes mean (up to hash collisions) bit-identical states.
+    #[must_use]
+    pub fn state_hash(&self) -> u64 {
+        let mut h = StateHasher::new();
+        h.write_u64(self.steps);
+        for (p, q) in self.pos.iter().zip(&self.prev) {
+            h.write_f64(p.x);
+            h.write_f64(p.y);
+            h.write_f64(q.x);
+            h.write_f64(q.y);
+        }
+        for s in self.spring_state.iter().chain(&self.torsion_state) {
+            h.write_u64(s.code());
+        }
+        for (sticky, anchor) in self.claw_sticky.iter().zip(&self.claw_anchor) {
+            h.write_u64(u64::from(*sticky));
+            match anchor {
+                Some(a) => {
+                    h.write_u64(1);
+                    h.write_f64(a.x);
+                    h.write_f64(a.y);
+                }
+                None => h.write_u64(0),
+            }
+        }
+        h.write_u64(u64::from(self.unstable));
+        h.finish()
+    }
+
+    /// The bend angle at joint or torsion-spring particles `[a, b, c]`, radians.
+    #[must_use]
+    pub fn bend(&self, particles: [usize; 3]) -> f64 {
+        bend_angle(
+            self.pos[particles[0]],
+            self.pos[particles[1]],
+            self.pos[particles[2]],
+        )
+    }
+}
+
+/// The bend angle `θ` at `b` and its gradients with respect to `a`, `b` and `c`.
+///
+/// `θ = angle(c − b) − angle(b − a)`, so `∂θ/∂a = ⊥(b − a)/|b − a|²`,
+/// `∂θ/∂c = ⊥(c − b)/|c − b|²`, and `∂θ/∂b = −∂θ/∂a − ∂θ/∂c` (the three sum
+/// to zero, so forces along them carry no net force). `None` when an arm is
+/// degenerate.
+fn angle_gradients(a: Vec2, b: Vec2, c: Vec2) -> Option<(f64, Vec2, Vec2, Vec2)> {
+    let d1 = b - a;
+    let d2 = c - b;
+    let l1 = d1.length_squared();
+    let l2 = d2.length_squared();
+    if l1 < EPSILON_LENGTH || l2 < EPSILON_LENGTH {
+        return None;
+    }
+    let theta = libm::atan2(d1.cross(d2), d1.dot(d2));
+    let ga = d1.perp() * (1.0 / l1);
+    let gc = d2.perp() * (1.0 / l2);
+    let gb = -(ga + gc);
+    Some((theta, ga, gb, gc))
+}

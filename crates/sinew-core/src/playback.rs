@@ -1,0 +1,271 @@
+//! Playback: a program run beside the physics on the paper's fixed-frequency deterministic loop.
+//!
+//! # Timing
+//! Physics advances in steps of `dt = 1/physics_hz`; op-codes are issued at
+//! `opcode_hz`. The paper's accumulator (`accumOpDT += dt; while accumOpDT >=
+//! OPCODE_DT ...`) is computed here in exact integer arithmetic: before
+//! physics step `k` (counted from 1) the number of op-codes issued so far is
+//! `⌊k · opcode_hz / physics_hz⌋`. With the defaults (500 Hz and 200 Hz) that
+//! is 0, 0, 1, 1, 2, 3, 3, 4, ... so op-code `i` (from 0) is issued when the
+//! accumulated time reaches `(i + 1)/opcode_hz`, before the step that starts
+//! at or after that moment's preceding step boundary. A float accumulator
+//! would drift over long runs; integers do not.
+//!
+//! [`GameTick`] is the real-time form for viewers: it takes irregular frame
+//! times and runs exactly the steps that are due, so a viewer reaches the
+//! bit-identical state that offline playback reaches.
+
+use core::time::Duration;
+
+use crate::creature::Creature;
+use crate::opcode::OpcodeTable;
+use crate::physics::Simulation;
+use crate::program::Program;
+use crate::vec2::Vec2;
+
+/// Measures of a finished (or stopped) playback.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunReport {
+    /// Simulated time actually played, s (`steps / physics_hz`).
+    pub seconds: f64,
+    /// Physics steps taken.
+    pub steps: u64,
+    /// Op-codes issued (including "nothing" op-codes).
+    pub opcodes_issued: u64,
+    /// Horizontal displacement of the centre of mass from its start, m (positive to the right).
+    pub displacement: f64,
+    /// Peak height gain of the centre of mass over its start, m, `>= 0`.
+    pub max_height: f64,
+    /// `true` when the simulation became unstable; the measures are then those of the last stable step.
+    pub unstable: bool,
+    /// Simulated time at which it became unstable, s.
+    pub unstable_at: Option<f64>,
+    /// Hash of the full final state ([`Simulation::state_hash`]).
+    pub state_hash: u64,
+    /// The centre of mass at the end (of the last stable step), m.
+    pub final_center_of_mass: Vec2,
+}
+
+/// Number of physics steps in `seconds` of simulated time at `physics_hz`, rounded to the nearest step.
+///
+/// Returns 0 for non-finite or non-positive `seconds`.
+#[must_use]
+pub fn steps_for_seconds(seconds: f64, physics_hz: u32) -> u64 {
+    let steps = libm::round(seconds * f64::from(physics_hz));
+    if steps.is_finite() && steps > 0.0 {
+        steps as u64
+    } else {
+        0
+    }
+}
+
+/// A program playing on a creature: the simulation plus the op-code schedule and running measures.
+#[derive(Clone, Debug)]
+pub struct Playback {
+    sim: Simulation,
+    table: OpcodeTable,
+    opcodes: Vec<u32>,
+    looped: bool,
+    physics_hz: u64,
+    opcode_hz: u64,
+    issued: u64,
+    last_opcode: Option<usize>,
+    start_com: Vec2,
+    last_com: Vec2,
+    max_height: f64,
+    unstable_at: Option<u64>,
+}
+
+impl Playback {
+    /// Starts `program` on `creature` at rest.
+    #[must_use]
+    pub fn new(creature: &Creature, program: &Program) -> Self {
+        let sim = Simulation::new(creature);
+        let com = sim.center_of_mass();
+        let settings = creature.simulation();
+        Self {
+            sim,
+            table: OpcodeTable::new(creature),
+            opcodes: program.opcodes.clone(),
+            looped: program.looped,
+            physics_hz: u64::from(settings.physics_hz),
+            opcode_hz: u64::from(settings.opcode_hz),
+            issued: 0,
+            last_opcode: None,
+            start_com: com,
+            last_com: com,
+            max_height: 0.0,
+            unstable_at: None,
+        }
+    }
+
+    /// Restarts with another program on the same creature, reusing every buffer.
+    pub fn restart(&mut self, program: &Program) {
+        self.sim.reset();
+        self.opcodes.clear();
+        self.opcodes.extend_from_slice(&program.opcodes);
+        self.looped = program.looped;
+        self.issued = 0;
+        self.last_opcode = None;
+        self.start_com = self.sim.center_of_mass();
+        self.last_com = self.start_com;
+        self.max_height = 0.0;
+        self.unstable_at = None;
+    }
+
+    /// The simulation being played.
+    #[must_use]
+    pub fn simulation(&self) -> &Simulation {
+        &self.sim
+    }
+
+    /// The creature's op-code table.
+    #[must_use]
+    pub fn table(&self) -> &OpcodeTable {
+        &self.table
+    }
+
+    /// Index into the program of the op-code issued most recently, if any.
+    #[must_use]
+    pub fn last_opcode_index(&self) -> Option<usize> {
+        self.last_opcode
+    }
+
+    /// `true` once the simulation has become unstable.
+    #[must_use]
+    pub fn is_unstable(&self) -> bool {
+        self.unstable_at.is_some()
+    }
+
+    /// Physics steps taken so far.
+    #[must_use]
+    pub fn steps(&self) -> u64 {
+        self.sim.steps()
+    }
+
+    /// Issues the op-codes due before the next step, then takes it. Does nothing once unstable.
+    pub fn step(&mut self) {
+        if self.unstable_at.is_some() {
+            return;
+        }
+        let k = self.sim.steps() + 1;
+        let due = k * self.opcode_hz / self.physics_hz;
+        while self.issued < due {
+            self.issue_next();
+        }
+        self.sim.step();
+        if self.sim.is_unstable() {
+            self.unstable_at = Some(self.sim.steps());
+            return;
+        }
+        let com = self.sim.center_of_mass();
+        self.max_height = self.max_height.max(com.y - self.start_com.y);
+        self.last_com = com;
+    }
+
+    fn issue_next(&mut self) {
+        let len = self.opcodes.len() as u64;
+        let index = if len == 0 {
+            None
+        } else if self.looped {
+            Some((self.issued % len) as usize)
+        } else if self.issued < len {
+            Some(self.issued as usize)
+        } else {
+            None
+        };
+        self.issued += 1;
+        if let Some(i) = index {
+            self.last_opcode = Some(i);
+            if let Some(action) = self.table.decode(self.opcodes[i]) {
+                self.sim.apply(action);
+            }
+        }
+    }
+
+    /// Takes `steps` steps (stopping early if the simulation becomes unstable).
+    pub fn run_steps(&mut self, steps: u64) {
+        for _ in 0..steps {
+            if self.unstable_at.is_some() {
+                break;
+            }
+            self.step();
+        }
+    }
+
+    /// The measures so far.
+    #[must_use]
+    pub fn report(&self) -> RunReport {
+        RunReport {
+            seconds: self.sim.steps() as f64 / self.physics_hz as f64,
+            steps: self.sim.steps(),
+            opcodes_issued: self.issued,
+            displacement: self.last_com.x - self.start_com.x,
+            max_height: self.max_height,
+            unstable: self.unstable_at.is_some(),
+            unstable_at: self.unstable_at.map(|s| s as f64 / self.physics_hz as f64),
+            state_hash: self.sim.state_hash(),
+            final_center_of_mass: self.last_com,
+        }
+    }
+}
+
+/// Plays `program` on `creature` for `seconds` of simulated time and reports the measures.
+///
+/// A pure function of its inputs: the same arguments give the bit-identical report on every run.
+#[must_use]
+pub fn play(creature: &Creature, program: &Program, seconds: f64) -> RunReport {
+    let mut playback = Playback::new(creature, program);
+    playback.run_steps(steps_for_seconds(seconds, creature.simulation().physics_hz));
+    playback.report()
+}
+
+/// The paper's `GameTick`: real-time playback driven by irregular frame times.
+///
+/// Frame times are accumulated in integer nanoseconds and the number of steps
+/// due is `⌊elapsed_ns · physics_hz / 10⁹⌋`, so any sequence of frames that
+/// adds up to the same time has taken the same steps, bit for bit.
+#[derive(Clone, Debug)]
+pub struct GameTick {
+    playback: Playback,
+    elapsed_ns: u128,
+    physics_hz: u128,
+}
+
+impl GameTick {
+    /// Wraps a playback to be driven in real time.
+    #[must_use]
+    pub fn new(playback: Playback) -> Self {
+        let physics_hz = u128::from(playback.physics_hz);
+        Self {
+            playback,
+            elapsed_ns: 0,
+            physics_hz,
+        }
+    }
+
+    /// Accounts for one frame of `frame` wall time and runs every step now due. Returns the steps run.
+    pub fn advance(&mut self, frame: Duration) -> u64 {
+        self.elapsed_ns = self.elapsed_ns.saturating_add(frame.as_nanos());
+        let due = self.elapsed_ns * self.physics_hz / 1_000_000_000;
+        let due = u64::try_from(due).unwrap_or(u64::MAX);
+        let before = self.playback.steps();
+        while self.playback.steps() < due && !self.playback.is_unstable() {
+            self.playback.step();
+        }
+        self.playback.steps() - before
+    }
+
+    /// Fraction of a step accumulated beyond the last step, `0..1`, for interpolating drawings.
+    #[must_use]
+    pub fn alpha(&self) -> f64 {
+        let step_ns_times_hz = self.elapsed_ns * self.physics_hz % 1_000_000_000;
+        step_ns_times_hz as f64 / 1.0e9
+    }
+
+    /// The playback being driven.
+    #[must_use]
+    pub fn playback(&self) -> &Playback {
+        &self.playback
+    }
+}

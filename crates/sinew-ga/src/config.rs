@@ -1,0 +1,494 @@
+//! The genetic algorithm's configuration, its defaults and its validation.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::bounds::LengthBounds;
+use crate::error::GaConfigError;
+use crate::mutation::{MutationRates, check_rate};
+use crate::scaling::{LinearScaling, NoScaling};
+use crate::selection::{RankSelection, RouletteWheelSelection, Selection, TournamentSelection};
+
+/// Which parent selection strategy to use; serialized in lowercase.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SelectionKind {
+    /// `"roulette"`: fitness-proportional, as in the paper, with `scaling` (default).
+    #[default]
+    Roulette,
+    /// `"tournament"`: best of `tournament_size` uniform draws.
+    Tournament,
+    /// `"rank"`: linear ranking, probability proportional to rank.
+    Rank,
+}
+
+impl SelectionKind {
+    /// The configuration name: `"roulette"`, `"tournament"` or `"rank"`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Roulette => "roulette",
+            Self::Tournament => "tournament",
+            Self::Rank => "rank",
+        }
+    }
+}
+
+impl fmt::Display for SelectionKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for SelectionKind {
+    type Err = GaConfigError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "roulette" => Ok(Self::Roulette),
+            "tournament" => Ok(Self::Tournament),
+            "rank" => Ok(Self::Rank),
+            other => Err(GaConfigError::UnknownSelection { name: other.to_owned() }),
+        }
+    }
+}
+
+/// How roulette selection scales fitness into weights; serialized in lowercase.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ScalingKind {
+    /// `"linear"`: [`LinearScaling`] with `linear_scaling_multiplier` (default).
+    #[default]
+    Linear,
+    /// `"none"`: [`NoScaling`], raw fitness (only positive values selectable).
+    None,
+}
+
+impl ScalingKind {
+    /// The configuration name: `"linear"` or `"none"`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Linear => "linear",
+            Self::None => "none",
+        }
+    }
+}
+
+impl fmt::Display for ScalingKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for ScalingKind {
+    type Err = GaConfigError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "linear" => Ok(Self::Linear),
+            "none" => Ok(Self::None),
+            other => Err(GaConfigError::UnknownScaling { name: other.to_owned() }),
+        }
+    }
+}
+
+/// When to stop: after a number of generations, on reaching a target fitness,
+/// or whichever comes first. At least one must be set.
+///
+/// The Rust default is `max_generations = Some(100)`, no target. When a
+/// `termination` table is deserialized, a missing field means "no such limit".
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Termination {
+    /// Stop once generation number `max_generations` has been evaluated
+    /// (generation 0 is the initial population, so `Some(n)` evaluates
+    /// `n + 1` generations, as GALib's `nGenerations`). `0..=u32::MAX`; default `Some(100)`.
+    #[serde(default)]
+    pub max_generations: Option<u32>,
+    /// Stop once the best fitness of an evaluated generation is `>=` this
+    /// value. Any finite number; default `None`.
+    #[serde(default)]
+    pub target_fitness: Option<f64>,
+}
+
+impl Default for Termination {
+    fn default() -> Self {
+        Self {
+            max_generations: Some(100),
+            target_fitness: None,
+        }
+    }
+}
+
+impl Termination {
+    /// Checks that at least one limit is set and the target is finite.
+    ///
+    /// # Errors
+    ///
+    /// [`GaConfigError::NoTermination`], or [`GaConfigError::OutOfRange`]
+    /// naming `termination.target_fitness`.
+    pub fn validate(&self) -> Result<(), GaConfigError> {
+        if self.max_generations.is_none() && self.target_fitness.is_none() {
+            return Err(GaConfigError::NoTermination);
+        }
+        if let Some(target) = self.target_fitness {
+            if !target.is_finite() {
+                return Err(GaConfigError::out_of_range(
+                    "termination.target_fitness",
+                    "a finite number",
+                    target,
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `true` when a run that has just evaluated generation `generation` with
+    /// best fitness `best` should stop. A NaN `best` never meets the target.
+    #[must_use]
+    pub fn is_met(&self, generation: u32, best: f64) -> bool {
+        self.max_generations.is_some_and(|max| generation >= max)
+            || self.target_fitness.is_some_and(|target| best >= target)
+    }
+}
+
+/// Every parameter of the genetic algorithm.
+///
+/// Deserializes with unknown fields refused and missing fields defaulted.
+/// Call [`GaConfig::validate`] (the breeding functions do) before use.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GaConfig {
+    /// Individuals per generation, `>= 2` (crossover works on pairs); default 100.
+    pub population_size: usize,
+    /// Best individuals copied unchanged into the next generation,
+    /// `0..population_size`; default 1.
+    pub elitism: usize,
+    /// Parent selection: `"roulette"`, `"tournament"` or `"rank"`; default `"roulette"`.
+    pub selection: SelectionKind,
+    /// Fitness scaling for roulette selection: `"linear"` or `"none"`;
+    /// default `"linear"`. Ignored by tournament and rank selection.
+    pub scaling: ScalingKind,
+    /// Linear scaling multiplier (best weight over mean weight), finite and
+    /// `> 1`; default 1.2 (GALib's default).
+    pub linear_scaling_multiplier: f64,
+    /// Contestants per tournament, `>= 1`; default 2. Used by tournament selection only.
+    pub tournament_size: usize,
+    /// Probability that a selected pair is crossed, `0..=1`; default 0.9 (the
+    /// paper: "usually 80% or more"). Uncrossed pairs are copied.
+    pub crossover_rate: f64,
+    /// Per-child mutator probabilities, each `0..=1`; defaults insert 0.05,
+    /// remove 0.05, replace 0.1, swap 0.05.
+    pub mutation: MutationRates,
+    /// Shortest allowed genome, in genes, `0..=max_length`; default 1. 0 allows
+    /// empty programs.
+    pub min_length: usize,
+    /// Longest allowed genome, in genes, `>= min_length`; default 256.
+    pub max_length: usize,
+    /// Shortest initial random program, in genes,
+    /// `min_length..=initial_max_length`; default 16.
+    pub initial_min_length: usize,
+    /// Longest initial random program, in genes,
+    /// `initial_min_length..=max_length`; default 64.
+    pub initial_max_length: usize,
+    /// Target share of "nothing" op-codes in random genes, `[0, 1)`; default
+    /// 1/3 (the paper's recommendation). Used to build an
+    /// [`OpcodeSampler`](crate::OpcodeSampler).
+    pub nothing_ratio: f64,
+    /// When to stop; default 100 generations, no target fitness.
+    pub termination: Termination,
+}
+
+impl Default for GaConfig {
+    fn default() -> Self {
+        Self {
+            population_size: 100,
+            elitism: 1,
+            selection: SelectionKind::Roulette,
+            scaling: ScalingKind::Linear,
+            linear_scaling_multiplier: 1.2,
+            tournament_size: 2,
+            crossover_rate: 0.9,
+            mutation: MutationRates::default(),
+            min_length: 1,
+            max_length: 256,
+            initial_min_length: 16,
+            initial_max_length: 64,
+            nothing_ratio: 1.0 / 3.0,
+            termination: Termination::default(),
+        }
+    }
+}
+
+impl GaConfig {
+    /// Checks every field against its documented range.
+    ///
+    /// # Errors
+    ///
+    /// The first violated rule, in field order, as a [`GaConfigError`] naming
+    /// the field and its allowed range.
+    pub fn validate(&self) -> Result<(), GaConfigError> {
+        if self.population_size < 2 {
+            return Err(GaConfigError::out_of_range(
+                "population_size",
+                ">= 2",
+                self.population_size,
+            ));
+        }
+        if self.elitism >= self.population_size {
+            return Err(GaConfigError::ElitismTooLarge {
+                elitism: self.elitism,
+                population_size: self.population_size,
+            });
+        }
+        LinearScaling::new(self.linear_scaling_multiplier)?;
+        TournamentSelection::new(self.tournament_size)?;
+        check_rate("crossover_rate", self.crossover_rate)?;
+        self.mutation.validate()?;
+        LengthBounds::new(self.min_length, self.max_length)?;
+        if self.initial_min_length > self.initial_max_length
+            || self.initial_min_length < self.min_length
+            || self.initial_max_length > self.max_length
+        {
+            return Err(GaConfigError::InitialLengthOutOfBounds {
+                initial_min_length: self.initial_min_length,
+                initial_max_length: self.initial_max_length,
+                min_length: self.min_length,
+                max_length: self.max_length,
+            });
+        }
+        if !(0.0..1.0).contains(&self.nothing_ratio) {
+            return Err(GaConfigError::out_of_range(
+                "nothing_ratio",
+                "in [0, 1)",
+                self.nothing_ratio,
+            ));
+        }
+        self.termination.validate()
+    }
+
+    /// The genome length bounds `min_length..=max_length`.
+    ///
+    /// # Errors
+    ///
+    /// [`GaConfigError::LengthBoundsInverted`] when `min_length > max_length`.
+    pub fn length_bounds(&self) -> Result<LengthBounds, GaConfigError> {
+        LengthBounds::new(self.min_length, self.max_length)
+    }
+
+    /// The configured selection strategy, ready to use.
+    ///
+    /// # Errors
+    ///
+    /// [`GaConfigError::OutOfRange`] for a bad `linear_scaling_multiplier`
+    /// (roulette with linear scaling) or `tournament_size` (tournament).
+    pub fn selection_strategy(&self) -> Result<Box<dyn Selection + Send + Sync>, GaConfigError> {
+        Ok(match (self.selection, self.scaling) {
+            (SelectionKind::Roulette, ScalingKind::Linear) => Box::new(RouletteWheelSelection::new(
+                LinearScaling::new(self.linear_scaling_multiplier)?,
+            )),
+            (SelectionKind::Roulette, ScalingKind::None) => Box::new(RouletteWheelSelection::new(NoScaling)),
+            (SelectionKind::Tournament, _) => Box::new(TournamentSelection::new(self.tournament_size)?),
+            (SelectionKind::Rank, _) => Box::new(RankSelection),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use serde::de::value::{Error as DeError, MapDeserializer, StrDeserializer};
+    use serde::de::IntoDeserializer;
+
+    use super::*;
+
+    fn field_of(err: &GaConfigError) -> &'static str {
+        match err {
+            GaConfigError::OutOfRange { field, .. } => field,
+            _ => "",
+        }
+    }
+
+    fn rejected(edit: impl FnOnce(&mut GaConfig)) -> GaConfigError {
+        let mut c = GaConfig::default();
+        edit(&mut c);
+        c.validate().expect_err("config should be rejected")
+    }
+
+    #[test]
+    fn defaults_are_valid_and_match_the_docs() {
+        let c = GaConfig::default();
+        assert_eq!(c.validate(), Ok(()));
+        assert_eq!(c.population_size, 100);
+        assert_eq!(c.elitism, 1);
+        assert_eq!(c.selection, SelectionKind::Roulette);
+        assert_eq!(c.tournament_size, 2);
+        assert_eq!(c.crossover_rate, 0.9);
+        assert!(c.crossover_rate >= 0.8);
+        assert_eq!(c.linear_scaling_multiplier, 1.2);
+        let m = c.mutation;
+        assert_eq!((m.insert, m.remove, m.replace, m.swap), (0.05, 0.05, 0.1, 0.05));
+        assert!([m.insert, m.remove, m.replace, m.swap].iter().all(|&r| r <= 0.1));
+        assert_eq!((c.min_length, c.max_length), (1, 256));
+        assert_eq!(c.termination.max_generations, Some(100));
+    }
+
+    #[test]
+    fn rejects_small_populations() {
+        for n in [0, 1] {
+            let err = rejected(|c| {
+                c.population_size = n;
+                c.elitism = 0;
+            });
+            assert_eq!(field_of(&err), "population_size");
+            assert!(err.to_string().contains(">= 2"), "{err}");
+        }
+    }
+
+    #[test]
+    fn rejects_elitism_at_or_above_population() {
+        let err = rejected(|c| {
+            c.population_size = 10;
+            c.elitism = 10;
+        });
+        assert_eq!(err, GaConfigError::ElitismTooLarge { elitism: 10, population_size: 10 });
+        let mut c = GaConfig::default();
+        c.population_size = 10;
+        c.elitism = 9;
+        assert_eq!(c.validate(), Ok(()));
+        c.elitism = 0;
+        assert_eq!(c.validate(), Ok(()));
+    }
+
+    #[test]
+    fn rejects_rates_outside_unit_interval() {
+        for bad in [-0.01, 1.01, f64::NAN, f64::INFINITY] {
+            assert_eq!(field_of(&rejected(|c| c.crossover_rate = bad)), "crossover_rate");
+            assert_eq!(field_of(&rejected(|c| c.mutation.insert = bad)), "mutation.insert");
+            assert_eq!(field_of(&rejected(|c| c.mutation.remove = bad)), "mutation.remove");
+            assert_eq!(field_of(&rejected(|c| c.mutation.replace = bad)), "mutation.replace");
+            assert_eq!(field_of(&rejected(|c| c.mutation.swap = bad)), "mutation.swap");
+        }
+        let err = rejected(|c| c.crossover_rate = 2.0);
+        assert_eq!(err.to_string(), "`crossover_rate` must be in 0..=1, got 2");
+        let mut c = GaConfig::default();
+        c.crossover_rate = 0.0;
+        c.mutation.replace = 1.0;
+        assert_eq!(c.validate(), Ok(()));
+    }
+
+    #[test]
+    fn rejects_bad_lengths() {
+        let err = rejected(|c| {
+            c.min_length = 10;
+            c.max_length = 5;
+            c.initial_min_length = 5;
+            c.initial_max_length = 5;
+        });
+        assert_eq!(err, GaConfigError::LengthBoundsInverted { min_length: 10, max_length: 5 });
+        for (lo, hi) in [(0, 64), (16, 300), (40, 20)] {
+            let err = rejected(|c| {
+                c.initial_min_length = lo;
+                c.initial_max_length = hi;
+            });
+            assert!(matches!(err, GaConfigError::InitialLengthOutOfBounds { .. }), "{err}");
+            assert!(err.to_string().contains("min_length..=max_length"), "{err}");
+        }
+        let mut c = GaConfig::default();
+        c.min_length = 0;
+        c.initial_min_length = 0;
+        assert_eq!(c.validate(), Ok(()));
+    }
+
+    #[test]
+    fn rejects_bad_selection_parameters() {
+        assert_eq!(field_of(&rejected(|c| c.tournament_size = 0)), "tournament_size");
+        assert_eq!(
+            field_of(&rejected(|c| c.linear_scaling_multiplier = 1.0)),
+            "linear_scaling_multiplier"
+        );
+        assert_eq!(
+            "roulete".parse::<SelectionKind>(),
+            Err(GaConfigError::UnknownSelection { name: "roulete".into() })
+        );
+        assert_eq!("tournament".parse::<SelectionKind>(), Ok(SelectionKind::Tournament));
+        assert_eq!("rank".parse::<SelectionKind>(), Ok(SelectionKind::Rank));
+        assert_eq!("none".parse::<ScalingKind>(), Ok(ScalingKind::None));
+        assert!(matches!("log".parse::<ScalingKind>(), Err(GaConfigError::UnknownScaling { .. })));
+    }
+
+    #[test]
+    fn rejects_bad_nothing_ratio() {
+        for bad in [1.0, -0.5, f64::NAN] {
+            assert_eq!(field_of(&rejected(|c| c.nothing_ratio = bad)), "nothing_ratio");
+        }
+    }
+
+    #[test]
+    fn rejects_missing_or_bad_termination() {
+        let err = rejected(|c| c.termination = Termination { max_generations: None, target_fitness: None });
+        assert_eq!(err, GaConfigError::NoTermination);
+        let err = rejected(|c| c.termination.target_fitness = Some(f64::NAN));
+        assert_eq!(field_of(&err), "termination.target_fitness");
+        let mut c = GaConfig::default();
+        c.termination = Termination { max_generations: None, target_fitness: Some(3.0) };
+        assert_eq!(c.validate(), Ok(()));
+    }
+
+    #[test]
+    fn termination_logic() {
+        let t = Termination { max_generations: Some(5), target_fitness: Some(10.0) };
+        assert!(!t.is_met(4, 9.9));
+        assert!(t.is_met(5, 0.0));
+        assert!(t.is_met(0, 10.0));
+        assert!(!t.is_met(0, f64::NAN));
+        let only_target = Termination { max_generations: None, target_fitness: Some(1.0) };
+        assert!(!only_target.is_met(u32::MAX, 0.5));
+    }
+
+    #[test]
+    fn selection_names_deserialize_lowercase_only() {
+        let parse = |s: &str| SelectionKind::deserialize(StrDeserializer::<DeError>::new(s));
+        assert_eq!(parse("roulette").unwrap(), SelectionKind::Roulette);
+        assert_eq!(parse("tournament").unwrap(), SelectionKind::Tournament);
+        assert_eq!(parse("rank").unwrap(), SelectionKind::Rank);
+        assert!(parse("Roulette").is_err());
+        assert!(parse("elitist").is_err());
+        assert_eq!(
+            ScalingKind::deserialize(StrDeserializer::<DeError>::new("none")).unwrap(),
+            ScalingKind::None
+        );
+    }
+
+    #[test]
+    fn config_deserialization_defaults_and_denies_unknown_fields() {
+        let entries = vec![("population_size", 7u32.into_deserializer())];
+        let c = GaConfig::deserialize(MapDeserializer::<_, DeError>::new(entries.into_iter())).unwrap();
+        assert_eq!(c.population_size, 7);
+        assert_eq!(c.max_length, 256);
+
+        let unknown = vec![("populaton_size", 7u32.into_deserializer())];
+        let err = GaConfig::deserialize(MapDeserializer::<_, DeError>::new(unknown.into_iter())).unwrap_err();
+        assert!(err.to_string().contains("unknown field `populaton_size`"), "{err}");
+
+        let only_target = vec![("target_fitness", 2.5f64.into_deserializer())];
+        let t = Termination::deserialize(MapDeserializer::<_, DeError>::new(only_target.into_iter())).unwrap();
+        assert_eq!(t, Termination { max_generations: None, target_fitness: Some(2.5) });
+    }
+
+    #[test]
+    fn strategies_follow_the_config() {
+        let mut c = GaConfig::default();
+        for kind in [SelectionKind::Roulette, SelectionKind::Tournament, SelectionKind::Rank] {
+            c.selection = kind;
+            assert!(c.selection_strategy().is_ok());
+            assert_eq!(kind.to_string().parse::<SelectionKind>(), Ok(kind));
+        }
+        c.selection = SelectionKind::Tournament;
+        c.tournament_size = 0;
+        assert!(c.selection_strategy().is_err());
+        assert_eq!(c.length_bounds().unwrap(), LengthBounds::new(1, 256).unwrap());
+    }
+}

@@ -1,0 +1,197 @@
+//! Gene samplers: where random genes come from.
+
+use sinew_rng::SinewRng;
+
+use crate::error::GaConfigError;
+
+/// A source of random genes, used for the initial population, the constructive
+/// and replacing mutators, and padding short children.
+///
+/// Any `Fn(&mut SinewRng) -> T` closure is a sampler.
+pub trait GeneSampler<T> {
+    /// Draws one random gene from `rng`.
+    fn sample(&self, rng: &mut SinewRng) -> T;
+}
+
+impl<T, F: Fn(&mut SinewRng) -> T> GeneSampler<T> for F {
+    fn sample(&self, rng: &mut SinewRng) -> T {
+        self(rng)
+    }
+}
+
+/// 2^32: the exclusive upper bound of every `u32` op-code.
+const U32_SPAN: u64 = 1 << 32;
+
+/// The paper's random op-code rule, with a configurable share of "nothing" op-codes.
+///
+/// A creature with `valid` op-codes (`3 * springs + 2 * claws` in the paper)
+/// reads every code `>= valid` as "nothing". Drawing uniformly from
+/// `[0, ceil(valid / (1 - nothing_ratio)))` makes about `nothing_ratio` of the
+/// random genes "nothing" op-codes. The paper recommends one third, giving the
+/// range `[0, ceil(1.5 * valid))`.
+///
+/// The paper's pseudo-code prints `MakeRandomOpCode()` as
+/// `return 1.5 * (3*NS + 2*NC)`, which would always return the same number:
+/// the word "random" was lost in typesetting, and the function is meant to
+/// return a uniformly random integer below that bound. This type implements
+/// that reading.
+///
+/// When `valid` is 0 the range is `[0, 1)`: every gene is 0, a "nothing"
+/// op-code. The bound is capped at 2^32 so every code fits in a `u32`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OpcodeSampler {
+    valid: u32,
+    nothing_ratio: f64,
+    bound: u64,
+}
+
+impl OpcodeSampler {
+    /// A sampler for `valid` valid op-codes (any `u32`) with a target share
+    /// `nothing_ratio` of "nothing" op-codes, in `[0, 1)`; the paper uses 1/3.
+    ///
+    /// # Errors
+    ///
+    /// [`GaConfigError::OutOfRange`] naming `nothing_ratio` when it is NaN or
+    /// outside `[0, 1)`.
+    pub fn new(valid: u32, nothing_ratio: f64) -> Result<Self, GaConfigError> {
+        if !(0.0..1.0).contains(&nothing_ratio) {
+            return Err(GaConfigError::out_of_range(
+                "nothing_ratio",
+                "in [0, 1)",
+                nothing_ratio,
+            ));
+        }
+        Ok(Self {
+            valid,
+            nothing_ratio,
+            bound: opcode_bound(valid, nothing_ratio),
+        })
+    }
+
+    /// The number of valid (non-"nothing") op-codes, `0..=u32::MAX`.
+    #[must_use]
+    pub fn valid(&self) -> u32 {
+        self.valid
+    }
+
+    /// The target share of "nothing" op-codes, in `[0, 1)`.
+    #[must_use]
+    pub fn nothing_ratio(&self) -> f64 {
+        self.nothing_ratio
+    }
+
+    /// The exclusive upper bound of the drawn codes, `ceil(valid / (1 - nothing_ratio))`,
+    /// at least `max(valid, 1)` and at most 2^32.
+    #[must_use]
+    pub fn bound(&self) -> u64 {
+        self.bound
+    }
+
+    /// `true` when `gene` is a "nothing" op-code (`gene >= valid`).
+    #[must_use]
+    pub fn is_nothing(&self, gene: u32) -> bool {
+        gene >= self.valid
+    }
+}
+
+impl GeneSampler<u32> for OpcodeSampler {
+    /// One [`SinewRng::below`] draw.
+    fn sample(&self, rng: &mut SinewRng) -> u32 {
+        // The bound is at most 2^32, so the draw is below 2^32.
+        u32::try_from(rng.below(self.bound)).unwrap_or(u32::MAX)
+    }
+}
+
+/// `ceil(valid / (1 - ratio))`, robust to the rounding of `1 - ratio`.
+///
+/// `1 - 1/3` is not exact in binary, so `12 / (1 - 1/3)` evaluates to
+/// `18.000000000000004`; a quotient within a relative `1e-9` of an integer is
+/// taken to be that integer before rounding up.
+fn opcode_bound(valid: u32, ratio: f64) -> u64 {
+    if valid == 0 {
+        return 1;
+    }
+    let exact = f64::from(valid) / (1.0 - ratio);
+    let nearest = exact.round();
+    let bound = if (exact - nearest).abs() <= 1e-9 * nearest.max(1.0) {
+        nearest
+    } else {
+        exact.ceil()
+    };
+    // The value is finite, positive and clamped to 2^32, so the cast is exact.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let bound = bound.min(U32_SPAN as f64) as u64;
+    bound.max(u64::from(valid))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_follow_the_paper() {
+        let third = 1.0 / 3.0;
+        // 2 springs and 3 claws: 12 valid codes, range [0, 18).
+        assert_eq!(OpcodeSampler::new(12, third).unwrap().bound(), 18);
+        assert_eq!(OpcodeSampler::new(7, third).unwrap().bound(), 11);
+        assert_eq!(OpcodeSampler::new(1, third).unwrap().bound(), 2);
+        assert_eq!(OpcodeSampler::new(12, 0.0).unwrap().bound(), 12);
+        assert_eq!(OpcodeSampler::new(3, 0.5).unwrap().bound(), 6);
+        assert_eq!(OpcodeSampler::new(0, third).unwrap().bound(), 1);
+        assert_eq!(OpcodeSampler::new(u32::MAX, 0.5).unwrap().bound(), 1 << 32);
+    }
+
+    #[test]
+    fn rejects_bad_ratio() {
+        for bad in [1.0, 1.5, -0.1, f64::NAN, f64::INFINITY] {
+            let err = OpcodeSampler::new(12, bad).unwrap_err();
+            assert!(
+                matches!(err, GaConfigError::OutOfRange { field: "nothing_ratio", .. }),
+                "{err}"
+            );
+        }
+    }
+
+    #[test]
+    fn samples_cover_range_with_a_third_nothing() {
+        let sampler = OpcodeSampler::new(12, 1.0 / 3.0).unwrap();
+        let mut rng = SinewRng::from_seed(3);
+        let mut seen = [0u32; 18];
+        for _ in 0..18_000 {
+            let g = sampler.sample(&mut rng);
+            seen[g as usize] += 1;
+        }
+        assert!(seen.iter().all(|&c| (800..1200).contains(&c)), "{seen:?}");
+        let nothing: u32 = seen[12..].iter().sum();
+        // Expect 6000 of 18000; 6 sigma is about 380.
+        assert!((5600..6400).contains(&nothing), "{nothing}");
+        assert!(sampler.is_nothing(12));
+        assert!(!sampler.is_nothing(11));
+    }
+
+    #[test]
+    fn zero_valid_always_nothing() {
+        let sampler = OpcodeSampler::new(0, 1.0 / 3.0).unwrap();
+        let mut rng = SinewRng::from_seed(1);
+        assert!((0..100).all(|_| sampler.sample(&mut rng) == 0));
+        assert!(sampler.is_nothing(0));
+    }
+
+    #[test]
+    fn sample_is_one_below_draw() {
+        let sampler = OpcodeSampler::new(12, 1.0 / 3.0).unwrap();
+        let mut a = SinewRng::from_seed(8);
+        let mut b = a.clone();
+        for _ in 0..20 {
+            assert_eq!(u64::from(sampler.sample(&mut a)), b.below(18));
+        }
+    }
+
+    #[test]
+    fn closures_are_samplers() {
+        let sampler = |rng: &mut SinewRng| rng.below(5) as u32 + 100;
+        let mut rng = SinewRng::from_seed(2);
+        let g = GeneSampler::sample(&sampler, &mut rng);
+        assert!((100..105).contains(&g));
+    }
+}

@@ -1,0 +1,700 @@
+//! The [`Store`]: opening a run store file and reading and writing its runs.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use rusqlite::{Connection, OpenFlags, OptionalExtension, Row, TransactionBehavior, params};
+
+use crate::error::StoreError;
+use crate::schema::{self, FileKind, Identity, MIGRATIONS, SCHEMA_VERSION};
+use crate::types::{Checkpoint, GenerationRecord, NewRun, RunDetail, RunId, RunStatus, RunSummary};
+
+/// The store file used when no `--store PATH` is given: `sinew.db` in the current directory.
+pub const DEFAULT_STORE_PATH: &str = "sinew.db";
+
+/// How long one connection waits for another's lock before giving up: 5 seconds.
+pub const BUSY_TIMEOUT: Duration = Duration::from_secs(5);
+
+/// The header row of [`Store::history_csv`].
+pub const HISTORY_CSV_HEADER: &str =
+    "generation,best,mean,median,worst,std_dev,mean_length,diversity,evaluations,wall_seconds";
+
+/// The SQL timestamp expression: ISO-8601 UTC with milliseconds, from SQLite's clock.
+const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+
+/// The columns of `runs` that make a [`RunSummary`], in the order [`summary_from_row`] reads them.
+const SUMMARY_COLUMNS: &str = "run_id, status, creature_name, task, seed, generations_done, \
+                               best_fitness, created_at, updated_at";
+
+/// The columns of `generations` that make a [`GenerationRecord`], in [`record_from_row`]'s order.
+const RECORD_COLUMNS: &str = "generation, best, mean, median, worst, std_dev, mean_length, \
+                              diversity, evaluations, wall_seconds, best_fitness, best_program_json";
+
+/// An open run store: one SQLite file holding runs, their histories and their checkpoints.
+///
+/// The file is in WAL mode, so any number of readers (such as a web server using
+/// [`Store::open_read_only`]) can read while one process writes; writers from several
+/// processes take turns, each waiting up to [`BUSY_TIMEOUT`] for the other.
+///
+/// Every write is one transaction: a crash (even `kill -9`) loses at most the write in flight.
+#[derive(Debug)]
+pub struct Store {
+    conn: Connection,
+    path: PathBuf,
+    read_only: bool,
+}
+
+impl Store {
+    /// Opens the run store at `path` for reading and writing, creating it if it is missing or
+    /// an empty (0-byte) file.
+    ///
+    /// A file that is not a sinew store (not SQLite, or another program's SQLite database) is
+    /// refused with [`StoreError::NotAStore`] and a store written by a newer sinew with
+    /// [`StoreError::TooNew`]; both are left byte-for-byte untouched. A store with an older
+    /// schema is migrated, in one transaction, to [`SCHEMA_VERSION`].
+    ///
+    /// Sets `journal_mode=WAL`, `synchronous=FULL`, `foreign_keys=ON` and a busy timeout of
+    /// [`BUSY_TIMEOUT`].
+    pub fn open(path: impl AsRef<Path>) -> Result<Store, StoreError> {
+        let path = path.as_ref();
+        if schema::inspect_file(path)? == FileKind::Sqlite {
+            // Identify it on a read-only connection first, so that nothing (not even a hot
+            // journal rollback) touches a file that turns out not to be ours.
+            let probe = open_connection(path, OpenFlags::SQLITE_OPEN_READ_ONLY)?;
+            let identity = schema::identify(&probe).map_err(sqlite(path, "open"))?;
+            schema::accept(path, identity)?;
+            probe.close().map_err(|(_, e)| sqlite(path, "open")(e))?;
+        }
+        let flags = OpenFlags::SQLITE_OPEN_READ_WRITE | OpenFlags::SQLITE_OPEN_CREATE;
+        let mut conn = open_connection(path, flags)?;
+        let open_err = sqlite(path, "open");
+        schema::accept(path, schema::identify(&conn).map_err(open_err)?)?;
+
+        let mode: String = conn
+            .pragma_update_and_check(None, "journal_mode", "wal", |r| r.get(0))
+            .map_err(sqlite(path, "open"))?;
+        if !mode.eq_ignore_ascii_case("wal") {
+            return Err(StoreError::WalUnavailable {
+                path: path.to_owned(),
+                mode,
+            });
+        }
+        // FULL: in WAL mode this costs one fsync of the WAL per commit (one per generation,
+        // negligible next to evaluating a generation) and makes a recorded generation survive
+        // power loss and OS crashes, not only process crashes.
+        conn.pragma_update(None, "synchronous", "FULL")
+            .map_err(sqlite(path, "open"))?;
+        conn.pragma_update(None, "foreign_keys", "ON")
+            .map_err(sqlite(path, "open"))?;
+
+        // Initialize or migrate under the write lock, re-checking the identity inside it: another
+        // process may have created or upgraded the store since we looked.
+        let tx = conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .map_err(sqlite(path, "open"))?;
+        let from = schema::accept(path, schema::identify(&tx).map_err(sqlite(path, "open"))?)?;
+        if from < SCHEMA_VERSION {
+            schema::apply_migrations(&tx, MIGRATIONS, from)
+                .map_err(sqlite(path, "upgrade the schema of"))?;
+        }
+        tx.commit().map_err(sqlite(path, "open"))?;
+        Ok(Store {
+            conn,
+            path: path.to_owned(),
+            read_only: false,
+        })
+    }
+
+    /// Opens the existing run store at `path` for reading only; nothing is ever written to it.
+    ///
+    /// Reads see every generation committed by a writer in another connection or process, up
+    /// to the moment of each call. Fails with [`StoreError::NotFound`] if there is no file,
+    /// [`StoreError::Uninitialized`] if it is empty or has no schema yet,
+    /// [`StoreError::NeedsUpgrade`] if its schema is older than this build's, and otherwise
+    /// like [`Store::open`].
+    pub fn open_read_only(path: impl AsRef<Path>) -> Result<Store, StoreError> {
+        let path = path.as_ref();
+        match schema::inspect_file(path)? {
+            FileKind::Missing => {
+                return Err(StoreError::NotFound {
+                    path: path.to_owned(),
+                });
+            }
+            FileKind::Empty => {
+                return Err(StoreError::Uninitialized {
+                    path: path.to_owned(),
+                });
+            }
+            FileKind::Sqlite => {}
+        }
+        let conn = open_connection(path, OpenFlags::SQLITE_OPEN_READ_ONLY)?;
+        let identity = schema::identify(&conn).map_err(sqlite(path, "open"))?;
+        if identity == Identity::Empty {
+            return Err(StoreError::Uninitialized {
+                path: path.to_owned(),
+            });
+        }
+        let found = schema::accept(path, identity)?;
+        if found < SCHEMA_VERSION {
+            return Err(StoreError::NeedsUpgrade {
+                path: path.to_owned(),
+                found,
+                supported: SCHEMA_VERSION,
+            });
+        }
+        conn.pragma_update(None, "query_only", "ON")
+            .map_err(sqlite(path, "open"))?;
+        Ok(Store {
+            conn,
+            path: path.to_owned(),
+            read_only: true,
+        })
+    }
+
+    /// The path the store was opened with.
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Whether the store was opened with [`Store::open_read_only`].
+    #[must_use]
+    pub fn is_read_only(&self) -> bool {
+        self.read_only
+    }
+
+    /// Records a new run with status [`RunStatus::Running`] and no generations; returns its id.
+    pub fn create_run(&mut self, run: &NewRun) -> Result<RunId, StoreError> {
+        self.check_writable()?;
+        let path = self.path.clone();
+        let err = sqlite(&path, "create a run in");
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .map_err(&err)?;
+        tx.execute(
+            "INSERT INTO runs (status, creature_name, creature_text, creature_hash, task, seed,
+                               sinew_version, settings_json)
+             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
+            params![
+                RunStatus::Running.as_str(),
+                run.creature_name,
+                run.creature_text,
+                run.creature_hash,
+                run.task,
+                run.seed.to_string(),
+                run.sinew_version,
+                run.settings_json,
+            ],
+        )
+        .map_err(&err)?;
+        let run_id = RunId(tx.last_insert_rowid());
+        bump_change_counter(&tx).map_err(&err)?;
+        tx.commit().map_err(&err)?;
+        Ok(run_id)
+    }
+
+    /// Records one generation of a run in a single transaction: its statistics and best program,
+    /// the run's new `generations_done`, `best_fitness` (from `record.best_fitness`) and
+    /// `updated_at`, and `checkpoint` in place of the run's previous checkpoint.
+    ///
+    /// Either all of it is committed or none of it. Recording a generation that is already
+    /// recorded replaces it and removes any later generations (this happens when a run resumes
+    /// from its checkpoint after a crash), so the history always ends at the checkpoint.
+    ///
+    /// Refused with [`StoreError::InvalidRecord`] before anything is written if a statistic is
+    /// NaN or infinite, `evaluations` exceeds `i64::MAX`, or `checkpoint.generation` differs
+    /// from `record.generation`.
+    pub fn record_generation(
+        &mut self,
+        run_id: RunId,
+        record: &GenerationRecord,
+        checkpoint: &Checkpoint,
+    ) -> Result<(), StoreError> {
+        self.check_writable()?;
+        let evaluations = self.validate(run_id, record, checkpoint)?;
+        let path = self.path.clone();
+        let err = sqlite(&path, "record a generation in");
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .map_err(&err)?;
+        if !run_exists(&tx, run_id).map_err(&err)? {
+            return Err(StoreError::UnknownRun { path, run_id });
+        }
+        tx.execute(
+            "DELETE FROM generations WHERE run_id = ?1 AND generation > ?2",
+            params![run_id.0, record.generation],
+        )
+        .map_err(&err)?;
+        tx.execute(
+            "INSERT OR REPLACE INTO generations
+                 (run_id, generation, best, mean, median, worst, std_dev, mean_length,
+                  diversity, evaluations, wall_seconds, best_fitness, best_program_json)
+             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)",
+            params![
+                run_id.0,
+                record.generation,
+                record.best,
+                record.mean,
+                record.median,
+                record.worst,
+                record.std_dev,
+                record.mean_length,
+                record.diversity,
+                evaluations,
+                record.wall_seconds,
+                record.best_fitness,
+                record.best_program_json,
+            ],
+        )
+        .map_err(&err)?;
+        tx.execute(
+            "INSERT OR REPLACE INTO checkpoints (run_id, generation, data) VALUES (?1, ?2, ?3)",
+            params![run_id.0, checkpoint.generation, checkpoint.data],
+        )
+        .map_err(&err)?;
+        tx.execute(
+            &format!(
+                "UPDATE runs SET
+                     generations_done = (SELECT count(*) FROM generations WHERE run_id = ?1),
+                     best_fitness = ?2,
+                     updated_at = {NOW}
+                 WHERE run_id = ?1"
+            ),
+            params![run_id.0, record.best_fitness],
+        )
+        .map_err(&err)?;
+        bump_change_counter(&tx).map_err(&err)?;
+        tx.commit().map_err(&err)?;
+        Ok(())
+    }
+
+    /// Sets a run's status (and its `updated_at`), e.g. to [`RunStatus::Interrupted`] after
+    /// Ctrl-C, [`RunStatus::Finished`] at the end, or back to [`RunStatus::Running`] on resume.
+    pub fn set_status(&mut self, run_id: RunId, status: RunStatus) -> Result<(), StoreError> {
+        self.check_writable()?;
+        let path = self.path.clone();
+        let err = sqlite(&path, "set a run's status in");
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .map_err(&err)?;
+        let changed = tx
+            .execute(
+                &format!("UPDATE runs SET status = ?1, updated_at = {NOW} WHERE run_id = ?2"),
+                params![status.as_str(), run_id.0],
+            )
+            .map_err(&err)?;
+        if changed == 0 {
+            return Err(StoreError::UnknownRun { path, run_id });
+        }
+        bump_change_counter(&tx).map_err(&err)?;
+        tx.commit().map_err(&err)?;
+        Ok(())
+    }
+
+    /// All runs, newest (largest id) first.
+    pub fn list_runs(&self) -> Result<Vec<RunSummary>, StoreError> {
+        let err = sqlite(&self.path, "list the runs of");
+        let mut stmt = self
+            .conn
+            .prepare(&format!(
+                "SELECT {SUMMARY_COLUMNS} FROM runs ORDER BY run_id DESC"
+            ))
+            .map_err(&err)?;
+        let rows = stmt.query_map([], raw_summary).map_err(&err)?;
+        let mut out = Vec::new();
+        for row in rows {
+            out.push(self.summary(row.map_err(&err)?)?);
+        }
+        Ok(out)
+    }
+
+    /// One run's settings, creature and summary; [`StoreError::UnknownRun`] if there is none.
+    pub fn run(&self, run_id: RunId) -> Result<RunDetail, StoreError> {
+        let err = sqlite(&self.path, "read a run from");
+        let found = self
+            .conn
+            .query_row(
+                &format!(
+                    "SELECT {SUMMARY_COLUMNS}, settings_json, creature_text, creature_hash,
+                            sinew_version
+                     FROM runs WHERE run_id = ?1"
+                ),
+                [run_id.0],
+                |row| {
+                    Ok((
+                        raw_summary(row)?,
+                        row.get::<_, String>(9)?,
+                        row.get::<_, String>(10)?,
+                        row.get::<_, String>(11)?,
+                        row.get::<_, String>(12)?,
+                    ))
+                },
+            )
+            .optional()
+            .map_err(&err)?;
+        let Some((raw, settings_json, creature_text, creature_hash, sinew_version)) = found else {
+            return Err(self.unknown_run(run_id));
+        };
+        Ok(RunDetail {
+            summary: self.summary(raw)?,
+            settings_json,
+            creature_text,
+            creature_hash,
+            sinew_version,
+        })
+    }
+
+    /// A run's recorded generations, in generation order (empty before the first is recorded).
+    pub fn history(&self, run_id: RunId) -> Result<Vec<GenerationRecord>, StoreError> {
+        let err = sqlite(&self.path, "read a run's history from");
+        // One read transaction, so the existence check and the rows are one snapshot.
+        let tx = self.conn.unchecked_transaction().map_err(&err)?;
+        if !run_exists(&tx, run_id).map_err(&err)? {
+            return Err(self.unknown_run(run_id));
+        }
+        let mut stmt = tx
+            .prepare(&format!(
+                "SELECT {RECORD_COLUMNS} FROM generations WHERE run_id = ?1 ORDER BY generation"
+            ))
+            .map_err(&err)?;
+        let rows = stmt.query_map([run_id.0], raw_record).map_err(&err)?;
+        let mut out = Vec::new();
+        for row in rows {
+            out.push(self.record(row.map_err(&err)?)?);
+        }
+        Ok(out)
+    }
+
+    /// One recorded generation of a run; [`StoreError::UnknownGeneration`] (naming the recorded
+    /// range) if it is not recorded.
+    pub fn generation(
+        &self,
+        run_id: RunId,
+        generation: u32,
+    ) -> Result<GenerationRecord, StoreError> {
+        let err = sqlite(&self.path, "read a generation from");
+        let tx = self.conn.unchecked_transaction().map_err(&err)?;
+        if !run_exists(&tx, run_id).map_err(&err)? {
+            return Err(self.unknown_run(run_id));
+        }
+        let found = tx
+            .query_row(
+                &format!(
+                    "SELECT {RECORD_COLUMNS} FROM generations WHERE run_id = ?1 AND generation = ?2"
+                ),
+                params![run_id.0, generation],
+                raw_record,
+            )
+            .optional()
+            .map_err(&err)?;
+        if let Some(raw) = found {
+            return self.record(raw);
+        }
+        let range: (Option<i64>, Option<i64>) = tx
+            .query_row(
+                "SELECT min(generation), max(generation) FROM generations WHERE run_id = ?1",
+                [run_id.0],
+                |r| Ok((r.get(0)?, r.get(1)?)),
+            )
+            .map_err(&err)?;
+        let available = match range {
+            (Some(first), Some(last)) => Some((
+                self.to_u32(first, "a generation number")?,
+                self.to_u32(last, "a generation number")?,
+            )),
+            _ => None,
+        };
+        Err(StoreError::UnknownGeneration {
+            path: self.path.clone(),
+            run_id,
+            generation,
+            available,
+        })
+    }
+
+    /// A run's checkpoint (the state after its latest recorded generation), or `None` if no
+    /// generation has been recorded.
+    pub fn checkpoint(&self, run_id: RunId) -> Result<Option<Checkpoint>, StoreError> {
+        let err = sqlite(&self.path, "read a checkpoint from");
+        let tx = self.conn.unchecked_transaction().map_err(&err)?;
+        if !run_exists(&tx, run_id).map_err(&err)? {
+            return Err(self.unknown_run(run_id));
+        }
+        let found: Option<(i64, Vec<u8>)> = tx
+            .query_row(
+                "SELECT generation, data FROM checkpoints WHERE run_id = ?1",
+                [run_id.0],
+                |r| Ok((r.get(0)?, r.get(1)?)),
+            )
+            .optional()
+            .map_err(&err)?;
+        match found {
+            Some((generation, data)) => Ok(Some(Checkpoint {
+                generation: self.to_u32(generation, "a checkpoint's generation")?,
+                data,
+            })),
+            None => Ok(None),
+        }
+    }
+
+    /// A counter that grows by one with every committed write to the store (by any process).
+    ///
+    /// Cheap to read (one row), so a web server can poll it and re-read only when it changed.
+    /// Starts at 0 in a new store.
+    pub fn latest_change(&self) -> Result<u64, StoreError> {
+        let value: i64 = self
+            .conn
+            .query_row(
+                "SELECT change_counter FROM store_info WHERE id = 1",
+                [],
+                |r| r.get(0),
+            )
+            .map_err(sqlite(&self.path, "read the change counter of"))?;
+        u64::try_from(value).map_err(|_| self.corrupt(format!("the change counter is {value}")))
+    }
+
+    /// A run's history as CSV: the header [`HISTORY_CSV_HEADER`], then one line per recorded
+    /// generation in order, each ending in `\n`. Floats use Rust's shortest round-trip `{}` form.
+    pub fn history_csv(&self, run_id: RunId) -> Result<String, StoreError> {
+        let mut csv = String::from(HISTORY_CSV_HEADER);
+        csv.push('\n');
+        for g in self.history(run_id)? {
+            // Writing to a String cannot fail.
+            let _ = writeln!(
+                csv,
+                "{},{},{},{},{},{},{},{},{},{}",
+                g.generation,
+                g.best,
+                g.mean,
+                g.median,
+                g.worst,
+                g.std_dev,
+                g.mean_length,
+                g.diversity,
+                g.evaluations,
+                g.wall_seconds
+            );
+        }
+        Ok(csv)
+    }
+
+    fn check_writable(&self) -> Result<(), StoreError> {
+        if self.read_only {
+            return Err(StoreError::ReadOnly {
+                path: self.path.clone(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Checks a record before writing it; returns `evaluations` as SQLite's integer type.
+    fn validate(
+        &self,
+        run_id: RunId,
+        record: &GenerationRecord,
+        checkpoint: &Checkpoint,
+    ) -> Result<i64, StoreError> {
+        let invalid = |reason: String| StoreError::InvalidRecord {
+            path: self.path.clone(),
+            run_id,
+            generation: record.generation,
+            reason,
+        };
+        let fields = [
+            ("best", record.best),
+            ("mean", record.mean),
+            ("median", record.median),
+            ("worst", record.worst),
+            ("std_dev", record.std_dev),
+            ("mean_length", record.mean_length),
+            ("wall_seconds", record.wall_seconds),
+            ("best_fitness", record.best_fitness),
+        ];
+        for (name, value) in fields {
+            if !value.is_finite() {
+                return Err(invalid(format!(
+                    "`{name}` is {value}; every statistic must be a finite number, so clamp or \
+                     replace non-finite fitness values before recording"
+                )));
+            }
+        }
+        if checkpoint.generation != record.generation {
+            return Err(invalid(format!(
+                "the checkpoint is for generation {}; record a generation together with the \
+                 checkpoint taken right after it",
+                checkpoint.generation
+            )));
+        }
+        i64::try_from(record.evaluations).map_err(|_| {
+            invalid(format!(
+                "`evaluations` is {}, more than the largest storable count {}",
+                record.evaluations,
+                i64::MAX
+            ))
+        })
+    }
+
+    fn unknown_run(&self, run_id: RunId) -> StoreError {
+        StoreError::UnknownRun {
+            path: self.path.clone(),
+            run_id,
+        }
+    }
+
+    fn corrupt(&self, what: String) -> StoreError {
+        StoreError::Corrupt {
+            path: self.path.clone(),
+            what,
+        }
+    }
+
+    fn to_u32(&self, value: i64, what: &str) -> Result<u32, StoreError> {
+        u32::try_from(value).map_err(|_| self.corrupt(format!("{what} is {value}")))
+    }
+
+    fn summary(&self, raw: RawSummary) -> Result<RunSummary, StoreError> {
+        let run_id = RunId(raw.run_id);
+        let status = raw
+            .status
+            .parse::<RunStatus>()
+            .map_err(|e| self.corrupt(format!("run {run_id} has an unknown status: {e}")))?;
+        let seed = raw.seed.parse::<u64>().map_err(|_| {
+            self.corrupt(format!(
+                "run {run_id} has the seed `{}`, not a u64",
+                raw.seed
+            ))
+        })?;
+        Ok(RunSummary {
+            run_id,
+            status,
+            creature_name: raw.creature_name,
+            task: raw.task,
+            seed,
+            generations_done: self.to_u32(
+                raw.generations_done,
+                &format!("run {run_id}'s generations_done"),
+            )?,
+            best_fitness: raw.best_fitness,
+            created_at: raw.created_at,
+            updated_at: raw.updated_at,
+        })
+    }
+
+    fn record(&self, raw: RawRecord) -> Result<GenerationRecord, StoreError> {
+        Ok(GenerationRecord {
+            generation: self.to_u32(raw.generation, "a generation number")?,
+            best: raw.best,
+            mean: raw.mean,
+            median: raw.median,
+            worst: raw.worst,
+            std_dev: raw.std_dev,
+            mean_length: raw.mean_length,
+            diversity: self.to_u32(raw.diversity, "a generation's diversity")?,
+            evaluations: u64::try_from(raw.evaluations).map_err(|_| {
+                self.corrupt(format!("a generation's evaluations is {}", raw.evaluations))
+            })?,
+            wall_seconds: raw.wall_seconds,
+            best_fitness: raw.best_fitness,
+            best_program_json: raw.best_program_json,
+        })
+    }
+}
+
+/// Opens a connection with `flags` and the busy timeout; never interprets `path` as a URI.
+fn open_connection(path: &Path, flags: OpenFlags) -> Result<Connection, StoreError> {
+    let conn = Connection::open_with_flags(path, flags | OpenFlags::SQLITE_OPEN_NO_MUTEX)
+        .map_err(sqlite(path, "open"))?;
+    conn.busy_timeout(BUSY_TIMEOUT)
+        .map_err(sqlite(path, "open"))?;
+    Ok(conn)
+}
+
+/// Makes a function wrapping an SQLite error into [`StoreError::Sqlite`] for `path`.
+fn sqlite(path: &Path, action: &'static str) -> impl Fn(rusqlite::Error) -> StoreError + use<> {
+    let path = path.to_owned();
+    move |source| StoreError::Sqlite {
+        path: path.clone(),
+        action,
+        source,
+    }
+}
+
+fn run_exists(conn: &Connection, run_id: RunId) -> rusqlite::Result<bool> {
+    conn.query_row("SELECT 1 FROM runs WHERE run_id = ?1", [run_id.0], |_| {
+        Ok(())
+    })
+    .optional()
+    .map(|found| found.is_some())
+}
+
+fn bump_change_counter(conn: &Connection) -> rusqlite::Result<()> {
+    conn.execute(
+        "UPDATE store_info SET change_counter = change_counter + 1 WHERE id = 1",
+        [],
+    )
+    .map(|_| ())
+}
+
+/// A `runs` row as SQLite returns it, before the checks that need the store's path.
+struct RawSummary {
+    run_id: i64,
+    status: String,
+    creature_name: String,
+    task: String,
+    seed: String,
+    generations_done: i64,
+    best_fitness: Option<f64>,
+    created_at: String,
+    updated_at: String,
+}
+
+fn raw_summary(row: &Row<'_>) -> rusqlite::Result<RawSummary> {
+    Ok(RawSummary {
+        run_id: row.get(0)?,
+        status: row.get(1)?,
+        creature_name: row.get(2)?,
+        task: row.get(3)?,
+        seed: row.get(4)?,
+        generations_done: row.get(5)?,
+        best_fitness: row.get(6)?,
+        created_at: row.get(7)?,
+        updated_at: row.get(8)?,
+    })
+}
+
+/// A `generations` row as SQLite returns it.
+struct RawRecord {
+    generation: i64,
+    best: f64,
+    mean: f64,
+    median: f64,
+    worst: f64,
+    std_dev: f64,
+    mean_length: f64,
+    diversity: i64,
+    evaluations: i64,
+    wall_seconds: f64,
+    best_fitness: f64,
+    best_program_json: String,
+}
+
+fn raw_record(row: &Row<'_>) -> rusqlite::Result<RawRecord> {
+    Ok(RawRecord {
+        generation: row.get(0)?,
+        best: row.get(1)?,
+        mean: row.get(2)?,
+        median: row.get(3)?,
+        worst: row.get(4)?,
+        std_dev: row.get(5)?,
+        mean_length: row.get(6)?,
+        diversity: row.get(7)?,
+        evaluations: row.get(8)?,
+        wall_seconds: row.get(9)?,
+        best_fitness: row.get(10)?,
+        best_program_json: row.get(11)?,
+    })
+}

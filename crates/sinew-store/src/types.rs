@@ -1,0 +1,207 @@
+//! The records a run store holds: run ids, statuses, runs, generations and checkpoints.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// The id of one run in a store: a positive integer assigned by the store, shown by `sinew runs list`.
+///
+/// Ids are never reused within one store; a newer run always has a larger id.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct RunId(pub i64);
+
+impl fmt::Display for RunId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.0)
+    }
+}
+
+/// The error of parsing a [`RunId`] from text that is not a positive whole number.
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+#[error(
+    "`{input}` is not a run id: a run id is a positive whole number such as `3`; \
+     run `sinew runs list` to see the ids of the runs in the store"
+)]
+pub struct ParseRunIdError {
+    /// The text that was given.
+    pub input: String,
+}
+
+impl FromStr for RunId {
+    type Err = ParseRunIdError;
+
+    /// Parses a decimal run id such as `"3"` (surrounding whitespace is ignored; must be ≥ 1).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().parse::<i64>() {
+            Ok(id) if id >= 1 => Ok(RunId(id)),
+            _ => Err(ParseRunIdError {
+                input: s.to_owned(),
+            }),
+        }
+    }
+}
+
+/// Where a run stands. Stored as the lowercase text of its [`Display`](fmt::Display) form.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RunStatus {
+    /// The run is evolving now, or its process died without saying otherwise (kill -9, power loss).
+    Running,
+    /// The run completed all the generations it was asked for.
+    Finished,
+    /// The run was stopped (Ctrl-C) after a completed generation; it can be resumed.
+    Interrupted,
+}
+
+impl RunStatus {
+    /// The status as stored and displayed: `running`, `finished` or `interrupted`.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunStatus::Running => "running",
+            RunStatus::Finished => "finished",
+            RunStatus::Interrupted => "interrupted",
+        }
+    }
+}
+
+impl fmt::Display for RunStatus {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// The error of parsing a [`RunStatus`] from text other than `running`, `finished` or `interrupted`.
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+#[error("`{input}` is not a run status: expected one of `running`, `finished`, `interrupted`")]
+pub struct ParseRunStatusError {
+    /// The text that was given.
+    pub input: String,
+}
+
+impl FromStr for RunStatus {
+    type Err = ParseRunStatusError;
+
+    /// Parses `running`, `finished` or `interrupted` (exact, lowercase).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "running" => Ok(RunStatus::Running),
+            "finished" => Ok(RunStatus::Finished),
+            "interrupted" => Ok(RunStatus::Interrupted),
+            _ => Err(ParseRunStatusError {
+                input: s.to_owned(),
+            }),
+        }
+    }
+}
+
+/// Everything needed to start recording a run; given to [`Store::create_run`](crate::Store::create_run).
+///
+/// The store keeps these as given (text, not parsed), so a run can be shown and resumed even if
+/// the creature file changes or is deleted later.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct NewRun {
+    /// The creature's name, shown by `sinew runs list`.
+    pub creature_name: String,
+    /// The full text of the creature file the run uses.
+    pub creature_text: String,
+    /// A hash of `creature_text`, as lowercase hex (the algorithm is the caller's choice).
+    pub creature_hash: String,
+    /// The name of the task the creature is evolved for (e.g. `walk`).
+    pub task: String,
+    /// The run's random seed; every `u64` (including `u64::MAX`) round-trips exactly.
+    pub seed: u64,
+    /// The version of sinew that started the run (e.g. `0.1.0`).
+    pub sinew_version: String,
+    /// The run's settings as a JSON document (opaque to the store).
+    pub settings_json: String,
+}
+
+/// One line of `sinew runs list`: a run's identity, status and progress.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// The run's id.
+    pub run_id: RunId,
+    /// The run's status.
+    pub status: RunStatus,
+    /// The creature's name.
+    pub creature_name: String,
+    /// The task's name.
+    pub task: String,
+    /// The run's random seed.
+    pub seed: u64,
+    /// How many generations are recorded (0 before the first one is recorded).
+    pub generations_done: u32,
+    /// The `best_fitness` of the latest recorded generation; `None` before the first one.
+    pub best_fitness: Option<f64>,
+    /// When the run was created: ISO-8601 UTC with milliseconds, e.g. `2025-01-31T12:00:00.000Z`
+    /// (taken from SQLite's clock).
+    pub created_at: String,
+    /// When the run last changed (generation recorded or status set), in the same format.
+    pub updated_at: String,
+}
+
+/// Everything about a run except its history: what `sinew runs show` prints above the history,
+/// and what resuming needs besides the checkpoint.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunDetail {
+    /// The run's summary.
+    pub summary: RunSummary,
+    /// The run's settings as the JSON document given to `create_run`.
+    pub settings_json: String,
+    /// The full text of the creature file the run uses.
+    pub creature_text: String,
+    /// The hash of `creature_text`, as given to `create_run`.
+    pub creature_hash: String,
+    /// The version of sinew that started the run.
+    pub sinew_version: String,
+}
+
+/// The statistics and best program of one generation of a run.
+///
+/// Every `f64` must be finite: NaN and ±infinity are refused by
+/// [`Store::record_generation`](crate::Store::record_generation) (SQLite cannot store NaN, and
+/// infinities have no CSV or JSON form). Finite values, including `-0.0`,
+/// read back bit for bit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GenerationRecord {
+    /// The generation's number (the first generation's number is the caller's choice, usually 0).
+    pub generation: u32,
+    /// The best fitness in this generation's population.
+    pub best: f64,
+    /// The mean fitness of the population.
+    pub mean: f64,
+    /// The median fitness of the population.
+    pub median: f64,
+    /// The worst fitness in the population.
+    pub worst: f64,
+    /// The standard deviation of the population's fitness.
+    pub std_dev: f64,
+    /// The mean program length of the population, in instructions.
+    pub mean_length: f64,
+    /// How many distinct programs the population holds.
+    pub diversity: u32,
+    /// How many fitness evaluations the run has made (at most `i64::MAX`).
+    pub evaluations: u64,
+    /// Wall-clock time spent on this generation, in seconds.
+    pub wall_seconds: f64,
+    /// The best fitness found so far in the run (becomes the run's `best_fitness`).
+    pub best_fitness: f64,
+    /// The best program of this generation, as a JSON document (opaque to the store).
+    pub best_program_json: String,
+}
+
+/// The saved state of a run after one generation (population and RNG state), as opaque bytes.
+///
+/// A run has at most one checkpoint: each recorded generation replaces it.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// The generation after which the state was saved; equals the [`GenerationRecord::generation`]
+    /// it is recorded with.
+    pub generation: u32,
+    /// The serialized state (format chosen by the caller).
+    pub data: Vec<u8>,
+}

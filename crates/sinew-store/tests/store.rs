@@ -1,0 +1,829 @@
+//! Integration tests of the run store: opening, refusing, recording, reading, sharing, crashing.
+
+use std::error::Error;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::thread;
+
+use rusqlite::Connection;
+use sinew_store::{
+    APPLICATION_ID, Checkpoint, GenerationRecord, HISTORY_CSV_HEADER, NewRun, RunId, RunStatus,
+    SCHEMA_VERSION, Store, StoreError,
+};
+use tempfile::TempDir;
+
+type TestResult = Result<(), Box<dyn Error>>;
+
+fn db(dir: &TempDir) -> PathBuf {
+    dir.path().join("sinew.db")
+}
+
+fn new_run(name: &str, seed: u64) -> NewRun {
+    NewRun {
+        creature_name: name.to_owned(),
+        creature_text: format!("creature {name} {{ legs 4 }}\n"),
+        creature_hash: "0123456789abcdef".to_owned(),
+        task: "walk".to_owned(),
+        seed,
+        sinew_version: "0.1.0".to_owned(),
+        settings_json: r#"{"population":100,"generations":50}"#.to_owned(),
+    }
+}
+
+fn record(g: u32) -> GenerationRecord {
+    let x = f64::from(g);
+    GenerationRecord {
+        generation: g,
+        best: 10.0 + x * 0.1,
+        mean: 5.0 + x / 3.0,
+        median: 4.5 + x,
+        worst: -1.25,
+        std_dev: 0.1 + x * 1e-3,
+        mean_length: 12.5,
+        diversity: 90 - g,
+        evaluations: 100 * (u64::from(g) + 1),
+        wall_seconds: 0.25,
+        best_fitness: 10.0 + x * 0.1,
+        best_program_json: format!(r#"{{"ops":[{g}]}}"#),
+    }
+}
+
+fn checkpoint(g: u32) -> Checkpoint {
+    Checkpoint {
+        generation: g,
+        data: vec![g as u8, 0, 255, 7],
+    }
+}
+
+fn record_n(store: &mut Store, run: RunId, n: u32) -> Result<(), StoreError> {
+    for g in 0..n {
+        store.record_generation(run, &record(g), &checkpoint(g))?;
+    }
+    Ok(())
+}
+
+fn bytes(path: &Path) -> Result<Vec<u8>, std::io::Error> {
+    std::fs::read(path)
+}
+
+#[test]
+fn create_and_reopen_round_trip() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    let run = {
+        let mut store = Store::open(&path)?;
+        assert!(!store.is_read_only());
+        assert_eq!(store.path(), path.as_path());
+        let run = store.create_run(&new_run("worm", 42))?;
+        record_n(&mut store, run, 3)?;
+        run
+    };
+    let store = Store::open(&path)?;
+    let detail = store.run(run)?;
+    let want = new_run("worm", 42);
+    assert_eq!(detail.summary.run_id, run);
+    assert_eq!(detail.summary.status, RunStatus::Running);
+    assert_eq!(detail.summary.creature_name, want.creature_name);
+    assert_eq!(detail.summary.task, want.task);
+    assert_eq!(detail.summary.seed, 42);
+    assert_eq!(detail.summary.generations_done, 3);
+    assert_eq!(detail.summary.best_fitness, Some(record(2).best_fitness));
+    assert_eq!(detail.settings_json, want.settings_json);
+    assert_eq!(detail.creature_text, want.creature_text);
+    assert_eq!(detail.creature_hash, want.creature_hash);
+    assert_eq!(detail.sinew_version, want.sinew_version);
+    assert_eq!(store.history(run)?, vec![record(0), record(1), record(2)]);
+    assert_eq!(store.generation(run, 1)?, record(1));
+    assert_eq!(store.checkpoint(run)?, Some(checkpoint(2)));
+
+    let raw = Connection::open(&path)?;
+    let app: i32 = raw.query_row("PRAGMA application_id", [], |r| r.get(0))?;
+    let version: u32 = raw.query_row("PRAGMA user_version", [], |r| r.get(0))?;
+    let mode: String = raw.query_row("PRAGMA journal_mode", [], |r| r.get(0))?;
+    assert_eq!(app, APPLICATION_ID);
+    assert_eq!(version, SCHEMA_VERSION);
+    assert_eq!(mode, "wal");
+    Ok(())
+}
+
+#[test]
+fn timestamps_are_iso_8601_utc() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    let summary = store.run(run)?.summary;
+    for stamp in [&summary.created_at, &summary.updated_at] {
+        let b = stamp.as_bytes();
+        assert_eq!(b.len(), 24, "{stamp}");
+        for (i, c) in b.iter().enumerate() {
+            let want_digit = !matches!(i, 4 | 7 | 10 | 13 | 16 | 19 | 23);
+            assert_eq!(c.is_ascii_digit(), want_digit, "{stamp} at {i}");
+        }
+        assert_eq!(&stamp[10..11], "T");
+        assert!(stamp.ends_with('Z'), "{stamp}");
+    }
+    Ok(())
+}
+
+#[test]
+fn a_store_from_a_newer_sinew_is_refused_untouched() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    {
+        let mut store = Store::open(&path)?;
+        let run = store.create_run(&new_run("worm", 1))?;
+        record_n(&mut store, run, 2)?;
+    }
+    {
+        let raw = Connection::open(&path)?;
+        raw.pragma_update(None, "user_version", SCHEMA_VERSION + 1)?;
+    }
+    let before = bytes(&path)?;
+    match Store::open(&path) {
+        Err(StoreError::TooNew {
+            path: p,
+            found,
+            supported,
+        }) => {
+            assert_eq!(p, path);
+            assert_eq!(found, SCHEMA_VERSION + 1);
+            assert_eq!(supported, SCHEMA_VERSION);
+        }
+        other => panic!("expected TooNew, got {other:?}"),
+    }
+    assert_eq!(bytes(&path)?, before);
+    let err = Store::open_read_only(&path).err();
+    assert!(matches!(err, Some(StoreError::TooNew { .. })), "{err:?}");
+    assert_eq!(bytes(&path)?, before);
+    let message = Store::open(&path)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(message.contains("sinew.db"), "{message}");
+    assert!(message.contains("upgrade sinew"), "{message}");
+    Ok(())
+}
+
+#[test]
+fn a_text_file_is_refused_untouched() -> TestResult {
+    let dir = TempDir::new()?;
+    for (name, content) in [
+        ("notes.txt", &b"these are my notes, not a database\n"[..]),
+        ("short.db", &b"SQLite"[..]),
+        (
+            "almost.db",
+            &b"SQLite format 3 but not really a database"[..],
+        ),
+    ] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, content)?;
+        let err = Store::open(&path).err();
+        assert!(
+            matches!(&err, Some(StoreError::NotAStore { path: p, .. }) if p == &path),
+            "{name}: {err:?}"
+        );
+        let message = err.map(|e| e.to_string()).unwrap_or_default();
+        assert!(
+            message.contains(name) && message.contains("--store"),
+            "{message}"
+        );
+        assert!(matches!(
+            Store::open_read_only(&path),
+            Err(StoreError::NotAStore { .. })
+        ));
+        assert_eq!(bytes(&path)?, content, "{name} was changed");
+    }
+    Ok(())
+}
+
+#[test]
+fn a_directory_is_refused() -> TestResult {
+    let dir = TempDir::new()?;
+    assert!(matches!(
+        Store::open(dir.path()),
+        Err(StoreError::NotAStore { .. })
+    ));
+    Ok(())
+}
+
+#[test]
+fn a_foreign_sqlite_database_is_refused_untouched() -> TestResult {
+    let dir = TempDir::new()?;
+    let with_table = dir.path().join("other.db");
+    {
+        let raw = Connection::open(&with_table)?;
+        raw.execute_batch(
+            "CREATE TABLE contacts (name TEXT); INSERT INTO contacts VALUES ('ada');",
+        )?;
+    }
+    let with_app_id = dir.path().join("app.db");
+    {
+        let raw = Connection::open(&with_app_id)?;
+        raw.pragma_update(None, "application_id", 0x1234_5678)?;
+    }
+    let with_version = dir.path().join("versioned.db");
+    {
+        let raw = Connection::open(&with_version)?;
+        raw.pragma_update(None, "user_version", 3)?;
+    }
+    for path in [&with_table, &with_app_id, &with_version] {
+        let before = bytes(path)?;
+        assert!(!before.is_empty());
+        let err = Store::open(path).err();
+        assert!(matches!(err, Some(StoreError::NotAStore { .. })), "{err:?}");
+        let err = Store::open_read_only(path).err();
+        assert!(matches!(err, Some(StoreError::NotAStore { .. })), "{err:?}");
+        assert_eq!(&bytes(path)?, &before, "{} was changed", path.display());
+    }
+    Ok(())
+}
+
+#[test]
+fn an_empty_file_becomes_a_new_store() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    std::fs::write(&path, b"")?;
+    assert!(matches!(
+        Store::open_read_only(&path),
+        Err(StoreError::Uninitialized { .. })
+    ));
+    assert_eq!(bytes(&path)?.len(), 0, "a read-only open wrote to the file");
+    let mut store = Store::open(&path)?;
+    let run = store.create_run(&new_run("worm", 3))?;
+    assert_eq!(store.list_runs()?.len(), 1);
+    assert_eq!(store.run(run)?.summary.seed, 3);
+    Ok(())
+}
+
+#[test]
+fn an_empty_sqlite_database_becomes_a_new_store() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    {
+        let raw = Connection::open(&path)?;
+        raw.execute_batch("VACUUM")?;
+    }
+    assert!(matches!(
+        Store::open_read_only(&path),
+        Err(StoreError::Uninitialized { .. })
+    ));
+    let mut store = Store::open(&path)?;
+    store.create_run(&new_run("worm", 3))?;
+    Ok(())
+}
+
+#[test]
+fn reopening_a_current_store_keeps_it() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    let run = Store::open(&path)?.create_run(&new_run("worm", 5))?;
+    for _ in 0..3 {
+        let store = Store::open(&path)?;
+        assert_eq!(store.run(run)?.summary.seed, 5);
+    }
+    let raw = Connection::open(&path)?;
+    let version: u32 = raw.query_row("PRAGMA user_version", [], |r| r.get(0))?;
+    assert_eq!(version, SCHEMA_VERSION);
+    Ok(())
+}
+
+#[test]
+fn a_generation_and_its_checkpoint_commit_together() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    let mut store = Store::open(&path)?;
+    let run = store.create_run(&new_run("worm", 9))?;
+    record_n(&mut store, run, 3)?;
+    let change_before = store.latest_change()?;
+
+    // Make the checkpoint write of generation 3 fail, after its generation row was written.
+    {
+        let raw = Connection::open(&path)?;
+        raw.execute_batch(
+            "CREATE TRIGGER fail_checkpoint BEFORE INSERT ON checkpoints
+             WHEN NEW.generation = 3 BEGIN SELECT RAISE(ABORT, 'simulated failure'); END;",
+        )?;
+    }
+    let err = store
+        .record_generation(run, &record(3), &checkpoint(3))
+        .err();
+    assert!(matches!(err, Some(StoreError::Sqlite { .. })), "{err:?}");
+    assert_eq!(
+        store.history(run)?.len(),
+        3,
+        "the generation row outlived its failed commit"
+    );
+    assert_eq!(store.checkpoint(run)?, Some(checkpoint(2)));
+    assert_eq!(store.run(run)?.summary.generations_done, 3);
+    assert_eq!(store.latest_change()?, change_before);
+
+    // Make the generation write fail: the checkpoint must stay at generation 2.
+    {
+        let raw = Connection::open(&path)?;
+        raw.execute_batch(
+            "DROP TRIGGER fail_checkpoint;
+             CREATE TRIGGER fail_generation BEFORE INSERT ON generations
+             WHEN NEW.generation = 3 BEGIN SELECT RAISE(ABORT, 'simulated failure'); END;",
+        )?;
+    }
+    assert!(
+        store
+            .record_generation(run, &record(3), &checkpoint(3))
+            .is_err()
+    );
+    assert_eq!(store.checkpoint(run)?, Some(checkpoint(2)));
+    assert_eq!(store.history(run)?.len(), 3);
+
+    {
+        let raw = Connection::open(&path)?;
+        raw.execute_batch("DROP TRIGGER fail_generation;")?;
+    }
+    store.record_generation(run, &record(3), &checkpoint(3))?;
+    assert_eq!(store.checkpoint(run)?, Some(checkpoint(3)));
+    assert_eq!(store.history(run)?.len(), 4);
+    assert_eq!(store.latest_change()?, change_before + 1);
+    Ok(())
+}
+
+#[test]
+fn re_recording_a_generation_replaces_it_and_drops_later_ones() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("worm", 9))?;
+    record_n(&mut store, run, 5)?;
+
+    let mut again = record(2);
+    again.best = 99.5;
+    again.best_fitness = 99.5;
+    again.best_program_json = r#"{"ops":["again"]}"#.to_owned();
+    let ckpt = Checkpoint {
+        generation: 2,
+        data: b"resumed".to_vec(),
+    };
+    store.record_generation(run, &again, &ckpt)?;
+
+    assert_eq!(
+        store.history(run)?,
+        vec![record(0), record(1), again.clone()]
+    );
+    assert_eq!(store.checkpoint(run)?, Some(ckpt));
+    let summary = store.run(run)?.summary;
+    assert_eq!(summary.generations_done, 3);
+    assert_eq!(summary.best_fitness, Some(99.5));
+    assert_eq!(store.generation(run, 2)?, again);
+    Ok(())
+}
+
+#[test]
+fn runs_are_listed_newest_first() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    assert!(store.list_runs()?.is_empty());
+    let a = store.create_run(&new_run("ant", 1))?;
+    let b = store.create_run(&new_run("bee", 2))?;
+    let c = store.create_run(&new_run("cat", 3))?;
+    record_n(&mut store, a, 2)?;
+    let list = store.list_runs()?;
+    let ids: Vec<RunId> = list.iter().map(|r| r.run_id).collect();
+    assert_eq!(ids, vec![c, b, a]);
+    assert!(a < b && b < c);
+    assert_eq!(list[2].creature_name, "ant");
+    assert_eq!(list[2].generations_done, 2);
+    assert_eq!(list[2].best_fitness, Some(record(1).best_fitness));
+    assert_eq!(list[0].generations_done, 0);
+    assert_eq!(list[0].best_fitness, None);
+    assert_eq!(list[0].task, "walk");
+    Ok(())
+}
+
+#[test]
+fn every_u64_seed_round_trips() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    let seeds = [
+        0,
+        1,
+        i64::MAX as u64,
+        i64::MAX as u64 + 1,
+        u64::MAX - 1,
+        u64::MAX,
+    ];
+    let mut ids = Vec::new();
+    {
+        let mut store = Store::open(&path)?;
+        for seed in seeds {
+            ids.push(store.create_run(&new_run("worm", seed))?);
+        }
+    }
+    let store = Store::open_read_only(&path)?;
+    for (id, seed) in ids.iter().zip(seeds) {
+        assert_eq!(store.run(*id)?.summary.seed, seed);
+    }
+    Ok(())
+}
+
+#[test]
+fn floats_round_trip_bit_for_bit() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    let mut r = record(0);
+    r.best = 0.1 + 0.2;
+    r.mean = f64::MIN_POSITIVE;
+    r.median = f64::MAX;
+    r.worst = -f64::MAX;
+    r.wall_seconds = -0.0;
+    r.std_dev = 5e-324;
+    r.mean_length = 1.0 / 3.0;
+    r.evaluations = i64::MAX as u64;
+    r.diversity = u32::MAX;
+    store.record_generation(run, &r, &checkpoint(0))?;
+    let back = store.generation(run, 0)?;
+    for (a, b) in [
+        (r.best, back.best),
+        (r.mean, back.mean),
+        (r.median, back.median),
+        (r.worst, back.worst),
+        (r.std_dev, back.std_dev),
+        (r.mean_length, back.mean_length),
+        (r.wall_seconds, back.wall_seconds),
+    ] {
+        assert_eq!(a.to_bits(), b.to_bits());
+    }
+    assert_eq!(back, r);
+    Ok(())
+}
+
+#[test]
+fn non_finite_statistics_and_mismatched_checkpoints_are_refused() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    let change = store.latest_change()?;
+    let mut bad = Vec::new();
+    for value in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let mut r = record(0);
+        r.mean = value;
+        bad.push(r);
+        let mut r = record(0);
+        r.best_fitness = value;
+        bad.push(r);
+    }
+    let mut r = record(0);
+    r.evaluations = u64::MAX;
+    bad.push(r);
+    for r in &bad {
+        let err = store.record_generation(run, r, &checkpoint(0)).err();
+        assert!(
+            matches!(err, Some(StoreError::InvalidRecord { generation: 0, .. })),
+            "{err:?}"
+        );
+    }
+    let err = store
+        .record_generation(run, &record(1), &checkpoint(0))
+        .err();
+    assert!(
+        matches!(err, Some(StoreError::InvalidRecord { .. })),
+        "{err:?}"
+    );
+    let message = err.map(|e| e.to_string()).unwrap_or_default();
+    assert!(message.contains("sinew.db"), "{message}");
+
+    let mut nan = record(0);
+    nan.worst = f64::NAN;
+    let message = store
+        .record_generation(run, &nan, &checkpoint(0))
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(message.contains("`worst` is NaN"), "{message}");
+
+    assert!(store.history(run)?.is_empty());
+    assert_eq!(store.checkpoint(run)?, None);
+    assert_eq!(store.latest_change()?, change);
+    Ok(())
+}
+
+#[test]
+fn unknown_runs_and_generations_are_reported() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    let missing = RunId(run.0 + 100);
+
+    let message = store
+        .run(missing)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(message.contains("sinew runs list"), "{message}");
+    assert!(message.contains(&missing.to_string()), "{message}");
+    assert!(matches!(
+        store.history(missing),
+        Err(StoreError::UnknownRun { run_id, .. }) if run_id == missing
+    ));
+    assert!(matches!(
+        store.checkpoint(missing),
+        Err(StoreError::UnknownRun { .. })
+    ));
+    assert!(matches!(
+        store.history_csv(missing),
+        Err(StoreError::UnknownRun { .. })
+    ));
+    assert!(matches!(
+        store.set_status(missing, RunStatus::Finished),
+        Err(StoreError::UnknownRun { .. })
+    ));
+    assert!(matches!(
+        store.record_generation(missing, &record(0), &checkpoint(0)),
+        Err(StoreError::UnknownRun { .. })
+    ));
+    assert!(matches!(
+        store.generation(missing, 0),
+        Err(StoreError::UnknownRun { .. })
+    ));
+
+    match store.generation(run, 0) {
+        Err(StoreError::UnknownGeneration { available, .. }) => assert_eq!(available, None),
+        other => panic!("expected UnknownGeneration, got {other:?}"),
+    }
+    record_n(&mut store, run, 4)?;
+    match store.generation(run, 7) {
+        Err(e @ StoreError::UnknownGeneration { .. }) => {
+            let message = e.to_string();
+            assert!(message.contains("generations 0 to 3"), "{message}");
+            assert!(matches!(
+                e,
+                StoreError::UnknownGeneration {
+                    generation: 7,
+                    available: Some((0, 3)),
+                    ..
+                }
+            ));
+        }
+        other => panic!("expected UnknownGeneration, got {other:?}"),
+    }
+    Ok(())
+}
+
+#[test]
+fn status_changes_are_recorded() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    let before = store.latest_change()?;
+    for status in [
+        RunStatus::Interrupted,
+        RunStatus::Running,
+        RunStatus::Finished,
+    ] {
+        store.set_status(run, status)?;
+        assert_eq!(store.run(run)?.summary.status, status);
+    }
+    assert_eq!(store.latest_change()?, before + 3);
+    Ok(())
+}
+
+#[test]
+fn run_ids_and_statuses_parse_and_display() {
+    assert_eq!("42".parse::<RunId>(), Ok(RunId(42)));
+    assert_eq!(" 7 ".parse::<RunId>(), Ok(RunId(7)));
+    assert_eq!(RunId(42).to_string(), "42");
+    for bad in ["", "0", "-3", "abc", "1.5", "99999999999999999999"] {
+        let err = bad.parse::<RunId>().err();
+        let message = err.map(|e| e.to_string()).unwrap_or_default();
+        assert!(message.contains("sinew runs list"), "{bad:?}: {message}");
+    }
+    for status in [
+        RunStatus::Running,
+        RunStatus::Finished,
+        RunStatus::Interrupted,
+    ] {
+        assert_eq!(status.to_string().parse::<RunStatus>(), Ok(status));
+    }
+    assert_eq!(RunStatus::Interrupted.to_string(), "interrupted");
+    assert!("done".parse::<RunStatus>().is_err());
+}
+
+#[test]
+fn history_csv_lists_every_generation() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    assert_eq!(store.history_csv(run)?, format!("{HISTORY_CSV_HEADER}\n"));
+    let mut first = record(0);
+    first.best = 0.1 + 0.2;
+    first.mean = 2.0;
+    first.median = -0.5;
+    first.worst = -3.0;
+    first.std_dev = 1e-7;
+    first.mean_length = 12.25;
+    first.diversity = 17;
+    first.evaluations = 1000;
+    first.wall_seconds = 1.5;
+    store.record_generation(run, &first, &checkpoint(0))?;
+    store.record_generation(run, &record(1), &checkpoint(1))?;
+    let csv = store.history_csv(run)?;
+    let r1 = record(1);
+    let expected = format!(
+        "generation,best,mean,median,worst,std_dev,mean_length,diversity,evaluations,wall_seconds\n\
+         0,0.30000000000000004,2,-0.5,-3,0.0000001,12.25,17,1000,1.5\n\
+         1,{},{},{},{},{},{},{},{},{}\n",
+        r1.best,
+        r1.mean,
+        r1.median,
+        r1.worst,
+        r1.std_dev,
+        r1.mean_length,
+        r1.diversity,
+        r1.evaluations,
+        r1.wall_seconds
+    );
+    assert_eq!(csv, expected);
+    Ok(())
+}
+
+#[test]
+fn a_read_only_store_needs_an_existing_file_and_never_writes() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    match Store::open_read_only(&path) {
+        Err(StoreError::NotFound { path: p }) => assert_eq!(p, path),
+        other => panic!("expected NotFound, got {other:?}"),
+    }
+    assert!(!path.exists(), "a read-only open created the store");
+
+    let run = {
+        let mut store = Store::open(&path)?;
+        let run = store.create_run(&new_run("worm", 1))?;
+        record_n(&mut store, run, 2)?;
+        run
+    };
+    let before = bytes(&path)?;
+    {
+        let mut reader = Store::open_read_only(&path)?;
+        assert!(reader.is_read_only());
+        assert_eq!(reader.history(run)?.len(), 2);
+        assert_eq!(reader.list_runs()?.len(), 1);
+        assert!(matches!(
+            reader.create_run(&new_run("x", 1)),
+            Err(StoreError::ReadOnly { .. })
+        ));
+        assert!(matches!(
+            reader.set_status(run, RunStatus::Finished),
+            Err(StoreError::ReadOnly { .. })
+        ));
+        assert!(matches!(
+            reader.record_generation(run, &record(2), &checkpoint(2)),
+            Err(StoreError::ReadOnly { .. })
+        ));
+    }
+    assert_eq!(bytes(&path)?, before);
+    Ok(())
+}
+
+#[test]
+fn a_reader_sees_a_writers_generations_as_they_commit() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    let mut writer = Store::open(&path)?;
+    let run = writer.create_run(&new_run("worm", 1))?;
+    let reader = Store::open_read_only(&path)?;
+    assert!(reader.history(run)?.is_empty());
+    let mut last_change = reader.latest_change()?;
+    for g in 0..10 {
+        writer.record_generation(run, &record(g), &checkpoint(g))?;
+        let history = reader.history(run)?;
+        assert_eq!(history.len(), g as usize + 1);
+        assert_eq!(history.last(), Some(&record(g)));
+        assert_eq!(reader.checkpoint(run)?, Some(checkpoint(g)));
+        let change = reader.latest_change()?;
+        assert!(change > last_change);
+        last_change = change;
+    }
+    writer.set_status(run, RunStatus::Finished)?;
+    assert_eq!(reader.run(run)?.summary.status, RunStatus::Finished);
+    Ok(())
+}
+
+#[test]
+fn two_writers_and_a_reader_share_one_store() -> TestResult {
+    const GENERATIONS: u32 = 40;
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    Store::open(&path)?;
+    let reader = Store::open_read_only(&path)?;
+    let done = AtomicBool::new(false);
+
+    let (runs, reads) = thread::scope(|s| -> Result<(Vec<RunId>, usize), String> {
+        let writers: Vec<_> = ["ant", "bee"]
+            .into_iter()
+            .map(|name| {
+                let path = path.clone();
+                s.spawn(move || -> Result<RunId, StoreError> {
+                    let mut store = Store::open(&path)?;
+                    let run = store.create_run(&new_run(name, 1))?;
+                    record_n(&mut store, run, GENERATIONS)?;
+                    store.set_status(run, RunStatus::Finished)?;
+                    Ok(run)
+                })
+            })
+            .collect();
+        let polling = s.spawn(|| -> Result<usize, StoreError> {
+            // A reader in its own thread: lengths only ever grow, and each history is whole.
+            let store = Store::open_read_only(&path)?;
+            let mut reads = 0;
+            while !done.load(Ordering::SeqCst) {
+                for summary in store.list_runs()? {
+                    let history = store.history(summary.run_id)?;
+                    for (i, r) in history.iter().enumerate() {
+                        assert_eq!(r, &record(i as u32));
+                    }
+                    reads += 1;
+                }
+            }
+            Ok(reads)
+        });
+        let mut runs = Vec::new();
+        for w in writers {
+            runs.push(
+                w.join()
+                    .map_err(|_| "a writer panicked".to_owned())?
+                    .map_err(|e| e.to_string())?,
+            );
+        }
+        done.store(true, Ordering::SeqCst);
+        let reads = polling
+            .join()
+            .map_err(|_| "the reader panicked".to_owned())?
+            .map_err(|e| e.to_string())?;
+        Ok((runs, reads))
+    })?;
+    assert!(reads > 0);
+    for run in runs {
+        assert_eq!(reader.history(run)?.len(), GENERATIONS as usize);
+        let summary = reader.run(run)?.summary;
+        assert_eq!(summary.status, RunStatus::Finished);
+        assert_eq!(summary.generations_done, GENERATIONS);
+        assert_eq!(reader.checkpoint(run)?, Some(checkpoint(GENERATIONS - 1)));
+    }
+    assert_eq!(reader.list_runs()?.len(), 2);
+    Ok(())
+}
+
+/// The environment variable that makes [`crash_child`] act: the store path to crash in.
+const CRASH_ENV: &str = "SINEW_STORE_CRASH_CHILD";
+
+/// Run only as a child of [`a_killed_process_loses_at_most_the_generation_in_flight`]: records
+/// five generations, starts writing a sixth, and dies mid-transaction without unwinding.
+#[test]
+#[ignore = "run by a_killed_process_loses_at_most_the_generation_in_flight"]
+fn crash_child() -> TestResult {
+    let Some(path) = std::env::var_os(CRASH_ENV) else {
+        return Ok(());
+    };
+    let mut store = Store::open(&path)?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    record_n(&mut store, run, 5)?;
+    let raw = Connection::open(&path)?;
+    raw.execute_batch("BEGIN IMMEDIATE")?;
+    raw.execute(
+        "INSERT INTO generations SELECT run_id, 5, best, mean, median, worst, std_dev,
+             mean_length, diversity, evaluations, wall_seconds, best_fitness, best_program_json
+         FROM generations WHERE generation = 4",
+        [],
+    )?;
+    raw.execute("UPDATE checkpoints SET generation = 5, data = x'00'", [])?;
+    raw.execute("UPDATE runs SET generations_done = 6", [])?;
+    raw.cache_flush()?;
+    std::process::abort();
+}
+
+#[test]
+fn a_killed_process_loses_at_most_the_generation_in_flight() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    let output = Command::new(std::env::current_exe()?)
+        .args(["--exact", "crash_child", "--ignored", "--test-threads=1"])
+        .env(CRASH_ENV, &path)
+        .output()?;
+    assert!(
+        !output.status.success(),
+        "the child did not crash: {}\n{}",
+        output.status,
+        String::from_utf8_lossy(&output.stdout)
+    );
+    let mut store = Store::open(&path)?;
+    let runs = store.list_runs()?;
+    assert_eq!(runs.len(), 1);
+    let run = runs[0].run_id;
+    assert_eq!(runs[0].generations_done, 5);
+    assert_eq!(runs[0].status, RunStatus::Running);
+    assert_eq!(store.history(run)?, (0..5).map(record).collect::<Vec<_>>());
+    assert_eq!(store.checkpoint(run)?, Some(checkpoint(4)));
+    // Resuming re-records the lost generation.
+    store.record_generation(run, &record(5), &checkpoint(5))?;
+    assert_eq!(store.history(run)?.len(), 6);
+    Ok(())
+}
