@@ -12,7 +12,9 @@ use crate::scaling::{LinearScaling, NoScaling};
 use crate::selection::{RankSelection, RouletteWheelSelection, Selection, TournamentSelection};
 
 /// Which parent selection strategy to use; serialized in lowercase.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum SelectionKind {
     /// `"roulette"`: fitness-proportional, as in the paper, with `scaling` (default).
@@ -50,13 +52,17 @@ impl FromStr for SelectionKind {
             "roulette" => Ok(Self::Roulette),
             "tournament" => Ok(Self::Tournament),
             "rank" => Ok(Self::Rank),
-            other => Err(GaConfigError::UnknownSelection { name: other.to_owned() }),
+            other => Err(GaConfigError::UnknownSelection {
+                name: other.to_owned(),
+            }),
         }
     }
 }
 
 /// How roulette selection scales fitness into weights; serialized in lowercase.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum ScalingKind {
     /// `"linear"`: [`LinearScaling`] with `linear_scaling_multiplier` (default).
@@ -90,7 +96,9 @@ impl FromStr for ScalingKind {
         match s {
             "linear" => Ok(Self::Linear),
             "none" => Ok(Self::None),
-            other => Err(GaConfigError::UnknownScaling { name: other.to_owned() }),
+            other => Err(GaConfigError::UnknownScaling {
+                name: other.to_owned(),
+            }),
         }
     }
 }
@@ -287,11 +295,15 @@ impl GaConfig {
     /// (roulette with linear scaling) or `tournament_size` (tournament).
     pub fn selection_strategy(&self) -> Result<Box<dyn Selection + Send + Sync>, GaConfigError> {
         Ok(match (self.selection, self.scaling) {
-            (SelectionKind::Roulette, ScalingKind::Linear) => Box::new(RouletteWheelSelection::new(
-                LinearScaling::new(self.linear_scaling_multiplier)?,
-            )),
-            (SelectionKind::Roulette, ScalingKind::None) => Box::new(RouletteWheelSelection::new(NoScaling)),
-            (SelectionKind::Tournament, _) => Box::new(TournamentSelection::new(self.tournament_size)?),
+            (SelectionKind::Roulette, ScalingKind::Linear) => Box::new(
+                RouletteWheelSelection::new(LinearScaling::new(self.linear_scaling_multiplier)?),
+            ),
+            (SelectionKind::Roulette, ScalingKind::None) => {
+                Box::new(RouletteWheelSelection::new(NoScaling))
+            }
+            (SelectionKind::Tournament, _) => {
+                Box::new(TournamentSelection::new(self.tournament_size)?)
+            }
             (SelectionKind::Rank, _) => Box::new(RankSelection),
         })
     }
@@ -299,8 +311,8 @@ impl GaConfig {
 
 #[cfg(test)]
 mod tests {
-    use serde::de::value::{Error as DeError, MapDeserializer, StrDeserializer};
     use serde::de::IntoDeserializer;
+    use serde::de::value::{Error as DeError, F64Deserializer, MapDeserializer, StrDeserializer};
 
     use super::*;
 
@@ -317,6 +329,12 @@ mod tests {
         c.validate().expect_err("config should be rejected")
     }
 
+    fn accepted(edit: impl FnOnce(&mut GaConfig)) {
+        let mut c = GaConfig::default();
+        edit(&mut c);
+        assert_eq!(c.validate(), Ok(()), "{c:?}");
+    }
+
     #[test]
     fn defaults_are_valid_and_match_the_docs() {
         let c = GaConfig::default();
@@ -329,8 +347,15 @@ mod tests {
         assert!(c.crossover_rate >= 0.8);
         assert_eq!(c.linear_scaling_multiplier, 1.2);
         let m = c.mutation;
-        assert_eq!((m.insert, m.remove, m.replace, m.swap), (0.05, 0.05, 0.1, 0.05));
-        assert!([m.insert, m.remove, m.replace, m.swap].iter().all(|&r| r <= 0.1));
+        assert_eq!(
+            (m.insert, m.remove, m.replace, m.swap),
+            (0.05, 0.05, 0.1, 0.05)
+        );
+        assert!(
+            [m.insert, m.remove, m.replace, m.swap]
+                .iter()
+                .all(|&r| r <= 0.1)
+        );
         assert_eq!((c.min_length, c.max_length), (1, 256));
         assert_eq!(c.termination.max_generations, Some(100));
     }
@@ -353,30 +378,53 @@ mod tests {
             c.population_size = 10;
             c.elitism = 10;
         });
-        assert_eq!(err, GaConfigError::ElitismTooLarge { elitism: 10, population_size: 10 });
-        let mut c = GaConfig::default();
-        c.population_size = 10;
-        c.elitism = 9;
-        assert_eq!(c.validate(), Ok(()));
-        c.elitism = 0;
-        assert_eq!(c.validate(), Ok(()));
+        assert_eq!(
+            err,
+            GaConfigError::ElitismTooLarge {
+                elitism: 10,
+                population_size: 10
+            }
+        );
+        accepted(|c| {
+            c.population_size = 10;
+            c.elitism = 9;
+        });
+        accepted(|c| {
+            c.population_size = 10;
+            c.elitism = 0;
+        });
     }
 
     #[test]
     fn rejects_rates_outside_unit_interval() {
         for bad in [-0.01, 1.01, f64::NAN, f64::INFINITY] {
-            assert_eq!(field_of(&rejected(|c| c.crossover_rate = bad)), "crossover_rate");
-            assert_eq!(field_of(&rejected(|c| c.mutation.insert = bad)), "mutation.insert");
-            assert_eq!(field_of(&rejected(|c| c.mutation.remove = bad)), "mutation.remove");
-            assert_eq!(field_of(&rejected(|c| c.mutation.replace = bad)), "mutation.replace");
-            assert_eq!(field_of(&rejected(|c| c.mutation.swap = bad)), "mutation.swap");
+            assert_eq!(
+                field_of(&rejected(|c| c.crossover_rate = bad)),
+                "crossover_rate"
+            );
+            assert_eq!(
+                field_of(&rejected(|c| c.mutation.insert = bad)),
+                "mutation.insert"
+            );
+            assert_eq!(
+                field_of(&rejected(|c| c.mutation.remove = bad)),
+                "mutation.remove"
+            );
+            assert_eq!(
+                field_of(&rejected(|c| c.mutation.replace = bad)),
+                "mutation.replace"
+            );
+            assert_eq!(
+                field_of(&rejected(|c| c.mutation.swap = bad)),
+                "mutation.swap"
+            );
         }
         let err = rejected(|c| c.crossover_rate = 2.0);
         assert_eq!(err.to_string(), "`crossover_rate` must be in 0..=1, got 2");
-        let mut c = GaConfig::default();
-        c.crossover_rate = 0.0;
-        c.mutation.replace = 1.0;
-        assert_eq!(c.validate(), Ok(()));
+        accepted(|c| {
+            c.crossover_rate = 0.0;
+            c.mutation.replace = 1.0;
+        });
     }
 
     #[test]
@@ -387,64 +435,101 @@ mod tests {
             c.initial_min_length = 5;
             c.initial_max_length = 5;
         });
-        assert_eq!(err, GaConfigError::LengthBoundsInverted { min_length: 10, max_length: 5 });
+        assert_eq!(
+            err,
+            GaConfigError::LengthBoundsInverted {
+                min_length: 10,
+                max_length: 5
+            }
+        );
         for (lo, hi) in [(0, 64), (16, 300), (40, 20)] {
             let err = rejected(|c| {
                 c.initial_min_length = lo;
                 c.initial_max_length = hi;
             });
-            assert!(matches!(err, GaConfigError::InitialLengthOutOfBounds { .. }), "{err}");
+            assert!(
+                matches!(err, GaConfigError::InitialLengthOutOfBounds { .. }),
+                "{err}"
+            );
             assert!(err.to_string().contains("min_length..=max_length"), "{err}");
         }
-        let mut c = GaConfig::default();
-        c.min_length = 0;
-        c.initial_min_length = 0;
-        assert_eq!(c.validate(), Ok(()));
+        accepted(|c| {
+            c.min_length = 0;
+            c.initial_min_length = 0;
+        });
     }
 
     #[test]
     fn rejects_bad_selection_parameters() {
-        assert_eq!(field_of(&rejected(|c| c.tournament_size = 0)), "tournament_size");
+        assert_eq!(
+            field_of(&rejected(|c| c.tournament_size = 0)),
+            "tournament_size"
+        );
         assert_eq!(
             field_of(&rejected(|c| c.linear_scaling_multiplier = 1.0)),
             "linear_scaling_multiplier"
         );
         assert_eq!(
             "roulete".parse::<SelectionKind>(),
-            Err(GaConfigError::UnknownSelection { name: "roulete".into() })
+            Err(GaConfigError::UnknownSelection {
+                name: "roulete".into()
+            })
         );
-        assert_eq!("tournament".parse::<SelectionKind>(), Ok(SelectionKind::Tournament));
+        assert_eq!(
+            "tournament".parse::<SelectionKind>(),
+            Ok(SelectionKind::Tournament)
+        );
         assert_eq!("rank".parse::<SelectionKind>(), Ok(SelectionKind::Rank));
         assert_eq!("none".parse::<ScalingKind>(), Ok(ScalingKind::None));
-        assert!(matches!("log".parse::<ScalingKind>(), Err(GaConfigError::UnknownScaling { .. })));
+        assert!(matches!(
+            "log".parse::<ScalingKind>(),
+            Err(GaConfigError::UnknownScaling { .. })
+        ));
     }
 
     #[test]
     fn rejects_bad_nothing_ratio() {
         for bad in [1.0, -0.5, f64::NAN] {
-            assert_eq!(field_of(&rejected(|c| c.nothing_ratio = bad)), "nothing_ratio");
+            assert_eq!(
+                field_of(&rejected(|c| c.nothing_ratio = bad)),
+                "nothing_ratio"
+            );
         }
     }
 
     #[test]
     fn rejects_missing_or_bad_termination() {
-        let err = rejected(|c| c.termination = Termination { max_generations: None, target_fitness: None });
+        let err = rejected(|c| {
+            c.termination = Termination {
+                max_generations: None,
+                target_fitness: None,
+            }
+        });
         assert_eq!(err, GaConfigError::NoTermination);
         let err = rejected(|c| c.termination.target_fitness = Some(f64::NAN));
         assert_eq!(field_of(&err), "termination.target_fitness");
-        let mut c = GaConfig::default();
-        c.termination = Termination { max_generations: None, target_fitness: Some(3.0) };
-        assert_eq!(c.validate(), Ok(()));
+        accepted(|c| {
+            c.termination = Termination {
+                max_generations: None,
+                target_fitness: Some(3.0),
+            }
+        });
     }
 
     #[test]
     fn termination_logic() {
-        let t = Termination { max_generations: Some(5), target_fitness: Some(10.0) };
+        let t = Termination {
+            max_generations: Some(5),
+            target_fitness: Some(10.0),
+        };
         assert!(!t.is_met(4, 9.9));
         assert!(t.is_met(5, 0.0));
         assert!(t.is_met(0, 10.0));
         assert!(!t.is_met(0, f64::NAN));
-        let only_target = Termination { max_generations: None, target_fitness: Some(1.0) };
+        let only_target = Termination {
+            max_generations: None,
+            target_fitness: Some(1.0),
+        };
         assert!(!only_target.is_met(u32::MAX, 0.5));
     }
 
@@ -465,23 +550,41 @@ mod tests {
     #[test]
     fn config_deserialization_defaults_and_denies_unknown_fields() {
         let entries = vec![("population_size", 7u32.into_deserializer())];
-        let c = GaConfig::deserialize(MapDeserializer::<_, DeError>::new(entries.into_iter())).unwrap();
+        let c =
+            GaConfig::deserialize(MapDeserializer::<_, DeError>::new(entries.into_iter())).unwrap();
         assert_eq!(c.population_size, 7);
         assert_eq!(c.max_length, 256);
 
         let unknown = vec![("populaton_size", 7u32.into_deserializer())];
-        let err = GaConfig::deserialize(MapDeserializer::<_, DeError>::new(unknown.into_iter())).unwrap_err();
-        assert!(err.to_string().contains("unknown field `populaton_size`"), "{err}");
+        let err = GaConfig::deserialize(MapDeserializer::<_, DeError>::new(unknown.into_iter()))
+            .unwrap_err();
+        assert!(
+            err.to_string().contains("unknown field `populaton_size`"),
+            "{err}"
+        );
 
-        let only_target = vec![("target_fitness", 2.5f64.into_deserializer())];
-        let t = Termination::deserialize(MapDeserializer::<_, DeError>::new(only_target.into_iter())).unwrap();
-        assert_eq!(t, Termination { max_generations: None, target_fitness: Some(2.5) });
+        // An explicit but empty termination table sets no limit at all, which validation refuses.
+        let empty: Vec<(&str, F64Deserializer<DeError>)> = Vec::new();
+        let t = Termination::deserialize(MapDeserializer::<_, DeError>::new(empty.into_iter()))
+            .unwrap();
+        assert_eq!(
+            t,
+            Termination {
+                max_generations: None,
+                target_fitness: None
+            }
+        );
+        assert_eq!(t.validate(), Err(GaConfigError::NoTermination));
     }
 
     #[test]
     fn strategies_follow_the_config() {
         let mut c = GaConfig::default();
-        for kind in [SelectionKind::Roulette, SelectionKind::Tournament, SelectionKind::Rank] {
+        for kind in [
+            SelectionKind::Roulette,
+            SelectionKind::Tournament,
+            SelectionKind::Rank,
+        ] {
             c.selection = kind;
             assert!(c.selection_strategy().is_ok());
             assert_eq!(kind.to_string().parse::<SelectionKind>(), Ok(kind));
@@ -489,6 +592,9 @@ mod tests {
         c.selection = SelectionKind::Tournament;
         c.tournament_size = 0;
         assert!(c.selection_strategy().is_err());
-        assert_eq!(c.length_bounds().unwrap(), LengthBounds::new(1, 256).unwrap());
+        assert_eq!(
+            c.length_bounds().unwrap(),
+            LengthBounds::new(1, 256).unwrap()
+        );
     }
 }

@@ -59,7 +59,9 @@ pub enum GaConfigError {
     )]
     NoTermination,
     /// A selection name other than `roulette`, `tournament` or `rank`.
-    #[error("unknown `selection` \"{name}\": expected one of \"roulette\", \"tournament\", \"rank\"")]
+    #[error(
+        "unknown `selection` \"{name}\": expected one of \"roulette\", \"tournament\", \"rank\""
+    )]
     UnknownSelection {
         /// The rejected name.
         name: String,

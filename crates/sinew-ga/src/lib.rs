@@ -21,6 +21,29 @@
 //! [`Evolution`] wraps both, owning the configuration, the generator and the
 //! current [`Population`]; [`Evolution::step`] takes an evaluation closure.
 //!
+//! ```
+//! use sinew_ga::{Evolution, GaConfig, OpcodeGenome, OpcodeSampler, Termination};
+//! use sinew_rng::SinewRng;
+//!
+//! let config = GaConfig {
+//!     population_size: 20,
+//!     termination: Termination { max_generations: Some(10), target_fitness: None },
+//!     ..GaConfig::default()
+//! };
+//! // 2 springs and 3 claws: 3 * 2 + 2 * 3 = 12 valid op-codes.
+//! let sampler = OpcodeSampler::new(12, config.nothing_ratio)?;
+//! let mut evolution: Evolution<OpcodeGenome, _> =
+//!     Evolution::new(config, sampler, SinewRng::from_seed(1))?;
+//! while !evolution.is_finished() {
+//!     // A stand-in objective: programs rich in op-code 0 are fitter.
+//!     let stats = evolution.step(|programs| {
+//!         programs.iter().map(|p| p.iter().filter(|&&op| op == 0).count() as f64).collect()
+//!     })?;
+//!     assert!(stats.best >= stats.mean);
+//! }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! # Fitness
 //!
 //! Fitness values are `f64`, higher is better, and may be any finite number,

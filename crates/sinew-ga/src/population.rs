@@ -16,7 +16,10 @@ impl<G> Population<G> {
     /// A population of `individuals` at generation `generation`.
     #[must_use]
     pub fn new(individuals: Vec<G>, generation: u32) -> Self {
-        Self { individuals, generation }
+        Self {
+            individuals,
+            generation,
+        }
     }
 
     /// The number of individuals.

@@ -146,7 +146,13 @@ mod tests {
         for bad in [1.0, 1.5, -0.1, f64::NAN, f64::INFINITY] {
             let err = OpcodeSampler::new(12, bad).unwrap_err();
             assert!(
-                matches!(err, GaConfigError::OutOfRange { field: "nothing_ratio", .. }),
+                matches!(
+                    err,
+                    GaConfigError::OutOfRange {
+                        field: "nothing_ratio",
+                        ..
+                    }
+                ),
                 "{err}"
             );
         }

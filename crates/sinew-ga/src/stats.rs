@@ -116,7 +116,11 @@ fn summarise(sorted: &[f64]) -> (f64, f64, f64, f64, f64) {
     #[allow(clippy::cast_precision_loss)]
     let count = n as f64;
     let scaled_mean = sorted.iter().map(|&x| x * p).sum::<f64>() / count;
-    let variance = sorted.iter().map(|&x| (x * p - scaled_mean).powi(2)).sum::<f64>() / count;
+    let variance = sorted
+        .iter()
+        .map(|&x| (x * p - scaled_mean).powi(2))
+        .sum::<f64>()
+        / count;
     let mean = (scaled_mean / p).clamp(worst, best);
     let std_dev = variance.sqrt() / p;
     (best, mean, median, worst, std_dev)
@@ -192,7 +196,10 @@ mod tests {
         let pop = vec![vec![1u32]];
         assert_eq!(
             GenerationStats::compute(0, &pop, &[1.0, 2.0], 0),
-            Err(GaError::FitnessLengthMismatch { individuals: 1, fitness: 2 })
+            Err(GaError::FitnessLengthMismatch {
+                individuals: 1,
+                fitness: 2
+            })
         );
     }
 }

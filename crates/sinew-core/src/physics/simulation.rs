@@ -14,7 +14,8 @@
 //! # The step
 //! 1. Forces: gravity, springs (Hooke plus axial damping), torsion springs
 //!    (the gradient of `½k(θ − θ_N)²`, so the three forces sum to zero).
-//! 2. Position Verlet: `x' = x + (x − x_prev)·e^(−c·dt) + F/m·dt²`.
+//! 2. Position Verlet: `x' = x + (x − x_prev)·e^(−c·dt) + F/m·dt²` (the very
+//!    first step from rest uses `½·F/m·dt²`, the exact start).
 //! 3. `iterations` passes of relaxation, each: bones (mass-weighted distance
 //!    projection), joint limits (a position-based angle constraint), then
 //!    contacts (floor and segments), so a pass always ends with every particle
@@ -477,6 +478,11 @@ impl Simulation {
     }
 
     fn integrate(&mut self) {
+        // The first step starts from rest with the Taylor term `½·a·dt²`; later
+        // steps use the Verlet `a·dt²`. Without this, a body released from
+        // rest would fall as if it had started with velocity `a·dt/2`
+        // (Jakobsen's plain start), an O(dt) error that never goes away.
+        let accel_scale = if self.steps == 0 { 0.5 * self.dt2 } else { self.dt2 };
         for i in 0..self.pos.len() {
             if self.weight[i] == 0.0 {
                 // Anchored: stays exactly where it is, with no velocity.
@@ -486,7 +492,7 @@ impl Simulation {
             let p = self.pos[i];
             let v = (p - self.prev[i]) * self.velocity_keep;
             self.prev[i] = p;
-            self.pos[i] = p + v + self.force[i] * (self.inv_mass[i] * self.dt2);
+            self.pos[i] = p + v + self.force[i] * (self.inv_mass[i] * accel_scale);
         }
     }
 

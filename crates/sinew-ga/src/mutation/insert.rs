@@ -16,7 +16,13 @@ use crate::sampler::GeneSampler;
 pub struct InsertMutation;
 
 impl<G: Genome> Mutator<G> for InsertMutation {
-    fn mutate<S>(&self, genome: &mut G, bounds: LengthBounds, sampler: &S, rng: &mut SinewRng) -> bool
+    fn mutate<S>(
+        &self,
+        genome: &mut G,
+        bounds: LengthBounds,
+        sampler: &S,
+        rng: &mut SinewRng,
+    ) -> bool
     where
         S: GeneSampler<G::Gene> + ?Sized,
     {

@@ -24,7 +24,13 @@ pub trait Mutator<G: Genome> {
     /// and new genes from `sampler`. Returns `true` if the operator applied
     /// (`false` when it was skipped, e.g. an insert at the maximum length;
     /// a skipped operator draws nothing).
-    fn mutate<S>(&self, genome: &mut G, bounds: LengthBounds, sampler: &S, rng: &mut SinewRng) -> bool
+    fn mutate<S>(
+        &self,
+        genome: &mut G,
+        bounds: LengthBounds,
+        sampler: &S,
+        rng: &mut SinewRng,
+    ) -> bool
     where
         S: GeneSampler<G::Gene> + ?Sized;
 }
@@ -78,7 +84,13 @@ impl MutationRates {
     /// Applies the mutators to one child in the fixed order insert, remove,
     /// replace, swap. Each draws `rng.chance(rate)`, then (if it fires) the
     /// mutator's own draws. Returns how many mutators applied (`0..=4`).
-    pub fn apply<G, S>(&self, genome: &mut G, bounds: LengthBounds, sampler: &S, rng: &mut SinewRng) -> u32
+    pub fn apply<G, S>(
+        &self,
+        genome: &mut G,
+        bounds: LengthBounds,
+        sampler: &S,
+        rng: &mut SinewRng,
+    ) -> u32
     where
         G: Genome,
         S: GeneSampler<G::Gene> + ?Sized,
@@ -152,7 +164,10 @@ mod tests {
         let mut rng = SinewRng::from_seed(2);
         let before = rng.state();
         let mut g = vec![1u32, 2, 3];
-        assert_eq!(rates.apply(&mut g, LengthBounds::default(), &gene, &mut rng), 0);
+        assert_eq!(
+            rates.apply(&mut g, LengthBounds::default(), &gene, &mut rng),
+            0
+        );
         assert_eq!(g, vec![1, 2, 3]);
         assert_eq!(rng.state(), before);
     }
@@ -183,13 +198,19 @@ mod tests {
         rates.swap = 1.5;
         assert!(matches!(
             rates.validate(),
-            Err(GaConfigError::OutOfRange { field: "mutation.swap", .. })
+            Err(GaConfigError::OutOfRange {
+                field: "mutation.swap",
+                ..
+            })
         ));
         rates.swap = 0.0;
         rates.insert = f64::NAN;
         assert!(matches!(
             rates.validate(),
-            Err(GaConfigError::OutOfRange { field: "mutation.insert", .. })
+            Err(GaConfigError::OutOfRange {
+                field: "mutation.insert",
+                ..
+            })
         ));
     }
 }

@@ -15,7 +15,13 @@ use crate::sampler::GeneSampler;
 pub struct RemoveMutation;
 
 impl<G: Genome> Mutator<G> for RemoveMutation {
-    fn mutate<S>(&self, genome: &mut G, bounds: LengthBounds, _sampler: &S, rng: &mut SinewRng) -> bool
+    fn mutate<S>(
+        &self,
+        genome: &mut G,
+        bounds: LengthBounds,
+        _sampler: &S,
+        rng: &mut SinewRng,
+    ) -> bool
     where
         S: GeneSampler<G::Gene> + ?Sized,
     {

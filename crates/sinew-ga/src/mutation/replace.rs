@@ -16,7 +16,13 @@ use crate::sampler::GeneSampler;
 pub struct ReplaceMutation;
 
 impl<G: Genome> Mutator<G> for ReplaceMutation {
-    fn mutate<S>(&self, genome: &mut G, _bounds: LengthBounds, sampler: &S, rng: &mut SinewRng) -> bool
+    fn mutate<S>(
+        &self,
+        genome: &mut G,
+        _bounds: LengthBounds,
+        sampler: &S,
+        rng: &mut SinewRng,
+    ) -> bool
     where
         S: GeneSampler<G::Gene> + ?Sized,
     {

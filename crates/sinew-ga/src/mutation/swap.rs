@@ -17,7 +17,13 @@ use crate::sampler::GeneSampler;
 pub struct SwapMutation;
 
 impl<G: Genome> Mutator<G> for SwapMutation {
-    fn mutate<S>(&self, genome: &mut G, _bounds: LengthBounds, _sampler: &S, rng: &mut SinewRng) -> bool
+    fn mutate<S>(
+        &self,
+        genome: &mut G,
+        _bounds: LengthBounds,
+        _sampler: &S,
+        rng: &mut SinewRng,
+    ) -> bool
     where
         S: GeneSampler<G::Gene> + ?Sized,
     {

@@ -135,7 +135,10 @@ mod tests {
         // avg 2.5, c*avg 3: a = 0.2 * 2.5 / 1.5 = 1/3, b = 2.5 * (4 - 3) / 1.5 = 5/3.
         let w = LinearScaling::default().weights(&[1.0, 2.0, 3.0, 4.0]);
         // The power-of-two normaliser here is 1/4; compare proportions.
-        assert_close(&normalised(&w), &normalised(&[2.0, 7.0 / 3.0, 8.0 / 3.0, 3.0]));
+        assert_close(
+            &normalised(&w),
+            &normalised(&[2.0, 7.0 / 3.0, 8.0 / 3.0, 3.0]),
+        );
         let mean: f64 = w.iter().sum::<f64>() / 4.0;
         let best = w[3];
         assert!((best / mean - 1.2).abs() < 1e-12);
@@ -151,11 +154,14 @@ mod tests {
         assert_eq!(w[0], 0.0);
         let delta = 9.2 - 2.0;
         let expected_top = (10.0 - 2.0) * 9.2 / delta;
-        assert_close(&normalised(&w), &normalised(&{
-            let mut e = vec![expected_top; 9];
-            e.insert(0, 0.0);
-            e
-        }));
+        assert_close(
+            &normalised(&w),
+            &normalised(&{
+                let mut e = vec![expected_top; 9];
+                e.insert(0, 0.0);
+                e
+            }),
+        );
     }
 
     #[test]
@@ -175,7 +181,10 @@ mod tests {
     #[test]
     fn tiny_and_huge_fitness_work() {
         let tiny = LinearScaling::default().weights(&[1e-300, 2e-300, 3e-300, 4e-300]);
-        assert_close(&normalised(&tiny), &normalised(&[2.0, 7.0 / 3.0, 8.0 / 3.0, 3.0]));
+        assert_close(
+            &normalised(&tiny),
+            &normalised(&[2.0, 7.0 / 3.0, 8.0 / 3.0, 3.0]),
+        );
         let huge = LinearScaling::default().weights(&[-f64::MAX, f64::MAX, 0.0]);
         assert!(huge.iter().all(|w| w.is_finite()));
         assert!(huge[1] > huge[2] && huge[2] >= huge[0]);
@@ -183,12 +192,21 @@ mod tests {
 
     #[test]
     fn non_finite_gets_zero() {
-        let w = LinearScaling::default().weights(&[1.0, f64::NAN, 4.0, f64::NEG_INFINITY, f64::INFINITY]);
+        let w = LinearScaling::default().weights(&[
+            1.0,
+            f64::NAN,
+            4.0,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+        ]);
         assert_eq!(w[1], 0.0);
         assert_eq!(w[3], 0.0);
         assert_eq!(w[4], 0.0);
         assert!(w[2] > w[0] && w[0] > 0.0);
-        assert_eq!(LinearScaling::default().weights(&[f64::NAN; 2]), vec![0.0; 2]);
+        assert_eq!(
+            LinearScaling::default().weights(&[f64::NAN; 2]),
+            vec![0.0; 2]
+        );
     }
 
     #[test]
@@ -196,7 +214,10 @@ mod tests {
         for bad in [1.0, 0.5, f64::NAN, f64::INFINITY] {
             assert!(matches!(
                 LinearScaling::new(bad),
-                Err(GaConfigError::OutOfRange { field: "linear_scaling_multiplier", .. })
+                Err(GaConfigError::OutOfRange {
+                    field: "linear_scaling_multiplier",
+                    ..
+                })
             ));
         }
         assert_eq!(LinearScaling::new(2.0).unwrap().multiplier(), 2.0);

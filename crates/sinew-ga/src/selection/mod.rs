@@ -56,7 +56,9 @@ impl Wheel {
         let fallback = if total > 0.0 && total.is_finite() {
             Vec::new()
         } else {
-            let finite: Vec<usize> = (0..fitness.len()).filter(|&i| fitness[i].is_finite()).collect();
+            let finite: Vec<usize> = (0..fitness.len())
+                .filter(|&i| fitness[i].is_finite())
+                .collect();
             if finite.is_empty() {
                 (0..weights.len()).collect()
             } else {
@@ -88,7 +90,12 @@ pub(crate) mod test_support {
     use sinew_rng::SinewRng;
 
     /// Frequencies of each index over `draws` selections.
-    pub(crate) fn frequencies(selection: &dyn Selection, fitness: &[f64], draws: usize, seed: u64) -> Vec<f64> {
+    pub(crate) fn frequencies(
+        selection: &dyn Selection,
+        fitness: &[f64],
+        draws: usize,
+        seed: u64,
+    ) -> Vec<f64> {
         let mut rng = SinewRng::from_seed(seed);
         let picks = selection.select(fitness, draws, &mut rng);
         assert_eq!(picks.len(), draws);
@@ -103,7 +110,10 @@ pub(crate) mod test_support {
     /// Asserts every frequency is within `tolerance` of its expectation.
     pub(crate) fn assert_frequencies(actual: &[f64], expected: &[f64], tolerance: f64) {
         for (i, (a, e)) in actual.iter().zip(expected).enumerate() {
-            assert!((a - e).abs() <= tolerance, "index {i}: {a} vs {e} (all: {actual:?})");
+            assert!(
+                (a - e).abs() <= tolerance,
+                "index {i}: {a} vs {e} (all: {actual:?})"
+            );
         }
     }
 }

@@ -27,7 +27,9 @@ impl RankSelection {
         let mut start = 0;
         while start < order.len() {
             let mut end = start + 1;
-            while end < order.len() && compare_fitness(fitness[order[end]], fitness[order[start]]).is_eq() {
+            while end < order.len()
+                && compare_fitness(fitness[order[end]], fitness[order[start]]).is_eq()
+            {
                 end += 1;
             }
             // Positions start..end hold ranks start+1..=end; their mean is (start + 1 + end) / 2.
@@ -59,7 +61,10 @@ mod tests {
 
     #[test]
     fn ranks_with_ties_and_non_finite() {
-        assert_eq!(RankSelection::ranks(&[10.0, -5.0, 3.0, 7.0]), vec![4.0, 1.0, 2.0, 3.0]);
+        assert_eq!(
+            RankSelection::ranks(&[10.0, -5.0, 3.0, 7.0]),
+            vec![4.0, 1.0, 2.0, 3.0]
+        );
         assert_eq!(
             RankSelection::ranks(&[2.0, f64::NAN, 2.0, 9.0, f64::NEG_INFINITY]),
             vec![3.5, 1.5, 3.5, 5.0, 1.5]

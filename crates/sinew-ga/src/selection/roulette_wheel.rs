@@ -60,7 +60,12 @@ mod tests {
     fn linear_scaled_frequency_follows_scaled_weights() {
         // Weights 2, 7/3, 8/3, 3 (sum 10).
         let f = [1.0, 2.0, 3.0, 4.0];
-        let freq = frequencies(&RouletteWheelSelection::default(), &f, DRAWS, 2);
+        let freq = frequencies(
+            &RouletteWheelSelection::<LinearScaling>::default(),
+            &f,
+            DRAWS,
+            2,
+        );
         assert_frequencies(&freq, &[0.2, 0.7 / 3.0, 0.8 / 3.0, 0.3], TOLERANCE);
     }
 
@@ -68,14 +73,24 @@ mod tests {
     fn all_negative_fitness_is_selectable() {
         // Scaled weights 1.2, 1.4, 1.6, 1.8 (sum 6).
         let f = [-4.0, -3.0, -2.0, -1.0];
-        let freq = frequencies(&RouletteWheelSelection::default(), &f, DRAWS, 3);
+        let freq = frequencies(
+            &RouletteWheelSelection::<LinearScaling>::default(),
+            &f,
+            DRAWS,
+            3,
+        );
         assert_frequencies(&freq, &[0.2, 1.4 / 6.0, 1.6 / 6.0, 0.3], TOLERANCE);
     }
 
     #[test]
     fn all_equal_fitness_is_uniform() {
         let f = [5.0; 4];
-        let freq = frequencies(&RouletteWheelSelection::default(), &f, DRAWS, 4);
+        let freq = frequencies(
+            &RouletteWheelSelection::<LinearScaling>::default(),
+            &f,
+            DRAWS,
+            4,
+        );
         assert_frequencies(&freq, &[0.25; 4], TOLERANCE);
     }
 
@@ -93,7 +108,12 @@ mod tests {
         let freq = frequencies(&RouletteWheelSelection::new(NoScaling), &f, DRAWS, 6);
         assert_frequencies(&freq, &[0.5, 0.5, 0.0], TOLERANCE);
         let all_bad = [f64::NAN; 2];
-        let freq = frequencies(&RouletteWheelSelection::default(), &all_bad, DRAWS, 6);
+        let freq = frequencies(
+            &RouletteWheelSelection::<LinearScaling>::default(),
+            &all_bad,
+            DRAWS,
+            6,
+        );
         assert_frequencies(&freq, &[0.5, 0.5], TOLERANCE);
     }
 
@@ -115,6 +135,10 @@ mod tests {
             assert_eq!(pick, expected);
         }
         assert_eq!(rng.state(), probe.state());
-        assert!(RouletteWheelSelection::default().select(&[], 3, &mut rng).is_empty());
+        assert!(
+            RouletteWheelSelection::<LinearScaling>::default()
+                .select(&[], 3, &mut rng)
+                .is_empty()
+        );
     }
 }

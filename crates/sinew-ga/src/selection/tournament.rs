@@ -76,7 +76,11 @@ mod tests {
         // 2-tournament with probability (2r - 1) / 16.
         let f = [10.0, -5.0, 3.0, 7.0];
         let freq = frequencies(&TournamentSelection::default(), &f, 100_000, 1);
-        assert_frequencies(&freq, &[7.0 / 16.0, 1.0 / 16.0, 3.0 / 16.0, 5.0 / 16.0], 0.01);
+        assert_frequencies(
+            &freq,
+            &[7.0 / 16.0, 1.0 / 16.0, 3.0 / 16.0, 5.0 / 16.0],
+            0.01,
+        );
         assert!(freq[0] > freq[3] && freq[3] > freq[2] && freq[2] > freq[1]);
     }
 
@@ -115,7 +119,10 @@ mod tests {
     fn rejects_size_zero() {
         assert!(matches!(
             TournamentSelection::new(0),
-            Err(GaConfigError::OutOfRange { field: "tournament_size", .. })
+            Err(GaConfigError::OutOfRange {
+                field: "tournament_size",
+                ..
+            })
         ));
     }
 }

@@ -1,0 +1,388 @@
+//! Physics against closed-form results. Each test states its tolerance and why.
+
+use core::f64::consts::PI;
+
+use sinew_core::{Action, ClawCommand, Creature, MuscleState, Simulation, Vec2};
+
+fn creature(toml: &str) -> Creature {
+    match Creature::from_toml(toml) {
+        Ok(c) => c,
+        Err(e) => panic!("test creature is invalid: {e:?}"),
+    }
+}
+
+#[test]
+fn free_fall_matches_closed_form() {
+    // One particle far above a floor it never reaches.
+    let c = creature(
+        r#"
+        name = "stone"
+        [world]
+        ground = -1000.0
+        [[particle]]
+        name = "p"
+        position = [0.0, 10.0]
+        mass = 2.0
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    let g = 9.81;
+    for n in 1..=1000u32 {
+        sim.step();
+        let t = f64::from(n) / 500.0;
+        let expected = 10.0 - 0.5 * g * t * t;
+        let y = sim.positions()[0].y;
+        // Verlet with the exact ½·a·dt² start integrates constant acceleration
+        // exactly; what remains is rounding, far below 1e-9 m over 1000 steps.
+        assert!((y - expected).abs() < 1e-9, "t={t}: y={y}, expected {expected}");
+        assert_eq!(sim.positions()[0].x, 0.0);
+    }
+}
+
+#[test]
+fn two_mass_spring_has_the_closed_form_period() {
+    // No gravity, no floor in reach; the spring is set to "stretched" (natural
+    // length 2L) at t = 0, so the pair oscillates about 2L with amplitude L.
+    let (m1, m2, k): (f64, f64, f64) = (1.0, 3.0, 150.0);
+    let c = creature(&format!(
+        r#"
+        name = "dumbbell"
+        [world]
+        gravity = [0.0, 0.0]
+        ground = -1000.0
+        [[particle]]
+        name = "a"
+        position = [0.0, 0.0]
+        mass = {m1}
+        [[particle]]
+        name = "b"
+        position = [0.5, 0.0]
+        mass = {m2}
+        [[spring]]
+        between = ["a", "b"]
+        stiffness = {k}
+        "#
+    ));
+    let mut sim = Simulation::new(&c);
+    sim.apply(Action::Spring {
+        index: 0,
+        state: MuscleState::Stretched,
+    });
+    let natural = 1.0;
+    let dt = sim.dt();
+    let mut last = -0.5; // length − natural at t = 0
+    let mut crossings = Vec::new();
+    for n in 1..=5000u32 {
+        sim.step();
+        let p = sim.positions();
+        let e = (p[1] - p[0]).length() - natural;
+        if last < 0.0 && e >= 0.0 {
+            // Linear interpolation of the upward zero crossing.
+            let t = (f64::from(n) - 1.0 + (-last) / (e - last)) * dt;
+            crossings.push(t);
+        }
+        last = e;
+    }
+    let mu = m1 * m2 / (m1 + m2);
+    let period = 2.0 * PI * (mu / k).sqrt();
+    assert!(crossings.len() >= 5, "only {} crossings", crossings.len());
+    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    // Verlet's period error is about (ω·dt)²/24 ≈ 4e-5 here; crossing
+    // interpolation adds < 1e-4 relative. 0.1 % covers both with margin.
+    let rel = (measured - period).abs() / period;
+    assert!(rel < 1e-3, "period {measured} s, expected {period} s (rel err {rel})");
+    // Momentum is conserved: the centre of mass does not move (rounding only).
+    let com = sim.center_of_mass();
+    let com0 = (0.5 * m2) / (m1 + m2);
+    assert!((com.x - com0).abs() < 1e-9 && com.y.abs() < 1e-12, "com moved to {com:?}");
+}
+
+const BOX: &str = r#"
+    name = "box"
+    [world]
+    friction = 0.7
+    [[particle]]
+    name = "a"
+    position = [0.0, 0.6]
+    [[particle]]
+    name = "b"
+    position = [0.4, 0.5]
+    mass = 2.0
+    [[particle]]
+    name = "c"
+    position = [0.45, 0.9]
+    [[particle]]
+    name = "d"
+    position = [0.05, 1.0]
+    mass = 0.5
+    [[bone]]
+    between = ["a", "b"]
+    [[bone]]
+    between = ["b", "c"]
+    [[bone]]
+    between = ["c", "d"]
+    [[bone]]
+    between = ["d", "a"]
+    [[bone]]
+    between = ["a", "c"]
+    [[bone]]
+    between = ["b", "d"]
+"#;
+
+#[test]
+fn dropped_rigid_body_comes_to_rest_on_the_floor() {
+    let c = creature(BOX);
+    let rest: Vec<f64> = c.bones().iter().map(|b| b.length).collect();
+    let mut sim = Simulation::new(&c);
+    for _ in 0..2500 {
+        sim.step();
+        // Contacts are the last projection of every relaxation pass, so no
+        // particle ever ends a step below the floor: exactly, not approximately.
+        for p in sim.positions() {
+            assert!(p.y >= 0.0, "particle below the floor: {p:?}");
+        }
+    }
+    assert!(!sim.is_unstable());
+    // After 5 s the body is at rest: every speed below 1 mm/s.
+    for v in sim.velocities() {
+        assert!(v.length() < 1e-3, "still moving at {v:?}");
+    }
+    // Bones keep their lengths: 10 relaxation passes leave residuals of
+    // micrometres on a resting body; 1e-4 m is 0.025 % of the shortest bone.
+    for (b, r) in c.bones().iter().zip(&rest) {
+        let p = sim.positions();
+        let len = (p[b.b] - p[b.a]).length();
+        assert!((len - r).abs() < 1e-4, "bone {}-{}: {len} vs rest {r}", b.a, b.b);
+    }
+    // It rests on the floor, not above it: the lowest particle touches.
+    let lowest = sim.positions().iter().map(|p| p.y).fold(f64::INFINITY, f64::min);
+    assert!(lowest.abs() < 1e-6, "lowest particle at {lowest}");
+}
+
+#[test]
+fn passive_undamped_body_does_not_gain_energy() {
+    // Frictionless floor, no damping: energy can only be lost by inelastic
+    // contact, never gained. The Verlet velocity estimate lags by half a step,
+    // so the measured energy dips slightly below the true one; any *growth*
+    // beyond rounding (1e-9 of E0) would mean the integrator injects energy.
+    let c = creature(&BOX.replace("friction = 0.7", "friction = 0.0"));
+    let mut sim = Simulation::new(&c);
+    let e0 = sim.mechanical_energy();
+    let mut max_e = e0;
+    for _ in 0..2500 {
+        sim.step();
+        max_e = max_e.max(sim.mechanical_energy());
+    }
+    assert!(max_e <= e0 * (1.0 + 1e-9), "energy grew from {e0} to {max_e}");
+    assert!(sim.mechanical_energy() > 0.0);
+}
+
+const LEG: &str = r#"
+    name = "leg"
+    [world]
+    friction = 1.0
+    [[particle]]
+    name = "foot"
+    position = [0.0, 0.0]
+    [[particle]]
+    name = "knee"
+    position = [0.3, 0.3]
+    [[particle]]
+    name = "hip"
+    position = [0.6, 0.3]
+    [[bone]]
+    between = ["foot", "knee"]
+    [[bone]]
+    between = ["knee", "hip"]
+    [[joint]]
+    particles = ["foot", "knee", "hip"]
+    min_angle = -60.0
+    max_angle = 60.0
+    [[spring]]
+    name = "push"
+    between = ["foot", "hip"]
+    stiffness = 800.0
+    [[claw]]
+    particle = "foot"
+"#;
+
+#[test]
+fn gripping_claw_does_not_move() {
+    let c = creature(LEG);
+    let mut sim = Simulation::new(&c);
+    let claw = c.claws()[0].particle;
+    sim.apply(Action::Claw {
+        index: 0,
+        command: ClawCommand::Grip,
+    });
+    let anchor = sim.claw_anchors()[0].expect("the foot touches the floor, so it anchors at once");
+    // Stretch and contract the muscle hard while gripping: the foot must stay
+    // exactly (bit for bit) where it gripped.
+    for n in 0..1500 {
+        let state = if (n / 100) % 2 == 0 {
+            MuscleState::Stretched
+        } else {
+            MuscleState::Contracted
+        };
+        sim.apply(Action::Spring { index: 0, state });
+        sim.step();
+        assert_eq!(sim.positions()[claw], anchor, "step {n}");
+    }
+    // Released, the foot moves again under the same loads.
+    sim.apply(Action::Claw {
+        index: 0,
+        command: ClawCommand::Release,
+    });
+    assert!(sim.claw_anchors()[0].is_none());
+    sim.apply(Action::Spring {
+        index: 0,
+        state: MuscleState::Stretched,
+    });
+    for _ in 0..200 {
+        sim.step();
+    }
+    assert_ne!(sim.positions()[claw], anchor);
+}
+
+#[test]
+fn sticky_claw_in_the_air_is_unaffected() {
+    let air = LEG.replace("position = [0.0, 0.0]", "position = [0.0, 1.0]")
+        .replace("position = [0.3, 0.3]", "position = [0.3, 1.3]")
+        .replace("position = [0.6, 0.3]", "position = [0.6, 1.3]");
+    let c = creature(&air);
+    let mut gripping = Simulation::new(&c);
+    let mut free = Simulation::new(&c);
+    gripping.apply(Action::Claw {
+        index: 0,
+        command: ClawCommand::Grip,
+    });
+    // In the air, a sticky claw moves exactly like a released one...
+    for _ in 0..100 {
+        gripping.step();
+        free.step();
+        assert_eq!(gripping.positions(), free.positions());
+    }
+    assert!(gripping.claw_anchors()[0].is_none());
+    // ...until it lands, where it anchors.
+    for _ in 0..500 {
+        gripping.step();
+    }
+    assert!(gripping.claw_anchors()[0].is_some());
+}
+
+#[test]
+fn joint_limits_hold_against_a_muscle() {
+    // Contracting the foot–hip spring folds the knee; the joint stops it at 60°.
+    let c = creature(LEG);
+    let mut sim = Simulation::new(&c);
+    sim.apply(Action::Spring {
+        index: 0,
+        state: MuscleState::Contracted,
+    });
+    let joint = c.joints()[0];
+    let mut worst: f64 = 0.0;
+    for _ in 0..1500 {
+        sim.step();
+        worst = worst.max(sim.bend(joint.particles).abs());
+    }
+    let limit = joint.max_angle;
+    // Without the limit the spring (natural length 0.33 m) would fold the knee
+    // to about 130°. Relaxation is iterative, so a stiff muscle can press the
+    // joint a little past its limit within a step: 2° is the stated tolerance.
+    assert!(worst <= limit + 2f64.to_radians(), "bend reached {}°", worst.to_degrees());
+    assert!(worst >= limit - 2f64.to_radians(), "the muscle should reach the limit, reached {}°", worst.to_degrees());
+}
+
+#[test]
+fn claws_grip_walls() {
+    // A single particle with a claw pressed against a vertical wall by
+    // sideways gravity: gripping, it stays; with vertical gravity it would fall.
+    let c = creature(
+        r#"
+        name = "gecko"
+        [world]
+        gravity = [0.0, -9.81]
+        [[world.segment]]
+        from = [1.0, 0.0]
+        to = [1.0, 3.0]
+        [[particle]]
+        name = "toe"
+        position = [0.995, 2.0]
+        [[claw]]
+        particle = "toe"
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    sim.apply(Action::Claw {
+        index: 0,
+        command: ClawCommand::Grip,
+    });
+    for _ in 0..500 {
+        sim.step();
+    }
+    assert_eq!(sim.positions()[0], Vec2::new(0.995, 2.0), "the claw holds on the wall");
+    sim.apply(Action::Claw {
+        index: 0,
+        command: ClawCommand::Release,
+    });
+    for _ in 0..500 {
+        sim.step();
+    }
+    assert!(sim.positions()[0].y < 1.0, "released, it falls");
+}
+
+#[test]
+fn segments_stop_particles_from_both_sides() {
+    // A particle "falls" sideways into a two-sided wall from 20 m away (about
+    // 20 m/s, 4 cm per step at impact), once from each side. It must stop on
+    // the side it came from, resting against the wall, at every step.
+    for (start, gravity) in [(-20.0, 9.81), (20.0, -9.81)] {
+        let c = creature(&format!(
+            r#"
+            name = "pebble"
+            [world]
+            gravity = [{gravity}, 0.0]
+            ground = -100.0
+            [[world.segment]]
+            from = [0.0, -1.0]
+            to = [0.0, 1.0]
+            [[particle]]
+            name = "p"
+            position = [{start}, 0.0]
+            "#
+        ));
+        let mut sim = Simulation::new(&c);
+        for _ in 0..2000 {
+            sim.step();
+            let x = sim.positions()[0].x;
+            assert!(x * start >= 0.0, "crossed the wall: x = {x} coming from {start}");
+        }
+        assert!(sim.positions()[0].x.abs() < 1e-9, "rests against the wall");
+    }
+}
+
+#[test]
+fn a_stiff_spring_blows_up_and_is_reported_unstable() {
+    let c = creature(
+        r#"
+        name = "bomb"
+        [[particle]]
+        name = "a"
+        position = [0.0, 1.0]
+        mass = 0.001
+        [[particle]]
+        name = "b"
+        position = [0.1, 1.0]
+        mass = 0.001
+        [[spring]]
+        between = ["a", "b"]
+        stiffness = 1e9
+        "#,
+    );
+    let program = sinew_core::Program::new(vec![2], true);
+    let report = sinew_core::play(&c, &program, 2.0);
+    assert!(report.unstable, "ω·dt ≈ 2800 must blow up");
+    assert!(report.unstable_at.is_some_and(f64::is_finite));
+    assert!(report.displacement.is_finite() && report.max_height.is_finite());
+    assert!(report.steps < 1000, "the run stops when it blows up");
+}

@@ -1,0 +1,267 @@
+//! A convenience driver owning the configuration, generator and population.
+
+use serde::{Deserialize, Serialize};
+use sinew_rng::{RngState, SinewRng};
+
+use crate::breed::{initial_population, next_generation};
+use crate::config::GaConfig;
+use crate::error::GaError;
+use crate::genome::Genome;
+use crate::population::Population;
+use crate::sampler::GeneSampler;
+use crate::stats::GenerationStats;
+
+/// Everything needed to resume an [`Evolution`] bit for bit (with the same
+/// configuration and sampler).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Checkpoint<G> {
+    /// The current, not yet evaluated, population.
+    pub population: Population<G>,
+    /// The generator state after breeding `population`.
+    pub rng: RngState,
+    /// Cumulative fitness evaluations so far.
+    pub evaluations: u64,
+    /// `true` once the termination condition was met.
+    pub finished: bool,
+}
+
+/// A running genetic algorithm: configuration, gene sampler, generator and
+/// the current population.
+///
+/// Each [`Evolution::step`] evaluates the current population with the
+/// caller's closure (which may evaluate in parallel), records statistics and,
+/// unless the termination condition is met, breeds the next generation with
+/// [`next_generation`].
+#[derive(Clone, Debug)]
+pub struct Evolution<G, S> {
+    config: GaConfig,
+    sampler: S,
+    rng: SinewRng,
+    population: Population<G>,
+    evaluations: u64,
+    finished: bool,
+}
+
+impl<G, S> Evolution<G, S>
+where
+    G: Genome,
+    S: GeneSampler<G::Gene>,
+{
+    /// Validates `config` and creates generation 0 with [`initial_population`],
+    /// drawing from `rng`.
+    ///
+    /// # Errors
+    ///
+    /// [`GaError::Config`] for an invalid configuration.
+    pub fn new(config: GaConfig, sampler: S, mut rng: SinewRng) -> Result<Self, GaError> {
+        let individuals = initial_population(&config, &sampler, &mut rng)?;
+        Ok(Self {
+            config,
+            sampler,
+            rng,
+            population: Population::new(individuals, 0),
+            evaluations: 0,
+            finished: false,
+        })
+    }
+
+    /// Resumes from a [`Checkpoint`].
+    ///
+    /// # Errors
+    ///
+    /// [`GaError::Config`] for an invalid configuration, or
+    /// [`GaError::PopulationSizeMismatch`] if the checkpoint's population does
+    /// not have `population_size` individuals.
+    pub fn resume(
+        config: GaConfig,
+        sampler: S,
+        checkpoint: Checkpoint<G>,
+    ) -> Result<Self, GaError> {
+        config.validate()?;
+        if checkpoint.population.len() != config.population_size {
+            return Err(GaError::PopulationSizeMismatch {
+                expected: config.population_size,
+                actual: checkpoint.population.len(),
+            });
+        }
+        Ok(Self {
+            config,
+            sampler,
+            rng: SinewRng::from_state(&checkpoint.rng),
+            population: checkpoint.population,
+            evaluations: checkpoint.evaluations,
+            finished: checkpoint.finished,
+        })
+    }
+
+    /// A snapshot from which [`Evolution::resume`] continues identically.
+    #[must_use]
+    pub fn checkpoint(&self) -> Checkpoint<G> {
+        Checkpoint {
+            population: self.population.clone(),
+            rng: self.rng.state(),
+            evaluations: self.evaluations,
+            finished: self.finished,
+        }
+    }
+
+    /// The configuration.
+    #[must_use]
+    pub fn config(&self) -> &GaConfig {
+        &self.config
+    }
+
+    /// The current population (the one the next [`Evolution::step`] evaluates,
+    /// or the last evaluated one once finished).
+    #[must_use]
+    pub fn population(&self) -> &Population<G> {
+        &self.population
+    }
+
+    /// Cumulative fitness evaluations so far.
+    #[must_use]
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+
+    /// `true` once the termination condition has been met.
+    #[must_use]
+    pub fn is_finished(&self) -> bool {
+        self.finished
+    }
+
+    /// Evaluates the current generation with `evaluate` (one fitness per
+    /// individual, in order), returns its statistics, and breeds the next
+    /// generation unless the termination condition is met (then
+    /// [`Evolution::is_finished`] becomes `true` and the population is kept).
+    /// `wall_seconds` in the result is 0; the caller can time the call.
+    ///
+    /// # Errors
+    ///
+    /// [`GaError::Finished`] if called after finishing, or
+    /// [`GaError::FitnessLengthMismatch`] if `evaluate` returns the wrong
+    /// number of values; the state is then unchanged.
+    pub fn step<F>(&mut self, evaluate: F) -> Result<GenerationStats, GaError>
+    where
+        F: FnOnce(&[G]) -> Vec<f64>,
+    {
+        if self.finished {
+            return Err(GaError::Finished);
+        }
+        let individuals = &self.population.individuals;
+        let fitness = evaluate(individuals);
+        let evaluations = self.evaluations.saturating_add(individuals.len() as u64);
+        let generation = self.population.generation;
+        let stats = GenerationStats::compute(generation, individuals, &fitness, evaluations)?;
+        let next_number = generation.checked_add(1);
+        match next_number {
+            Some(number) if !self.config.termination.is_met(generation, stats.best) => {
+                let next = next_generation(
+                    &self.config,
+                    individuals,
+                    &fitness,
+                    &self.sampler,
+                    &mut self.rng,
+                )?;
+                self.population = Population::new(next, number);
+            }
+            _ => self.finished = true,
+        }
+        self.evaluations = evaluations;
+        Ok(stats)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Termination;
+    use crate::sampler::OpcodeSampler;
+
+    fn config() -> GaConfig {
+        GaConfig {
+            population_size: 12,
+            initial_min_length: 4,
+            initial_max_length: 10,
+            max_length: 20,
+            termination: Termination {
+                max_generations: Some(5),
+                target_fitness: None,
+            },
+            ..GaConfig::default()
+        }
+    }
+
+    fn sevens(pop: &[Vec<u32>]) -> Vec<f64> {
+        pop.iter()
+            .map(|g| g.iter().filter(|&&x| x == 7).count() as f64)
+            .collect()
+    }
+
+    fn sampler() -> OpcodeSampler {
+        OpcodeSampler::new(12, 1.0 / 3.0).unwrap()
+    }
+
+    #[test]
+    fn runs_max_generations_plus_one_evaluations() {
+        let mut evo = Evolution::new(config(), sampler(), SinewRng::from_seed(1)).unwrap();
+        let mut generations = Vec::new();
+        while !evo.is_finished() {
+            let stats = evo.step(sevens).unwrap();
+            generations.push(stats.generation);
+        }
+        assert_eq!(generations, vec![0, 1, 2, 3, 4, 5]);
+        assert_eq!(evo.evaluations(), 72);
+        assert_eq!(evo.step(sevens), Err(GaError::Finished));
+    }
+
+    #[test]
+    fn stops_at_target_fitness() {
+        let cfg = GaConfig {
+            termination: Termination {
+                max_generations: None,
+                target_fitness: Some(0.0),
+            },
+            ..config()
+        };
+        let mut evo = Evolution::new(cfg, sampler(), SinewRng::from_seed(1)).unwrap();
+        let stats = evo.step(sevens).unwrap();
+        assert!(stats.best >= 0.0);
+        assert!(evo.is_finished());
+    }
+
+    #[test]
+    fn bad_fitness_length_leaves_state_unchanged() {
+        let mut evo = Evolution::new(config(), sampler(), SinewRng::from_seed(1)).unwrap();
+        let before = evo.checkpoint();
+        assert!(matches!(
+            evo.step(|_: &[Vec<u32>]| vec![1.0]),
+            Err(GaError::FitnessLengthMismatch { .. })
+        ));
+        assert_eq!(evo.checkpoint(), before);
+    }
+
+    #[test]
+    fn checkpoint_resume_continues_identically() {
+        let mut a = Evolution::new(config(), sampler(), SinewRng::from_seed(3)).unwrap();
+        a.step(sevens).unwrap();
+        a.step(sevens).unwrap();
+        let mut b = Evolution::resume(config(), sampler(), a.checkpoint()).unwrap();
+        while !a.is_finished() {
+            assert_eq!(a.step(sevens).unwrap(), b.step(sevens).unwrap());
+            assert_eq!(a.population(), b.population());
+        }
+        assert!(b.is_finished());
+
+        let mut small = a.checkpoint();
+        small.population.individuals.pop();
+        assert!(matches!(
+            Evolution::resume(config(), sampler(), small),
+            Err(GaError::PopulationSizeMismatch {
+                expected: 12,
+                actual: 11
+            })
+        ));
+    }
+}
