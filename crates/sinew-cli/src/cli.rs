@@ -10,12 +10,14 @@ use clap::{Parser, Subcommand};
 #[derive(Debug, Parser)]
 #[command(name = "sinew", version, propagate_version = true)]
 #[command(after_help = "Examples:
+  sinew evolve examples/creatures/inchworm.toml --out best.json
+  sinew run examples/creatures/inchworm.toml --program best.json
+  sinew runs list
   sinew check examples/creatures/inchworm.toml
-  sinew run examples/creatures/inchworm.toml --program examples/programs/inchworm.json
   sinew program random examples/creatures/inchworm.toml --length 12 --seed 7
 
-Docs: docs/creature-format.md, docs/programs.md, docs/physics.md.
-Exit codes: 0 success, 1 failure, 2 bad input.")]
+Docs: docs/creature-format.md, docs/programs.md, docs/physics.md, docs/evolution.md.
+Exit codes: 0 success, 1 failure, 2 bad input, 130 interrupted by Ctrl-C.")]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -74,6 +76,128 @@ pub enum Command {
     /// Make or explain programs.
     #[command(subcommand)]
     Program(ProgramCommand),
+    /// Evolve a program for a creature with a genetic algorithm (the main job).
+    #[command(after_help = "Examples:
+  sinew evolve examples/creatures/inchworm.toml --out best.json
+  sinew evolve examples/creatures/hopper.toml --task jump --generations 30 --seed 7
+  sinew evolve --config my-run.toml examples/creatures/quadruped.toml --threads 2
+  sinew evolve --resume 3            # continue run 3 after a crash or Ctrl-C
+
+Every generation is committed to the run store (./sinew.db by default) with a
+checkpoint, so Ctrl-C or a crash loses at most the generation in flight, and
+--resume finishes the run exactly as if it had never stopped. The result does
+not depend on --threads. See docs/evolution.md for every setting.")]
+    Evolve(Box<EvolveArgs>),
+    /// List, show and export the runs in a run store.
+    #[command(subcommand)]
+    Runs(RunsCommand),
+}
+
+/// `sinew evolve ...`
+#[derive(Debug, clap::Args)]
+pub struct EvolveArgs {
+    /// The creature file (TOML). Not needed with --resume.
+    #[arg(required_unless_present = "resume")]
+    pub creature: Option<PathBuf>,
+    /// Continue a stored run from its last checkpoint, with its stored settings.
+    #[arg(long, value_name = "RUN_ID", conflicts_with_all = [
+        "creature", "task", "population", "generations", "target", "seconds", "seed",
+        "crossover", "mutation", "selection", "elitism", "config",
+    ])]
+    pub resume: Option<String>,
+    /// What to evolve for: walk (looped program, fitness = distance, m) or jump (played once, fitness = height gain, m).
+    #[arg(long, value_parser = ["walk", "jump"])]
+    pub task: Option<String>,
+    /// Programs per generation (>= 2). Default 60.
+    #[arg(long, short = 'n')]
+    pub population: Option<usize>,
+    /// Generations to evaluate, counting the random first one (>= 1). Default 50.
+    #[arg(long, short = 'g')]
+    pub generations: Option<u32>,
+    /// Stop early once the best fitness reaches this value (m).
+    #[arg(long)]
+    pub target: Option<f64>,
+    /// Simulated seconds per evaluation. Default 5 for walk, 3 for jump.
+    #[arg(long, short = 's')]
+    pub seconds: Option<f64>,
+    /// Seed of the run's random generator; the same seed gives the same run. Default 1.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Worker threads (0 = one per core). Never changes the result.
+    #[arg(long, short = 'j')]
+    pub threads: Option<usize>,
+    /// Crossover probability per pair, 0..=1. Default 0.9.
+    #[arg(long)]
+    pub crossover: Option<f64>,
+    /// Probability of each of the four mutators per child, 0..=1 (sets all four). Defaults 0.05 to 0.1.
+    #[arg(long)]
+    pub mutation: Option<f64>,
+    /// Parent selection: roulette (fitness-proportional, the paper's), tournament or rank.
+    #[arg(long, value_parser = ["roulette", "tournament", "rank"])]
+    pub selection: Option<String>,
+    /// Best programs copied unchanged into the next generation. Default 2.
+    #[arg(long)]
+    pub elitism: Option<usize>,
+    /// A TOML file with any of the settings (flags given here override it); see docs/evolution.md.
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
+    /// The run store (SQLite).
+    #[arg(long, default_value = "sinew.db", value_name = "PATH")]
+    pub store: PathBuf,
+    /// Write the best program to this file (plays back with `sinew run`).
+    #[arg(long, short = 'o', value_name = "BEST.json")]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object with the result and history at the end.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress output.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
+
+/// `sinew runs ...`
+#[derive(Debug, Subcommand)]
+pub enum RunsCommand {
+    /// List the runs, newest first.
+    List {
+        /// The run store (SQLite).
+        #[arg(long, default_value = "sinew.db", value_name = "PATH")]
+        store: PathBuf,
+        /// Print a JSON array instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Show one run: settings and per-generation history.
+    Show {
+        /// The run's id (from `sinew runs list`).
+        run_id: String,
+        /// The run store (SQLite).
+        #[arg(long, default_value = "sinew.db", value_name = "PATH")]
+        store: PathBuf,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Export a run's best program (JSON) or its history (CSV).
+    #[command(after_help = "Examples:
+  sinew runs export 1 --best -o best.json
+  sinew runs export 1 --history -o history.csv")]
+    Export {
+        /// The run's id.
+        run_id: String,
+        /// The run store (SQLite).
+        #[arg(long, default_value = "sinew.db", value_name = "PATH")]
+        store: PathBuf,
+        /// Export the best program of the run.
+        #[arg(long, conflicts_with = "history", required_unless_present = "history")]
+        best: bool,
+        /// Export the per-generation statistics as CSV.
+        #[arg(long)]
+        history: bool,
+        /// The file to write.
+        #[arg(long, short = 'o')]
+        output: PathBuf,
+    },
 }
 
 /// `sinew program ...`
@@ -93,7 +217,7 @@ pub enum ProgramCommand {
         #[arg(long, default_value_t = 0)]
         seed: u64,
         /// Fraction of "nothing" op-codes, 0 <= R < 1 (the paper's one third by default).
-        #[arg(long, default_value_t = sinew_core::DEFAULT_NOTHING_RATIO)]
+        #[arg(long, default_value_t = 1.0 / 3.0)]
         nothing_ratio: f64,
         /// Play once instead of looping (for jumps).
         #[arg(long)]

@@ -9,6 +9,8 @@ pub enum CliError {
     Input(Vec<miette::Report>),
     /// Anything else (I/O while writing, internal errors): exit code 1.
     Failure(miette::Report),
+    /// Nothing more to print (it was printed already): exit with this code.
+    Exit(u8),
 }
 
 /// Exit code for bad input.
@@ -46,6 +48,7 @@ impl CliError {
                 eprintln!("{r:?}");
                 ExitCode::from(EXIT_FAILURE)
             }
+            Self::Exit(code) => ExitCode::from(code),
         }
     }
 }

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use miette::{LabeledSpan, MietteDiagnostic, NamedSource, Report};
-use sinew_core::{Creature, Program};
+use sinew_core::{Creature, ProblemKind, Program};
 
 use crate::error::{CliError, CliResult};
 
@@ -43,7 +43,9 @@ pub fn load_creature(path: &Path) -> CliResult<(Creature, String)> {
                 .map(|p| {
                     let mut d = MietteDiagnostic::new(format!("{name}: {}", p.message))
                         .with_code(format!("sinew::creature::{:?}", p.kind).to_lowercase());
-                    if let Some(span) = &p.span {
+                    // Quoting the lines of a binary file would only print garbage.
+                    let quote = p.kind != ProblemKind::NotText;
+                    if let Some(span) = p.span.as_ref().filter(|_| quote) {
                         let label = if p.label.is_empty() {
                             None
                         } else {
@@ -59,7 +61,12 @@ pub fn load_creature(path: &Path) -> CliResult<(Creature, String)> {
                         .map(|(l, c)| format!(" (at {name}:{l}:{c})"))
                         .unwrap_or_default();
                     d.message.push_str(&place);
-                    Report::new(d).with_source_code(NamedSource::new(name.clone(), text.clone()))
+                    if quote {
+                        Report::new(d)
+                            .with_source_code(NamedSource::new(name.clone(), text.clone()))
+                    } else {
+                        Report::new(d)
+                    }
                 })
                 .collect();
             Err(CliError::Input(reports))
@@ -70,27 +77,63 @@ pub fn load_creature(path: &Path) -> CliResult<(Creature, String)> {
 /// Reads a program file.
 pub fn load_program(path: &Path) -> CliResult<Program> {
     let bytes = read_bytes(path, "program")?;
-    let text = String::from_utf8(bytes).map_err(|_| {
-        CliError::input(
-            format!("program file `{}` is not UTF-8 text", path.display()),
-            Some(
-                "a program is a JSON file such as {\"opcodes\": [0, 1, 2], \"loop\": true}"
-                    .to_owned(),
-            ),
-        )
-    })?;
+    let name = path.display().to_string();
+    let text = match String::from_utf8(bytes) {
+        Ok(text) => text,
+        Err(e) => {
+            let at = e.utf8_error().valid_up_to();
+            let bytes = e.as_bytes();
+            let (line, column) = line_column(&bytes[..at]);
+            let byte = bytes.get(at).copied().unwrap_or_default();
+            return Err(CliError::input(
+                format!(
+                    "{name}: the program file is not text: byte 0x{byte:02X} is not valid UTF-8 (at {name}:{line}:{column})"
+                ),
+                Some(
+                    "a program is a JSON text file such as {\"opcodes\": [0, 1, 2], \"loop\": true}"
+                        .to_owned(),
+                ),
+            ));
+        }
+    };
     Program::from_json(&text).map_err(|e| {
-        CliError::input(
-            format!(
-                "{}:{}:{}: invalid program: {}",
-                path.display(),
-                e.line,
-                e.column,
-                e.message
-            ),
-            e.help.clone(),
-        )
+        let mut d = MietteDiagnostic::new(format!(
+            "{name}: invalid program: {} (at {name}:{}:{})",
+            e.message, e.line, e.column
+        ))
+        .with_code("sinew::program");
+        if let Some(h) = &e.help {
+            d = d.with_help(h.clone());
+        }
+        let report = match offset_of(&text, e.line, e.column) {
+            Some(at) => Report::new(d.with_label(LabeledSpan::new(Some("here".to_owned()), at, 0)))
+                .with_source_code(NamedSource::new(name.clone(), text.clone())),
+            None => Report::new(d),
+        };
+        CliError::Input(vec![report])
     })
+}
+
+/// The 1-based line and column just after `before` (the valid start of a file).
+fn line_column(before: &[u8]) -> (usize, usize) {
+    let text = String::from_utf8_lossy(before);
+    let line = text.matches('\n').count() + 1;
+    let column = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// The byte offset of a 1-based line and column (as serde_json counts them), on a character boundary.
+fn offset_of(text: &str, line: usize, column: usize) -> Option<usize> {
+    let start = if line <= 1 {
+        0
+    } else {
+        text.match_indices('\n').nth(line - 2)?.0 + 1
+    };
+    let mut at = (start + column.saturating_sub(1)).min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    Some(at)
 }
 
 /// Checks a `--seconds` value: finite and in `(0, 1e6]`.

@@ -7,6 +7,8 @@
 //! - [`Program`]: the brain, a list of op-codes decoded by an [`OpcodeTable`].
 //! - [`Playback`] and [`play`]: the paper's fixed-frequency deterministic loop;
 //!   [`GameTick`] for real-time viewers.
+//! - [`Task`]: what a program is evolved for ([`Walk`], [`Jump`]) and
+//!   [`evaluate`], the pure function any worker calls to score a program.
 //!
 //! This crate does no I/O, reads no clock and has no global random state: the
 //! same inputs give bit-identical results on every run and every machine.
@@ -18,11 +20,15 @@ mod opcode;
 pub mod physics;
 mod playback;
 mod program;
+mod task;
 mod vec2;
 
 pub use creature::{Creature, CreatureError, Problem, ProblemKind};
 pub use opcode::{Action, ClawCommand, MuscleState, OpcodeTable};
 pub use physics::Simulation;
 pub use playback::{GameTick, Playback, RunReport, play, steps_for_seconds};
-pub use program::{DEFAULT_NOTHING_RATIO, Program, ProgramError, opcode_bound, random_opcode};
+pub use program::{Program, ProgramError};
+pub use task::{
+    Evaluation, Evaluator, Jump, Task, TaskKind, UNSTABLE_FITNESS, UnknownTask, Walk, evaluate,
+};
 pub use vec2::{Vec2, signed_angle, wrap_angle};

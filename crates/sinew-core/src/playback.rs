@@ -101,10 +101,15 @@ impl Playback {
 
     /// Restarts with another program on the same creature, reusing every buffer.
     pub fn restart(&mut self, program: &Program) {
+        self.restart_with(&program.opcodes, program.looped);
+    }
+
+    /// Restarts with op-codes given as a slice (for evaluators that hold genomes, not programs).
+    pub fn restart_with(&mut self, opcodes: &[u32], looped: bool) {
         self.sim.reset();
         self.opcodes.clear();
-        self.opcodes.extend_from_slice(&program.opcodes);
-        self.looped = program.looped;
+        self.opcodes.extend_from_slice(opcodes);
+        self.looped = looped;
         self.issued = 0;
         self.last_opcode = None;
         self.start_com = self.sim.center_of_mass();

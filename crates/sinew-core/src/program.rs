@@ -1,10 +1,10 @@
 //! Programs: the creature's brain, a variable-length list of op-codes played looped or once.
 
-use serde::{Deserialize, Serialize};
-use sinew_rng::SinewRng;
+use core::fmt;
 
-/// The paper's share of "nothing" op-codes in random programs: one third.
-pub const DEFAULT_NOTHING_RATIO: f64 = 1.0 / 3.0;
+use serde::de::value::MapAccessDeserializer;
+use serde::de::{MapAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize};
 
 /// An animation program.
 ///
@@ -38,6 +38,112 @@ pub struct ProgramError {
     pub help: Option<String>,
 }
 
+/// The example every program hint shows.
+const EXAMPLE: &str = r#"{"opcodes": [0, 1, 2], "loop": true}"#;
+
+/// Reads a program only from a JSON object: serde's derived `Deserialize`
+/// would also take a bare array such as `[[1, 2], true]`, which is never what
+/// the user meant.
+struct ProgramObject;
+
+impl<'de> Visitor<'de> for ProgramObject {
+    type Value = Program;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a program object")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Program, A::Error> {
+        Program::deserialize(MapAccessDeserializer::new(map))
+    }
+}
+
+/// Turns serde_json's error into a [`ProgramError`] in the words of the format.
+fn program_error(e: &serde_json::Error) -> ProgramError {
+    let raw = e.to_string();
+    // serde_json appends " at line L column C"; we report those separately.
+    let message = raw
+        .rsplit_once(" at line ")
+        .map_or(raw.as_str(), |(m, _)| m)
+        .to_owned();
+    // "invalid type: string \"a\", expected u32" -> ("string \"a\"", "u32").
+    let found_expected = message
+        .strip_prefix("invalid type: ")
+        .or_else(|| message.strip_prefix("invalid value: "))
+        .and_then(|rest| rest.rsplit_once(", expected "))
+        .map(|(found, expected)| (json_value(found), expected.to_owned()));
+    let (message, help) = match found_expected {
+        Some((found, expected)) if expected == "u32" => (
+            format!(
+                "op-code {found} is not a whole number from 0 to {}",
+                u32::MAX
+            ),
+            format!(
+                "op-codes are whole numbers from 0 to {}; anything at or above the creature's op-code count means \"nothing\"",
+                u32::MAX
+            ),
+        ),
+        Some((found, expected)) if expected == "a sequence" => (
+            format!("`opcodes` must be a list of whole numbers, not {found}"),
+            "write the op-codes in square brackets, e.g. \"opcodes\": [0, 1, 2]".to_owned(),
+        ),
+        Some((found, expected)) if expected == "a boolean" => (
+            format!("`loop` must be true or false, not {found}"),
+            "write \"loop\": true to repeat the program, or \"loop\": false to play it once"
+                .to_owned(),
+        ),
+        Some((found, _)) => {
+            let help = if found == "a list" {
+                format!("put the op-codes in an object under \"opcodes\": {EXAMPLE}")
+            } else {
+                format!("write the program as {EXAMPLE}")
+            };
+            (
+                format!("a program must be a JSON object, not {found}"),
+                help,
+            )
+        }
+        None if message.contains("unknown field") => (
+            message.replace("unknown field", "unknown key"),
+            "a program has only the keys `opcodes` and `loop`".to_owned(),
+        ),
+        None if message.contains("missing field") => (
+            message.replace("missing field", "missing required key"),
+            format!("write the program as {EXAMPLE}"),
+        ),
+        None if message.contains("duplicate field") => (
+            message.replace("duplicate field", "duplicate key"),
+            "each key may appear only once; remove one of them".to_owned(),
+        ),
+        None => (
+            format!("not valid JSON: {message}"),
+            format!("the file must be JSON, e.g. {EXAMPLE}"),
+        ),
+    };
+    ProgramError {
+        message,
+        line: e.line(),
+        // serde_json reports column 0 when the input ends before any character.
+        column: e.column().max(1),
+        help: Some(help),
+    }
+}
+
+/// serde_json's description of a value found, as the user wrote it (`integer `-3`` → `-3`).
+fn json_value(found: &str) -> String {
+    let plain = found.replace('`', "");
+    for prefix in ["integer ", "floating point ", "boolean "] {
+        if let Some(rest) = plain.strip_prefix(prefix) {
+            return rest.to_owned();
+        }
+    }
+    match plain.as_str() {
+        "sequence" => "a list".to_owned(),
+        "map" => "an object".to_owned(),
+        _ => plain.strip_prefix("string ").unwrap_or(&plain).to_owned(),
+    }
+}
+
 impl Program {
     /// A program from op-codes.
     #[must_use]
@@ -49,36 +155,13 @@ impl Program {
     ///
     /// # Errors
     /// [`ProgramError`] for anything that is not a program object: not JSON,
-    /// unknown keys, op-codes that are negative, fractional or above `u32::MAX`.
+    /// not an object, unknown or repeated keys, op-codes that are negative,
+    /// fractional or above `u32::MAX`.
     pub fn from_json(text: &str) -> Result<Self, ProgramError> {
-        serde_json::from_str(text).map_err(|e| {
-            let raw = e.to_string();
-            // serde_json appends " at line L column C"; we report those separately.
-            let message = raw
-                .rsplit_once(" at line ")
-                .map_or(raw.as_str(), |(m, _)| m)
-                .to_owned();
-            let help = if message.contains("expected u32") {
-                Some(format!(
-                    "op-codes are whole numbers from 0 to {}; anything at or above the creature's op-code count means \"nothing\"",
-                    u32::MAX
-                ))
-            } else if message.contains("unknown field") {
-                Some("a program has only the keys `opcodes` and `loop`".to_owned())
-            } else if message.contains("missing field") {
-                Some("write the program as {\"opcodes\": [0, 1, 2], \"loop\": true}".to_owned())
-            } else if e.is_syntax() || e.is_eof() {
-                Some("the file must be JSON, e.g. {\"opcodes\": [0, 1, 2], \"loop\": true}".to_owned())
-            } else {
-                None
-            };
-            ProgramError {
-                message,
-                line: e.line(),
-                column: e.column(),
-                help,
-            }
-        })
+        let mut de = serde_json::Deserializer::from_str(text);
+        de.deserialize_map(ProgramObject)
+            .and_then(|p| de.end().map(|()| p))
+            .map_err(|e| program_error(&e))
     }
 
     /// The program as compact JSON text.
@@ -86,21 +169,6 @@ impl Program {
     pub fn to_json(&self) -> String {
         // Serializing a struct of integers and a bool cannot fail.
         serde_json::to_string(self).unwrap_or_default()
-    }
-
-    /// A random program of `length` op-codes drawn by [`random_opcode`].
-    #[must_use]
-    pub fn random(
-        rng: &mut SinewRng,
-        valid: u32,
-        nothing_ratio: f64,
-        length: usize,
-        looped: bool,
-    ) -> Self {
-        let opcodes = (0..length)
-            .map(|_| random_opcode(rng, valid, nothing_ratio))
-            .collect();
-        Self { opcodes, looped }
     }
 
     /// Number of op-codes.
@@ -114,40 +182,6 @@ impl Program {
     pub fn is_empty(&self) -> bool {
         self.opcodes.is_empty()
     }
-}
-
-/// The exclusive upper bound of random op-codes: `⌈valid / (1 − nothing_ratio)⌉`, at least 1.
-///
-/// With the paper's ratio of one third this is `⌈1.5·valid⌉`, so about a third
-/// of uniform draws from `0..bound` are "nothing". `nothing_ratio` is clamped
-/// to `[0, 0.999]`.
-#[must_use]
-pub fn opcode_bound(valid: u32, nothing_ratio: f64) -> u32 {
-    if valid == 0 {
-        return 1;
-    }
-    let ratio = if nothing_ratio.is_nan() {
-        0.0
-    } else {
-        nothing_ratio.clamp(0.0, 0.999)
-    };
-    let bound = libm::ceil(f64::from(valid) / (1.0 - ratio));
-    // The bound is at most 1000 × u32::MAX; saturate rather than wrap.
-    if bound >= f64::from(u32::MAX) {
-        u32::MAX
-    } else {
-        bound as u32
-    }
-}
-
-/// The paper's `MakeRandomOpCode`: uniform over `0..opcode_bound(valid, nothing_ratio)`.
-///
-/// The paper's pseudo-code reads `return 1.5 * (3*NS + 2*NC)`, which lost the
-/// word *random*: the intent, and what sinew does, is a uniform integer below
-/// that bound.
-pub fn random_opcode(rng: &mut SinewRng, valid: u32, nothing_ratio: f64) -> u32 {
-    // below() returns a value < bound <= u32::MAX.
-    rng.below(u64::from(opcode_bound(valid, nothing_ratio))) as u32
 }
 
 #[cfg(test)]
@@ -170,12 +204,13 @@ mod tests {
             (r#"{"opcodes": [1, -2]}"#, "-2"),
             (r#"{"opcodes": [1.5]}"#, "1.5"),
             (r#"{"opcodes": [4294967296]}"#, "4294967296"),
-            (r#"{"opcodes": ["a"]}"#, "string"),
-            (r#"{"opcodes": [1], "loop": 1}"#, "expected a boolean"),
-            (r#"{"opcodes": [1], "speed": 2}"#, "unknown field `speed`"),
-            (r#"{"loop": true}"#, "missing field `opcodes`"),
+            (r#"{"opcodes": ["a"]}"#, "op-code \"a\""),
+            (r#"{"opcodes": [1], "loop": 1}"#, "must be true or false"),
+            (r#"{"opcodes": [1], "speed": 2}"#, "unknown key `speed`"),
+            (r#"{"loop": true}"#, "missing required key `opcodes`"),
             ("opcodes: [1, 2]", "expected value"),
-            ("42", "expected struct Program"),
+            ("42", "must be a JSON object"),
+            ("[[1, 2], true]", "must be a JSON object"),
         ];
         for (text, needle) in cases {
             let e = Program::from_json(text).expect_err(text);
@@ -183,28 +218,5 @@ mod tests {
             assert_eq!(e.line, 1, "{text}");
             assert!(e.column >= 1, "{text}");
         }
-    }
-
-    #[test]
-    fn bound_matches_paper() {
-        // The paper's example: 2 springs and 3 claws give 12 op-codes; 1.5 × 12 = 18.
-        assert_eq!(opcode_bound(12, DEFAULT_NOTHING_RATIO), 18);
-        assert_eq!(opcode_bound(5, DEFAULT_NOTHING_RATIO), 8);
-        assert_eq!(opcode_bound(0, DEFAULT_NOTHING_RATIO), 1);
-        assert_eq!(opcode_bound(7, 0.0), 7);
-    }
-
-    #[test]
-    fn random_programs_have_a_third_nothing() {
-        let mut rng = SinewRng::from_seed(3);
-        let p = Program::random(&mut rng, 12, DEFAULT_NOTHING_RATIO, 30_000, true);
-        assert_eq!(p.len(), 30_000);
-        assert!(p.opcodes.iter().all(|&o| o < 18));
-        let nothing = p.opcodes.iter().filter(|&&o| o >= 12).count();
-        // Expected 10,000 (6/18); the binomial sigma is about 82.
-        assert!(
-            (9_600..10_400).contains(&nothing),
-            "nothing count {nothing}"
-        );
     }
 }

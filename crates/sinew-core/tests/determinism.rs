@@ -59,8 +59,10 @@ fn critter() -> Creature {
 }
 
 fn program() -> Program {
+    // 10 valid op-codes; the paper's rule draws uniformly below ⌈1.5 × 10⌉ = 15.
+    assert_eq!(critter().opcode_count(), 10);
     let mut rng = SinewRng::from_seed(2024);
-    Program::random(&mut rng, critter().opcode_count(), 1.0 / 3.0, 40, true)
+    Program::new((0..40).map(|_| rng.below(15) as u32).collect(), true)
 }
 
 /// The pinned final state hash of `CRITTER` playing `program()` for 5 s.
@@ -121,7 +123,10 @@ fn real_time_playback_equals_offline_playback() {
         tick.advance(Duration::from_nanos(frame));
         frames += 1;
     }
-    assert!(frames > 100, "the test should use many irregular frames, used {frames}");
+    assert!(
+        frames > 100,
+        "the test should use many irregular frames, used {frames}"
+    );
     assert_eq!(tick.playback().steps(), total_steps);
     assert_eq!(tick.playback().report(), offline.report());
 }

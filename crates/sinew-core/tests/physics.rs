@@ -34,7 +34,10 @@ fn free_fall_matches_closed_form() {
         let y = sim.positions()[0].y;
         // Verlet with the exact ½·a·dt² start integrates constant acceleration
         // exactly; what remains is rounding, far below 1e-9 m over 1000 steps.
-        assert!((y - expected).abs() < 1e-9, "t={t}: y={y}, expected {expected}");
+        assert!(
+            (y - expected).abs() < 1e-9,
+            "t={t}: y={y}, expected {expected}"
+        );
         assert_eq!(sim.positions()[0].x, 0.0);
     }
 }
@@ -90,11 +93,17 @@ fn two_mass_spring_has_the_closed_form_period() {
     // Verlet's period error is about (ω·dt)²/24 ≈ 4e-5 here; crossing
     // interpolation adds < 1e-4 relative. 0.1 % covers both with margin.
     let rel = (measured - period).abs() / period;
-    assert!(rel < 1e-3, "period {measured} s, expected {period} s (rel err {rel})");
+    assert!(
+        rel < 1e-3,
+        "period {measured} s, expected {period} s (rel err {rel})"
+    );
     // Momentum is conserved: the centre of mass does not move (rounding only).
     let com = sim.center_of_mass();
     let com0 = (0.5 * m2) / (m1 + m2);
-    assert!((com.x - com0).abs() < 1e-9 && com.y.abs() < 1e-12, "com moved to {com:?}");
+    assert!(
+        (com.x - com0).abs() < 1e-9 && com.y.abs() < 1e-12,
+        "com moved to {com:?}"
+    );
 }
 
 const BOX: &str = r#"
@@ -152,10 +161,19 @@ fn dropped_rigid_body_comes_to_rest_on_the_floor() {
     for (b, r) in c.bones().iter().zip(&rest) {
         let p = sim.positions();
         let len = (p[b.b] - p[b.a]).length();
-        assert!((len - r).abs() < 1e-4, "bone {}-{}: {len} vs rest {r}", b.a, b.b);
+        assert!(
+            (len - r).abs() < 1e-4,
+            "bone {}-{}: {len} vs rest {r}",
+            b.a,
+            b.b
+        );
     }
     // It rests on the floor, not above it: the lowest particle touches.
-    let lowest = sim.positions().iter().map(|p| p.y).fold(f64::INFINITY, f64::min);
+    let lowest = sim
+        .positions()
+        .iter()
+        .map(|p| p.y)
+        .fold(f64::INFINITY, f64::min);
     assert!(lowest.abs() < 1e-6, "lowest particle at {lowest}");
 }
 
@@ -173,7 +191,10 @@ fn passive_undamped_body_does_not_gain_energy() {
         sim.step();
         max_e = max_e.max(sim.mechanical_energy());
     }
-    assert!(max_e <= e0 * (1.0 + 1e-9), "energy grew from {e0} to {max_e}");
+    assert!(
+        max_e <= e0 * (1.0 + 1e-9),
+        "energy grew from {e0} to {max_e}"
+    );
     assert!(sim.mechanical_energy() > 0.0);
 }
 
@@ -246,7 +267,8 @@ fn gripping_claw_does_not_move() {
 
 #[test]
 fn sticky_claw_in_the_air_is_unaffected() {
-    let air = LEG.replace("position = [0.0, 0.0]", "position = [0.0, 1.0]")
+    let air = LEG
+        .replace("position = [0.0, 0.0]", "position = [0.0, 1.0]")
         .replace("position = [0.3, 0.3]", "position = [0.3, 1.3]")
         .replace("position = [0.6, 0.3]", "position = [0.6, 1.3]");
     let c = creature(&air);
@@ -289,8 +311,16 @@ fn joint_limits_hold_against_a_muscle() {
     // Without the limit the spring (natural length 0.33 m) would fold the knee
     // to about 130°. Relaxation is iterative, so a stiff muscle can press the
     // joint a little past its limit within a step: 2° is the stated tolerance.
-    assert!(worst <= limit + 2f64.to_radians(), "bend reached {}°", worst.to_degrees());
-    assert!(worst >= limit - 2f64.to_radians(), "the muscle should reach the limit, reached {}°", worst.to_degrees());
+    assert!(
+        worst <= limit + 2f64.to_radians(),
+        "bend reached {}°",
+        worst.to_degrees()
+    );
+    assert!(
+        worst >= limit - 2f64.to_radians(),
+        "the muscle should reach the limit, reached {}°",
+        worst.to_degrees()
+    );
 }
 
 #[test]
@@ -320,7 +350,11 @@ fn claws_grip_walls() {
     for _ in 0..500 {
         sim.step();
     }
-    assert_eq!(sim.positions()[0], Vec2::new(0.995, 2.0), "the claw holds on the wall");
+    assert_eq!(
+        sim.positions()[0],
+        Vec2::new(0.995, 2.0),
+        "the claw holds on the wall"
+    );
     sim.apply(Action::Claw {
         index: 0,
         command: ClawCommand::Release,
@@ -355,7 +389,10 @@ fn segments_stop_particles_from_both_sides() {
         for _ in 0..2000 {
             sim.step();
             let x = sim.positions()[0].x;
-            assert!(x * start >= 0.0, "crossed the wall: x = {x} coming from {start}");
+            assert!(
+                x * start >= 0.0,
+                "crossed the wall: x = {x} coming from {start}"
+            );
         }
         assert!(sim.positions()[0].x.abs() < 1e-9, "rests against the wall");
     }

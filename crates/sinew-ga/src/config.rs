@@ -106,14 +106,14 @@ impl FromStr for ScalingKind {
 /// When to stop: after a number of generations, on reaching a target fitness,
 /// or whichever comes first. At least one must be set.
 ///
-/// The Rust default is `max_generations = Some(100)`, no target. When a
+/// The Rust default is `max_generations = Some(49)` (50 generations), no target. When a
 /// `termination` table is deserialized, a missing field means "no such limit".
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Termination {
     /// Stop once generation number `max_generations` has been evaluated
     /// (generation 0 is the initial population, so `Some(n)` evaluates
-    /// `n + 1` generations, as GALib's `nGenerations`). `0..=u32::MAX`; default `Some(100)`.
+    /// `n + 1` generations, as GALib's `nGenerations`). `0..=u32::MAX`; default `Some(49)`.
     #[serde(default)]
     pub max_generations: Option<u32>,
     /// Stop once the best fitness of an evaluated generation is `>=` this
@@ -125,7 +125,7 @@ pub struct Termination {
 impl Default for Termination {
     fn default() -> Self {
         Self {
-            max_generations: Some(100),
+            max_generations: Some(49),
             target_fitness: None,
         }
     }
@@ -170,10 +170,10 @@ impl Termination {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GaConfig {
-    /// Individuals per generation, `>= 2` (crossover works on pairs); default 100.
+    /// Individuals per generation, `>= 2` (crossover works on pairs); default 60.
     pub population_size: usize,
     /// Best individuals copied unchanged into the next generation,
-    /// `0..population_size`; default 1.
+    /// `0..population_size`; default 2.
     pub elitism: usize,
     /// Parent selection: `"roulette"`, `"tournament"` or `"rank"`; default `"roulette"`.
     pub selection: SelectionKind,
@@ -206,15 +206,16 @@ pub struct GaConfig {
     /// 1/3 (the paper's recommendation). Used to build an
     /// [`OpcodeSampler`](crate::OpcodeSampler).
     pub nothing_ratio: f64,
-    /// When to stop; default 100 generations, no target fitness.
+    /// When to stop; default after generation 49 (50 generations, 3,000
+    /// evaluations at the default population), no target fitness.
     pub termination: Termination,
 }
 
 impl Default for GaConfig {
     fn default() -> Self {
         Self {
-            population_size: 100,
-            elitism: 1,
+            population_size: 60,
+            elitism: 2,
             selection: SelectionKind::Roulette,
             scaling: ScalingKind::Linear,
             linear_scaling_multiplier: 1.2,
@@ -339,8 +340,8 @@ mod tests {
     fn defaults_are_valid_and_match_the_docs() {
         let c = GaConfig::default();
         assert_eq!(c.validate(), Ok(()));
-        assert_eq!(c.population_size, 100);
-        assert_eq!(c.elitism, 1);
+        assert_eq!(c.population_size, 60);
+        assert_eq!(c.elitism, 2);
         assert_eq!(c.selection, SelectionKind::Roulette);
         assert_eq!(c.tournament_size, 2);
         assert_eq!(c.crossover_rate, 0.9);
@@ -357,7 +358,7 @@ mod tests {
                 .all(|&r| r <= 0.1)
         );
         assert_eq!((c.min_length, c.max_length), (1, 256));
-        assert_eq!(c.termination.max_generations, Some(100));
+        assert_eq!(c.termination.max_generations, Some(49));
     }
 
     #[test]

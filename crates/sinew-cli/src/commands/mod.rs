@@ -1,8 +1,10 @@
 //! The subcommands, one file each; [`run`] dispatches to them.
 
 mod check;
+mod evolve;
 mod program;
 mod run;
+mod runs;
 mod trace;
 
 use clap::Parser;
@@ -49,6 +51,8 @@ pub fn run() -> CliResult {
         Command::Program(ProgramCommand::Explain { creature, program }) => {
             program::explain(&creature, &program)
         }
+        Command::Evolve(args) => evolve::run(&args),
+        Command::Runs(command) => runs::run(&command),
     }
 }
 

@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use sinew_core::{OpcodeTable, Program};
+use sinew_ga::{GeneSampler, OpcodeSampler};
 use sinew_rng::SinewRng;
 
 use super::{format_seconds, print_out};
@@ -19,12 +20,6 @@ pub fn random(
     nothing_ratio: f64,
     once: bool,
 ) -> CliResult {
-    if !(0.0..1.0).contains(&nothing_ratio) {
-        return Err(CliError::input(
-            format!("--nothing-ratio must be at least 0 and below 1, not {nothing_ratio}"),
-            Some("the paper's ratio is one third: --nothing-ratio 0.3333".to_owned()),
-        ));
-    }
     if length > MAX_LENGTH {
         return Err(CliError::input(
             format!("--length must be at most {MAX_LENGTH}, not {length}"),
@@ -32,14 +27,15 @@ pub fn random(
         ));
     }
     let (creature, _) = load_creature(creature)?;
+    let sampler = OpcodeSampler::new(creature.opcode_count(), nothing_ratio).map_err(|e| {
+        CliError::input(
+            format!("--nothing-ratio: {e}"),
+            Some("the paper's ratio is one third: --nothing-ratio 0.3333".to_owned()),
+        )
+    })?;
     let mut rng = SinewRng::from_seed(seed);
-    let program = Program::random(
-        &mut rng,
-        creature.opcode_count(),
-        nothing_ratio,
-        length,
-        !once,
-    );
+    let opcodes = (0..length).map(|_| sampler.sample(&mut rng)).collect();
+    let program = Program::new(opcodes, !once);
     print_out(&(program.to_json() + "\n"))
 }
 

@@ -30,8 +30,8 @@ impl Creature {
     /// # Errors
     /// A [`CreatureError`] listing every problem found, each with its byte span.
     pub fn from_toml(source: &str) -> Result<Self, CreatureError> {
-        let file: CreatureFile = toml::from_str(source).map_err(|e| toml_problem(&e))?;
-        let mut v = Validator::default();
+        let file: CreatureFile = toml::from_str(source).map_err(|e| toml_problem(&e, source))?;
+        let mut v = Validator::new(source);
         let creature = v.creature(file);
         if v.problems.is_empty() {
             Ok(creature)
@@ -47,28 +47,60 @@ impl Creature {
     /// Like [`Creature::from_toml`] for raw bytes, refusing anything that is not UTF-8 text.
     ///
     /// # Errors
-    /// [`ProblemKind::NotText`] at the first invalid byte, or any error of [`Creature::from_toml`].
+    /// [`ProblemKind::NotText`] at the first byte that is not UTF-8 or is NUL, or any error of [`Creature::from_toml`].
     pub fn from_toml_bytes(bytes: &[u8]) -> Result<Self, CreatureError> {
+        let not_text = |at: usize, what: String| {
+            // The span is empty: it sits just after the last good byte, so it
+            // is a valid offset into both the bytes and any lossy decoding of them.
+            Err(CreatureError::single(
+                Problem::new(
+                    ProblemKind::NotText,
+                    format!("the file is not text: {what}"),
+                )
+                .at(at..at, "not text")
+                .help("a creature file is a UTF-8 TOML text file; see docs/creature-format.md"),
+            ))
+        };
         match core::str::from_utf8(bytes) {
-            Ok(text) => Self::from_toml(text),
+            Ok(text) => match text.find('\0') {
+                // TOML forbids control characters; a NUL byte means a binary file.
+                Some(at) => not_text(at, format!("it has a NUL byte at offset {at}")),
+                None => Self::from_toml(text),
+            },
             Err(e) => {
                 let at = e.valid_up_to();
-                Err(CreatureError::single(
-                    Problem::new(
-                        ProblemKind::NotText,
-                        format!("the file is not UTF-8 text (invalid byte at offset {at})"),
-                    )
-                    .help("a creature file is a TOML text file; see docs/creature-format.md"),
-                ))
+                let byte = bytes.get(at).copied().unwrap_or_default();
+                not_text(
+                    at,
+                    format!("byte 0x{byte:02X} at offset {at} is not valid UTF-8"),
+                )
             }
         }
     }
 }
 
-/// Translates a TOML/serde error into a [`Problem`], with a "did you mean" for unknown keys.
-fn toml_problem(e: &toml::de::Error) -> CreatureError {
+/// Tables that the format writes as arrays of tables (`[[particle]]`), by dotted path.
+const ARRAY_TABLES: [&str; 7] = [
+    "particle",
+    "bone",
+    "joint",
+    "spring",
+    "torsion_spring",
+    "claw",
+    "world.segment",
+];
+/// Tables that the format writes once (`[world]`), by dotted path.
+const SINGLE_TABLES: [&str; 2] = ["world", "simulation"];
+
+/// Translates a TOML/serde error into a [`Problem`] that names the key, with a "did you mean" for unknown keys.
+fn toml_problem(e: &toml::de::Error, source: &str) -> CreatureError {
     let message = e.message().trim().to_owned();
     let span = e.span();
+    let text = span
+        .as_ref()
+        .and_then(|s| source.get(s.clone()))
+        .unwrap_or("");
+    let path = key_path(e);
     let problem = if let Some(rest) = message.strip_prefix("unknown field `") {
         let (key, expected) = rest.split_once('`').unwrap_or((rest, ""));
         let candidates: Vec<&str> = expected
@@ -77,28 +109,73 @@ fn toml_problem(e: &toml::de::Error) -> CreatureError {
             .step_by(2)
             .filter(|c| !c.is_empty())
             .collect();
-        let mut p = Problem::new(ProblemKind::UnknownKey, format!("unknown key `{key}`"));
+        let is_table = span
+            .as_ref()
+            .and_then(|s| source.get(..s.start))
+            .is_some_and(|before| before.ends_with('['));
+        let what = if is_table { "table" } else { "key" };
+        let p = Problem::new(
+            ProblemKind::UnknownKey,
+            format!("unknown {what} `{key}` {}", place(&path)),
+        );
         let help = match closest(key, &candidates) {
             Some(best) => format!("did you mean `{best}`?"),
-            None if candidates.is_empty() => "remove this key".to_owned(),
+            None if candidates.is_empty() => format!("remove this {what}"),
             None => format!("the keys allowed here are: {}", candidates.join(", ")),
         };
-        p = p.help(help);
-        p
+        p.help(help)
     } else if let Some(rest) = message.strip_prefix("missing field `") {
         let key = rest.split('`').next().unwrap_or(rest);
         Problem::new(
             ProblemKind::MissingKey,
-            format!("missing required key `{key}`"),
+            format!("missing required key `{key}` {}", place(&path)),
         )
         .help(format!(
             "add `{key} = ...` to this table; see docs/creature-format.md"
         ))
-    } else if message.starts_with("invalid type") || message.starts_with("invalid value") {
-        Problem::new(ProblemKind::WrongType, message.clone())
-            .help("check the value's type against docs/creature-format.md")
+    } else if let Some(p) = header_problem(text) {
+        p
+    } else if let Some(rest) = message
+        .strip_prefix("invalid type: ")
+        .or_else(|| message.strip_prefix("invalid value: "))
+    {
+        let (found, expected) = rest.rsplit_once(", expected ").unwrap_or((rest, ""));
+        let (key, within) = match path.rsplit_once('.') {
+            Some((parent, key)) => (key, format!(" {}", place(parent))),
+            None if path.is_empty() => ("value", String::new()),
+            None => (path.as_str(), String::new()),
+        };
+        let expected = describe_expected(expected, &path);
+        let found = describe_found(found);
+        if span.as_ref().is_some_and(|s| inside_list(source, s.start)) {
+            // The value is one entry of a list such as `position = [1.0, "x"]`.
+            Problem::new(
+                ProblemKind::WrongType,
+                format!("every entry of `{key}`{within} must be {expected}, but one is {found}"),
+            )
+            .help(format!(
+                "write each entry of `{key}` as {expected}; see docs/creature-format.md"
+            ))
+        } else {
+            Problem::new(
+                ProblemKind::WrongType,
+                format!("`{key}`{within} must be {expected}, not {found}"),
+            )
+            .help(format!(
+                "write `{key}` as {expected}; see docs/creature-format.md"
+            ))
+        }
+    } else if message == "duplicate key" {
+        Problem::new(
+            ProblemKind::Syntax,
+            format!("TOML syntax error: duplicate key `{text}`"),
+        )
+        .help("each key may appear only once in a table; remove one of them")
     } else {
-        Problem::new(ProblemKind::Syntax, format!("TOML syntax error: {message}"))
+        Problem::new(ProblemKind::Syntax, format!("TOML syntax error: {message}")).help(
+            "TOML is `key = value` lines, strings in double quotes, lists in [ ], and tables \
+             under [name] or [[name]] headers; see docs/creature-format.md",
+        )
     };
     let problem = match span {
         Some(s) => problem.at(s, "here"),
@@ -107,26 +184,150 @@ fn toml_problem(e: &toml::de::Error) -> CreatureError {
     CreatureError::single(problem)
 }
 
+/// The dotted key path (`particle.mass`) that toml records for a deserialization error; empty at the top level.
+fn key_path(e: &toml::de::Error) -> String {
+    // toml prints the path ("in `particle.mass`") only when it has no source text to quote.
+    let mut bare = e.clone();
+    bare.set_input(None);
+    bare.to_string()
+        .lines()
+        .find_map(|l| l.strip_prefix("in `")?.strip_suffix('`').map(str::to_owned))
+        .unwrap_or_default()
+}
+
+/// `true` when the value at `offset` follows an opening `[` after the `=` on its line (an entry of a list).
+fn inside_list(source: &str, offset: usize) -> bool {
+    let before = source.get(..offset).unwrap_or("");
+    let line = before.rsplit('\n').next().unwrap_or("");
+    line.split_once('=')
+        .is_some_and(|(_, value)| value.contains('['))
+}
+
+/// Where a key lives, for messages: "in a [[spring]] table", "in [world]", "at the top level".
+fn place(path: &str) -> String {
+    if path.is_empty() {
+        "at the top level".to_owned()
+    } else if ARRAY_TABLES.contains(&path) {
+        format!("in a [[{path}]] table")
+    } else if SINGLE_TABLES.contains(&path) {
+        format!("in [{path}]")
+    } else {
+        format!("in `{path}`")
+    }
+}
+
+/// A table header written with the wrong number of brackets (`[[world]]`, `[particle]`).
+fn header_problem(text: &str) -> Option<Problem> {
+    let inner = text.strip_prefix('[')?.strip_suffix(']')?;
+    let (double, name) = match inner.strip_prefix('[').and_then(|i| i.strip_suffix(']')) {
+        Some(name) => (true, name.trim()),
+        None => (false, inner.trim()),
+    };
+    if double && SINGLE_TABLES.contains(&name) {
+        Some(
+            Problem::new(
+                ProblemKind::WrongType,
+                format!("`{name}` is a single table, but it is written [[{name}]]"),
+            )
+            .help(format!("write the header as [{name}], and only once")),
+        )
+    } else if !double && ARRAY_TABLES.contains(&name) {
+        Some(
+            Problem::new(
+                ProblemKind::WrongType,
+                format!("`{name}` is a list of tables, but it is written [{name}]"),
+            )
+            .help(format!(
+                "write the header as [[{name}]], once for each {name}"
+            )),
+        )
+    } else {
+        None
+    }
+}
+
+/// serde's name for an expected type, in the words of the format.
+fn describe_expected(expected: &str, path: &str) -> String {
+    match expected {
+        "f64" | "f32" => "a number".to_owned(),
+        "i64" | "i32" | "u64" | "u32" => "a whole number".to_owned(),
+        "a string" => "a string in double quotes".to_owned(),
+        "a sequence" if ARRAY_TABLES.contains(&path) => {
+            format!("a list of tables, each written under a [[{path}]] header")
+        }
+        "a sequence" => "a list in square brackets".to_owned(),
+        "a map" => "a table".to_owned(),
+        e if e.starts_with("struct ") => "a table".to_owned(),
+        "" => "something else".to_owned(),
+        e => e.to_owned(),
+    }
+}
+
+/// serde's description of a value found, in the words of the format (`string "x"` → `the string "x"`).
+fn describe_found(found: &str) -> String {
+    let found = found.replace('`', "");
+    for (serde, ours) in [
+        ("string ", "the string "),
+        ("integer ", "the whole number "),
+        ("floating point ", "the number "),
+        ("boolean ", "the boolean "),
+    ] {
+        if let Some(rest) = found.strip_prefix(serde) {
+            return format!("{ours}{rest}");
+        }
+    }
+    match found.as_str() {
+        "map" => "a table".to_owned(),
+        "sequence" => "a list".to_owned(),
+        other => other.to_owned(),
+    }
+}
+
 /// The candidate most like `key`, if any is close enough to be a plausible typo.
 fn closest<'a>(key: &str, candidates: &[&'a str]) -> Option<&'a str> {
     candidates
         .iter()
         .map(|c| (strsim::damerau_levenshtein(key, c), *c))
-        .filter(|(d, c)| *d <= 2.max(c.len() / 3))
+        .filter(|(d, c)| *d <= 2.max(c.len() / 3) && *d < c.len().max(key.len()))
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
 }
 
-#[derive(Default)]
-struct Validator {
+struct Validator<'s> {
+    /// The file's text, to turn byte offsets into line numbers in messages.
+    source: &'s str,
     problems: Vec<Problem>,
     particle_index: BTreeMap<String, usize>,
+    names: Vec<String>,
     positions: Vec<Vec2>,
+    /// `false` for a particle whose position was refused (it stands in at the origin).
+    placed: Vec<bool>,
 }
 
-impl Validator {
+impl<'s> Validator<'s> {
+    fn new(source: &'s str) -> Self {
+        Self {
+            source,
+            problems: Vec::new(),
+            particle_index: BTreeMap::new(),
+            names: Vec::new(),
+            positions: Vec::new(),
+            placed: Vec::new(),
+        }
+    }
+
     fn push(&mut self, p: Problem) {
         self.problems.push(p);
+    }
+
+    /// The 1-based line of a byte offset in the source.
+    fn line_of(&self, offset: usize) -> usize {
+        let end = offset.min(self.source.len());
+        self.source.as_bytes()[..end]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1
     }
 
     fn creature(&mut self, file: CreatureFile) -> Creature {
@@ -209,11 +410,8 @@ impl Validator {
     ) {
         let explicit: Vec<Option<&Name>> = explicit.collect();
         let slots: Vec<(&mut String, String)> = slots.collect();
-        if explicit.len() != slots.len() {
-            return;
-        }
         let mut seen: BTreeMap<String, Range<usize>> = BTreeMap::new();
-        for (given, _) in explicit.iter().zip(&slots) {
+        for given in &explicit {
             if let Some(n) = given {
                 let text = n.get_ref().trim().to_owned();
                 if text.is_empty() {
@@ -223,8 +421,10 @@ impl Validator {
                             .help("give it a name or remove the `name` key to use the default"),
                     );
                 } else if let Some(first) = seen.get(&text) {
-                    let line_hint =
-                        format!("the first {kind} named `{text}` is at byte {}", first.start);
+                    let line_hint = format!(
+                        "the first {kind} named `{text}` is on line {}",
+                        self.line_of(first.start)
+                    );
                     self.push(
                         Problem::new(
                             ProblemKind::DuplicateName,
@@ -237,6 +437,10 @@ impl Validator {
                     seen.insert(text, n.span());
                 }
             }
+        }
+        // Default names need every part: with one missing, the slots no longer line up.
+        if explicit.len() != slots.len() {
+            return;
         }
         let mut taken: BTreeMap<String, ()> = seen.keys().map(|k| (k.clone(), ())).collect();
         for (i, (given, (slot, default))) in explicit.iter().zip(slots).enumerate() {
@@ -258,7 +462,7 @@ impl Validator {
     fn claw_particles_unique(&mut self, claws: &[Spanned<crate::creature::file::ClawFile>]) {
         let mut seen: BTreeMap<&str, ()> = BTreeMap::new();
         for c in claws {
-            let p = c.get_ref().particle.get_ref().as_str();
+            let p = c.get_ref().particle.get_ref().trim();
             if seen.insert(p, ()).is_some() && self.particle_index.contains_key(p) {
                 self.push(
                     Problem::new(
@@ -370,7 +574,10 @@ impl Validator {
                         ProblemKind::OutOfRange,
                         format!("{what} is {v}, but it must be a whole number from 1 to {max}"),
                     )
-                    .at(n.span(), "out of range"),
+                    .at(n.span(), "out of range")
+                    .help(format!(
+                        "set {what} to a whole number from 1 to {max}, or remove it to use the default {default}"
+                    )),
                 );
                 default
             }
@@ -478,7 +685,7 @@ impl Validator {
             let name = f.name.get_ref().trim().to_owned();
             let position = self.point(&f.position, &format!("position of particle `{name}`"));
             let mass = match &f.mass {
-                Some(m) => self.number(m, "mass").and_then(|v| {
+                Some(m) => self.number(m, &format!("mass of particle `{name}`")).and_then(|v| {
                     if v > 0.0 {
                         Some(v)
                     } else {
@@ -512,8 +719,8 @@ impl Validator {
                     )
                     .at(f.name.span(), "defined again here")
                     .help(format!(
-                        "particle names must be unique; `{name}` is first defined at byte {}",
-                        first.start
+                        "particle names must be unique; `{name}` is first defined on line {}",
+                        self.line_of(first.start)
                     )),
                 );
                 continue;
@@ -522,6 +729,8 @@ impl Validator {
             // A particle with a bad position or mass still gets an index, so
             // references to it are not reported as unknown.
             self.particle_index.insert(name.clone(), out.len());
+            self.names.push(name.clone());
+            self.placed.push(position.is_some());
             let position = position.unwrap_or(Vec2::ZERO);
             self.positions.push(position);
             out.push(Particle {
@@ -560,14 +769,7 @@ impl Validator {
                 *slot = i;
             } else {
                 ok = false;
-                let known: Vec<&str> = self.particle_index.keys().map(String::as_str).collect();
-                let help = match closest(key, &known) {
-                    Some(c) => format!("did you mean `{c}`?"),
-                    None if known.is_empty() => {
-                        "define the particle with a [[particle]] table first".to_owned()
-                    }
-                    None => format!("the particles are: {}", known.join(", ")),
-                };
+                let help = self.unknown_particle_help(key);
                 self.push(
                     Problem::new(
                         ProblemKind::UnknownParticle,
@@ -599,15 +801,35 @@ impl Validator {
         Some(out)
     }
 
+    /// "did you mean" the closest particle name, else the list of names.
+    fn unknown_particle_help(&self, key: &str) -> String {
+        let known: Vec<&str> = self.names.iter().map(String::as_str).collect();
+        match closest(key, &known) {
+            Some(c) => format!("did you mean `{c}`?"),
+            None if known.is_empty() => {
+                "define the particle with a [[particle]] table first".to_owned()
+            }
+            None => format!("the particles are: {}", known.join(", ")),
+        }
+    }
+
     fn length(&mut self, a: usize, b: usize, names: &Names, what: &str) -> Option<f64> {
+        if !(self.placed[a] && self.placed[b]) {
+            // The bad position is reported already; its stand-in says nothing about this length.
+            return None;
+        }
         let d = (self.positions[b] - self.positions[a]).length();
         if d > 0.0 {
             Some(d)
         } else {
+            let at = self.positions[a];
             self.push(
                 Problem::new(
                     ProblemKind::ZeroLength,
-                    format!("{what} has zero length: its particles start at the same position"),
+                    format!(
+                        "{what} from `{}` to `{}` has zero length: both particles start at [{}, {}]",
+                        self.names[a], self.names[b], at.x, at.y
+                    ),
                 )
                 .at(names.span(), "zero length")
                 .help("move one of the particles; rest lengths are the initial distances"),
@@ -624,8 +846,9 @@ impl Validator {
     }
 
     fn three_arms(&mut self, p: [usize; 3], names: &Names, what: &str) -> Option<()> {
-        self.length(p[0], p[1], names, what)?;
-        self.length(p[1], p[2], names, what)?;
+        let arm = format!("{what} arm");
+        self.length(p[0], p[1], names, &arm)?;
+        self.length(p[1], p[2], names, &arm)?;
         Some(())
     }
 
@@ -759,11 +982,7 @@ impl Validator {
                 particle,
             }),
             None => {
-                let known: Vec<&str> = self.particle_index.keys().map(String::as_str).collect();
-                let help = match closest(key, &known) {
-                    Some(c) => format!("did you mean `{c}`?"),
-                    None => format!("the particles are: {}", known.join(", ")),
-                };
+                let help = self.unknown_particle_help(key);
                 self.push(
                     Problem::new(
                         ProblemKind::UnknownParticle,

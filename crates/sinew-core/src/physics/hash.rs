@@ -24,7 +24,12 @@ impl StateHasher {
 
     /// Feeds a `u64` as 8 little-endian bytes.
     pub fn write_u64(&mut self, v: u64) {
-        for byte in v.to_le_bytes() {
+        self.write_bytes(&v.to_le_bytes());
+    }
+
+    /// Feeds raw bytes (used to fingerprint creature files).
+    pub fn write_bytes(&mut self, bytes: &[u8]) {
+        for &byte in bytes {
             self.state ^= u64::from(byte);
             self.state = self.state.wrapping_mul(PRIME);
         }
@@ -53,6 +58,9 @@ mod tests {
         let mut h = StateHasher::new();
         h.write_u64(0);
         assert_eq!(h.finish(), 0xa8c7_f832_281a_39c5);
+        let mut a = StateHasher::new();
+        a.write_bytes(b"a");
+        assert_eq!(a.finish(), 0xaf63_dc4c_8601_ec8c);
         let mut a = StateHasher::new();
         a.write_f64(0.0);
         let mut b = StateHasher::new();

@@ -482,7 +482,11 @@ impl Simulation {
         // steps use the Verlet `a·dt²`. Without this, a body released from
         // rest would fall as if it had started with velocity `a·dt/2`
         // (Jakobsen's plain start), an O(dt) error that never goes away.
-        let accel_scale = if self.steps == 0 { 0.5 * self.dt2 } else { self.dt2 };
+        let accel_scale = if self.steps == 0 {
+            0.5 * self.dt2
+        } else {
+            self.dt2
+        };
         for i in 0..self.pos.len() {
             if self.weight[i] == 0.0 {
                 // Anchored: stays exactly where it is, with no velocity.

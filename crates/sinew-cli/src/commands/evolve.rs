@@ -1,0 +1,398 @@
+//! `sinew evolve`: run the genetic algorithm, with progress, Ctrl-C handling and a crash-safe store.
+
+use std::io::IsTerminal;
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use sinew_core::TaskKind;
+use sinew_evolve::{
+    EvolveError, EvolveSettings, GenerationReport, Observer, Outcome, SettingsError,
+};
+use sinew_ga::SelectionKind;
+use sinew_store::{RunId, RunStatus};
+
+use super::runs::{open_store, parse_run_id, store_error};
+use super::{json_line, print_out};
+use crate::cli::EvolveArgs;
+use crate::error::{CliError, CliResult};
+use crate::input::{load_creature, read_bytes};
+
+/// Exit code after Ctrl-C (128 + SIGINT), as shells expect.
+const EXIT_INTERRUPTED: u8 = 130;
+
+pub fn run(args: &EvolveArgs) -> CliResult {
+    // Everything the user gave is checked before any work or any write.
+    let resume = args.resume.as_deref().map(parse_run_id).transpose()?;
+    let creature_input = match (&resume, &args.creature) {
+        (None, Some(path)) => {
+            let settings = settings_from_args(args)?;
+            let (creature, text) = load_creature(path)?;
+            Some((settings, creature, text, path.clone()))
+        }
+        _ => None,
+    };
+    let mut store = open_store(&args.store, false)?;
+    let stop = install_ctrl_c()?;
+    let mut observer = Progress::new(args.quiet, Arc::clone(&stop));
+    let result = match (resume, creature_input) {
+        (Some(run_id), _) => sinew_evolve::resume(&mut store, run_id, args.threads, &mut observer),
+        (None, Some((settings, _, text, _))) => {
+            sinew_evolve::start(&mut store, &text, &settings, &mut observer)
+        }
+        (None, None) => {
+            return Err(CliError::input(
+                "give a creature file to evolve, or --resume RUN_ID",
+                Some("for example: sinew evolve examples/creatures/inchworm.toml".to_owned()),
+            ));
+        }
+    };
+    observer.finish();
+    let outcome = result.map_err(|e| evolve_error(e, &args.store))?;
+    let detail = store.run(outcome.run_id).map_err(store_error)?;
+    let settings: EvolveSettings = serde_json::from_str(&detail.settings_json)
+        .map_err(|e| CliError::failure(format!("stored settings cannot be read: {e}")))?;
+    if let Some(out) = &args.out {
+        std::fs::write(out, outcome.best_program.to_json() + "\n")
+            .map_err(|e| CliError::failure(format!("could not write `{}`: {e}", out.display())))?;
+    }
+    if args.json {
+        print_out(&json_line(&ResultJson::new(
+            &outcome,
+            &detail.summary.creature_name,
+            &settings,
+        ))?)?;
+    }
+    if !args.quiet {
+        tell_how_to_watch(&outcome, &settings, args);
+    }
+    if outcome.status == RunStatus::Interrupted {
+        return Err(CliError::Exit(EXIT_INTERRUPTED));
+    }
+    Ok(())
+}
+
+/// Settings from `--config` (if any), then each flag on top.
+fn settings_from_args(args: &EvolveArgs) -> CliResult<EvolveSettings> {
+    let mut s = match &args.config {
+        Some(path) => {
+            let bytes = read_bytes(path, "config")?;
+            let text = String::from_utf8(bytes).map_err(|_| {
+                CliError::input(
+                    format!("config file `{}` is not UTF-8 text", path.display()),
+                    None,
+                )
+            })?;
+            EvolveSettings::from_toml(&text).map_err(|e| settings_error(&e, Some((path, &text))))?
+        }
+        None => EvolveSettings::default(),
+    };
+    if let Some(task) = &args.task {
+        s.task = task
+            .parse::<TaskKind>()
+            .map_err(|e| CliError::input(e.to_string(), None))?;
+    }
+    if let Some(n) = args.population {
+        s.ga.population_size = n;
+        if s.ga.elitism >= n && n >= 2 {
+            // Keep the default elitism valid for tiny populations.
+            s.ga.elitism = n / 2;
+        }
+    }
+    if let Some(g) = args.generations {
+        if g == 0 {
+            return Err(CliError::input(
+                "--generations is 0, but at least one generation must be evaluated",
+                Some("for example --generations 50".to_owned()),
+            ));
+        }
+        s.ga.termination.max_generations = Some(g - 1);
+    }
+    if let Some(t) = args.target {
+        s.ga.termination.target_fitness = Some(t);
+    }
+    if let Some(sec) = args.seconds {
+        s.seconds = Some(sec);
+    }
+    if let Some(seed) = args.seed {
+        s.seed = seed;
+    }
+    if let Some(t) = args.threads {
+        s.threads = t;
+    }
+    if let Some(p) = args.crossover {
+        s.ga.crossover_rate = p;
+    }
+    if let Some(p) = args.mutation {
+        s.ga.mutation.insert = p;
+        s.ga.mutation.remove = p;
+        s.ga.mutation.replace = p;
+        s.ga.mutation.swap = p;
+    }
+    if let Some(sel) = &args.selection {
+        s.ga.selection = sel
+            .parse::<SelectionKind>()
+            .map_err(|e| CliError::input(e.to_string(), None))?;
+    }
+    if let Some(k) = args.elitism {
+        s.ga.elitism = k;
+    }
+    s.validate().map_err(|e| settings_error(&e, None))?;
+    Ok(s)
+}
+
+fn settings_error(e: &SettingsError, file: Option<(&Path, &str)>) -> CliError {
+    let (place, help) = match (e, file) {
+        (
+            SettingsError::Parse {
+                span: Some(span), ..
+            },
+            Some((path, text)),
+        ) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            (
+                format!("{}:{line}:{col}: ", path.display()),
+                "see docs/evolution.md for every setting",
+            )
+        }
+        (_, Some((path, _))) => (
+            format!("{}: ", path.display()),
+            "see docs/evolution.md for every setting",
+        ),
+        (_, None) => (
+            String::new(),
+            "see `sinew evolve --help` and docs/evolution.md",
+        ),
+    };
+    CliError::input(
+        format!("{place}invalid setting: {e}"),
+        Some(help.to_owned()),
+    )
+}
+
+fn evolve_error(e: EvolveError, store: &Path) -> CliError {
+    match e {
+        EvolveError::Store(s) => store_error(s),
+        EvolveError::Settings(s) => settings_error(&s, None),
+        EvolveError::NotResumable { .. } | EvolveError::Creature(_) => CliError::input(
+            e.to_string(),
+            Some(format!("see `sinew runs list --store {}`", store.display())),
+        ),
+        other => CliError::failure(other.to_string()),
+    }
+}
+
+/// Ctrl-C once: stop after the current generation. Twice: exit at once (the store is still consistent).
+fn install_ctrl_c() -> CliResult<Arc<AtomicBool>> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let presses = Arc::new(AtomicU32::new(0));
+    let flag = Arc::clone(&stop);
+    ctrlc::set_handler(move || {
+        if presses.fetch_add(1, Ordering::SeqCst) == 0 {
+            flag.store(true, Ordering::SeqCst);
+            eprintln!("\nstopping after this generation (Ctrl-C again to quit now; the store stays consistent)");
+        } else {
+            std::process::exit(i32::from(EXIT_INTERRUPTED));
+        }
+    })
+    .map_err(|e| CliError::failure(format!("could not install the Ctrl-C handler: {e}")))?;
+    Ok(stop)
+}
+
+/// Progress: a bar on a terminal, one line per generation otherwise, nothing with --quiet.
+struct Progress {
+    quiet: bool,
+    bar: Option<ProgressBar>,
+    stop: Arc<AtomicBool>,
+    started: Instant,
+    evaluations_before: u64,
+}
+
+impl Progress {
+    fn new(quiet: bool, stop: Arc<AtomicBool>) -> Self {
+        Self {
+            quiet,
+            bar: None,
+            stop,
+            started: Instant::now(),
+            evaluations_before: 0,
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+impl Observer for Progress {
+    fn started(&mut self, run_id: RunId, resumed_at: u32, evaluations_before: u64) {
+        self.evaluations_before = evaluations_before;
+        if self.quiet {
+            return;
+        }
+        if resumed_at > 0 {
+            eprintln!("run {run_id}: resuming at generation {resumed_at}");
+        } else {
+            eprintln!("run {run_id}: evolving");
+        }
+        self.started = Instant::now();
+        if std::io::stderr().is_terminal() {
+            let bar = ProgressBar::new(0);
+            let style = ProgressStyle::with_template(
+                "{spinner} gen {pos}/{len} [{bar:30}] {msg} ETA {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> ");
+            bar.set_style(style);
+            bar.set_position(u64::from(resumed_at));
+            bar.enable_steady_tick(Duration::from_millis(200));
+            self.bar = Some(bar);
+        }
+    }
+
+    fn generation(&mut self, r: &GenerationReport<'_>) {
+        if self.quiet {
+            return;
+        }
+        let s = r.stats;
+        let elapsed = self.started.elapsed().as_secs_f64().max(1e-9);
+        let rate = s.evaluations.saturating_sub(self.evaluations_before) as f64 / elapsed;
+        let total = r.last_generation.map(|g| u64::from(g) + 1);
+        let msg = format!(
+            "best {:+.4}  mean {:+.4}  worst {:+.4}  {:.0} evals/s",
+            s.best, s.mean, s.worst, rate
+        );
+        match &self.bar {
+            Some(bar) => {
+                if let Some(t) = total {
+                    bar.set_length(t);
+                }
+                bar.set_position(u64::from(s.generation) + 1);
+                bar.set_message(msg);
+            }
+            None => {
+                let of = total.map(|t| format!("/{t}")).unwrap_or_default();
+                eprintln!(
+                    "gen {}{of}  {msg}  evaluations {}",
+                    s.generation + 1,
+                    s.evaluations
+                );
+            }
+        }
+    }
+
+    fn stop_requested(&self) -> bool {
+        self.stop.load(Ordering::SeqCst)
+    }
+}
+
+fn tell_how_to_watch(outcome: &Outcome, settings: &EvolveSettings, args: &EvolveArgs) {
+    let seconds = settings.resolved_seconds();
+    let status = match outcome.status {
+        RunStatus::Interrupted => "interrupted",
+        _ => "finished",
+    };
+    eprintln!(
+        "run {}: {status} after {} generations, {} evaluations; best fitness {:.4} m ({})",
+        outcome.run_id,
+        outcome.generations,
+        outcome.evaluations,
+        outcome.best_fitness,
+        settings.task.build(settings.seconds).fitness_description(),
+    );
+    let store = if args.store == Path::new("sinew.db") {
+        String::new()
+    } else {
+        format!(" --store {}", args.store.display())
+    };
+    if outcome.status == RunStatus::Interrupted {
+        eprintln!(
+            "continue it with: sinew evolve --resume {}{store}",
+            outcome.run_id
+        );
+    }
+    let creature = args
+        .creature
+        .as_ref()
+        .map_or_else(|| "CREATURE.toml".to_owned(), |p| p.display().to_string());
+    match &args.out {
+        Some(out) => eprintln!(
+            "watch it:  sinew run {creature} --program {} --seconds {seconds}",
+            out.display()
+        ),
+        None => eprintln!(
+            "watch it:  sinew runs export {}{store} --best -o best.json && sinew run {creature} --program best.json --seconds {seconds}",
+            outcome.run_id
+        ),
+    }
+}
+
+/// The `--json` result object.
+#[derive(Serialize)]
+struct ResultJson<'a> {
+    run_id: i64,
+    status: String,
+    creature: &'a str,
+    task: &'a str,
+    seconds: f64,
+    seed: u64,
+    generations: u32,
+    evaluations: u64,
+    best_fitness: f64,
+    best_program: &'a sinew_core::Program,
+    history: Vec<HistoryJson>,
+}
+
+#[derive(Serialize)]
+struct HistoryJson {
+    generation: u32,
+    best: f64,
+    mean: f64,
+    median: f64,
+    worst: f64,
+    std_dev: f64,
+    mean_length: f64,
+    diversity: u32,
+    evaluations: u64,
+    wall_seconds: f64,
+}
+
+impl<'a> ResultJson<'a> {
+    fn new(o: &'a Outcome, creature: &'a str, settings: &'a EvolveSettings) -> Self {
+        Self {
+            run_id: o.run_id.0,
+            status: o.status.to_string(),
+            creature,
+            task: settings.task.name(),
+            seconds: settings.resolved_seconds(),
+            seed: settings.seed,
+            generations: o.generations,
+            evaluations: o.evaluations,
+            best_fitness: o.best_fitness,
+            best_program: &o.best_program,
+            history: o
+                .history
+                .iter()
+                .map(|g| HistoryJson {
+                    generation: g.generation,
+                    best: g.best,
+                    mean: g.mean,
+                    median: g.median,
+                    worst: g.worst,
+                    std_dev: g.std_dev,
+                    mean_length: g.mean_length,
+                    diversity: g.diversity,
+                    evaluations: g.evaluations,
+                    wall_seconds: g.wall_seconds,
+                })
+                .collect(),
+        }
+    }
+}

@@ -1,0 +1,211 @@
+//! Tasks: what a program is evolved for, and exactly how its fitness is measured.
+//!
+//! A task fixes how a program is played (looped or once, for how long) and
+//! turns the run's measures into one fitness number, higher is better. An
+//! unstable simulation always scores [`UNSTABLE_FITNESS`] (negative
+//! infinity), the worst possible: blowing up the physics never wins.
+//!
+//! Evaluation is a pure function of (creature, op-codes, task): [`evaluate`]
+//! or, reusing buffers across many evaluations, an [`Evaluator`].
+
+use core::fmt;
+use core::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::creature::Creature;
+use crate::playback::{Playback, RunReport, steps_for_seconds};
+use crate::program::Program;
+
+/// The fitness of a run that became unstable: the worst value there is.
+pub const UNSTABLE_FITNESS: f64 = f64::NEG_INFINITY;
+
+/// A goal to evolve for.
+pub trait Task: Send + Sync + fmt::Debug {
+    /// Short name, as typed on the command line (`walk`).
+    fn name(&self) -> &'static str;
+    /// `true` if programs loop (a cycle), `false` if they play once.
+    fn looped(&self) -> bool;
+    /// Simulated time of one evaluation, s.
+    fn seconds(&self) -> f64;
+    /// The fitness of a finished run; higher is better. Never NaN.
+    fn fitness(&self, report: &RunReport) -> f64;
+    /// One sentence saying exactly what the fitness measures, with its unit.
+    fn fitness_description(&self) -> &'static str;
+}
+
+/// The paper's walking cycle: the program loops; fitness is the horizontal
+/// displacement of the centre of mass after the evaluation time, in metres
+/// (positive to the right).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Walk {
+    /// Evaluation time, s. Default 5.
+    pub seconds: f64,
+}
+
+/// The paper's jumping animation: the program plays once; fitness is the peak
+/// height gain of the centre of mass over its starting height during the
+/// evaluation time, in metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Jump {
+    /// Evaluation time, s. Default 3.
+    pub seconds: f64,
+}
+
+impl Task for Walk {
+    fn name(&self) -> &'static str {
+        "walk"
+    }
+    fn looped(&self) -> bool {
+        true
+    }
+    fn seconds(&self) -> f64 {
+        self.seconds
+    }
+    fn fitness(&self, report: &RunReport) -> f64 {
+        if report.unstable {
+            UNSTABLE_FITNESS
+        } else {
+            report.displacement
+        }
+    }
+    fn fitness_description(&self) -> &'static str {
+        "horizontal displacement of the centre of mass after the evaluation time, m (program looped)"
+    }
+}
+
+impl Task for Jump {
+    fn name(&self) -> &'static str {
+        "jump"
+    }
+    fn looped(&self) -> bool {
+        false
+    }
+    fn seconds(&self) -> f64 {
+        self.seconds
+    }
+    fn fitness(&self, report: &RunReport) -> f64 {
+        if report.unstable {
+            UNSTABLE_FITNESS
+        } else {
+            report.max_height
+        }
+    }
+    fn fitness_description(&self) -> &'static str {
+        "peak height gain of the centre of mass during the evaluation time, m (program played once)"
+    }
+}
+
+/// The built-in tasks, by name; serializes as `"walk"` or `"jump"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TaskKind {
+    /// [`Walk`].
+    Walk,
+    /// [`Jump`].
+    Jump,
+}
+
+impl TaskKind {
+    /// Every built-in task.
+    pub const ALL: [TaskKind; 2] = [TaskKind::Walk, TaskKind::Jump];
+
+    /// The default evaluation time of this task, s: 5 for walk, 3 for jump.
+    #[must_use]
+    pub fn default_seconds(self) -> f64 {
+        match self {
+            Self::Walk => 5.0,
+            Self::Jump => 3.0,
+        }
+    }
+
+    /// The task with the given evaluation time (`None`: the default).
+    #[must_use]
+    pub fn build(self, seconds: Option<f64>) -> Box<dyn Task> {
+        let seconds = seconds.unwrap_or_else(|| self.default_seconds());
+        match self {
+            Self::Walk => Box::new(Walk { seconds }),
+            Self::Jump => Box::new(Jump { seconds }),
+        }
+    }
+
+    /// The name, as typed on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Walk => "walk",
+            Self::Jump => "jump",
+        }
+    }
+}
+
+impl fmt::Display for TaskKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// An unknown task name.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown task `{0}`; the tasks are: walk, jump")]
+pub struct UnknownTask(pub String);
+
+impl FromStr for TaskKind {
+    type Err = UnknownTask;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "walk" => Ok(Self::Walk),
+            "jump" => Ok(Self::Jump),
+            other => Err(UnknownTask(other.to_owned())),
+        }
+    }
+}
+
+/// The result of one evaluation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluation {
+    /// The task's fitness; [`UNSTABLE_FITNESS`] if the run blew up.
+    pub fitness: f64,
+    /// The run's measures.
+    pub report: RunReport,
+}
+
+/// Plays `program`'s op-codes on `creature` the way `task` says and scores them.
+///
+/// The program's own `loop` flag is ignored: the task decides.
+#[must_use]
+pub fn evaluate(creature: &Creature, opcodes: &[u32], task: &dyn Task) -> Evaluation {
+    Evaluator::new(creature).evaluate(opcodes, task)
+}
+
+/// Evaluates many programs on one creature, reusing the simulation's buffers:
+/// nothing is allocated per step, and per evaluation only if a program is
+/// longer than any before it.
+#[derive(Clone, Debug)]
+pub struct Evaluator {
+    playback: Playback,
+    physics_hz: u32,
+}
+
+impl Evaluator {
+    /// An evaluator for `creature`.
+    #[must_use]
+    pub fn new(creature: &Creature) -> Self {
+        Self {
+            playback: Playback::new(creature, &Program::new(Vec::new(), true)),
+            physics_hz: creature.simulation().physics_hz,
+        }
+    }
+
+    /// Scores `opcodes` for `task`. Bit-identical to [`evaluate`] with the same arguments.
+    pub fn evaluate(&mut self, opcodes: &[u32], task: &dyn Task) -> Evaluation {
+        self.playback.restart_with(opcodes, task.looped());
+        self.playback
+            .run_steps(steps_for_seconds(task.seconds(), self.physics_hz));
+        let report = self.playback.report();
+        Evaluation {
+            fitness: task.fitness(&report),
+            report,
+        }
+    }
+}

@@ -1,0 +1,44 @@
+//! Errors of an evolution run.
+
+use sinew_store::{RunId, StoreError};
+
+/// Why a run could not start, continue or finish.
+#[derive(Debug, thiserror::Error)]
+pub enum EvolveError {
+    /// A setting is out of range.
+    #[error(transparent)]
+    Settings(#[from] crate::settings::SettingsError),
+    /// The creature text is not a valid creature.
+    #[error("the creature is invalid: {0}")]
+    Creature(#[from] sinew_core::CreatureError),
+    /// The run store failed.
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// The genetic algorithm refused its configuration or inputs.
+    #[error("genetic algorithm: {0}")]
+    Ga(#[from] sinew_ga::GaError),
+    /// The thread pool could not be built.
+    #[error("could not start {threads} worker threads: {message}")]
+    Threads {
+        /// Threads asked for.
+        threads: usize,
+        /// What the OS said.
+        message: String,
+    },
+    /// A stored run cannot be resumed.
+    #[error("run {run_id} cannot be resumed: {reason}")]
+    NotResumable {
+        /// The run.
+        run_id: RunId,
+        /// Why not.
+        reason: String,
+    },
+    /// Every program of a generation made the simulation unstable.
+    #[error(
+        "every program in generation {generation} made the simulation unstable, so there is nothing to select from; the creature is probably too stiff for the time step: lower spring stiffness, raise masses, add damping or [simulation] iterations (check it with `sinew run`)"
+    )]
+    AllUnstable {
+        /// The generation.
+        generation: u32,
+    },
+}

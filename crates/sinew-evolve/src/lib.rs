@@ -1,0 +1,23 @@
+//! Evolution runs: the genetic algorithm driving parallel, deterministic
+//! evaluation of programs on a creature, with every generation checkpointed
+//! in the run store so a run survives a crash and resumes bit for bit.
+//!
+//! - [`EvolveSettings`]: every setting of a run (task, time, seed, threads,
+//!   and the GA's [`GaConfig`](sinew_ga::GaConfig)), read from TOML with
+//!   [`EvolveSettings::from_toml`] and checked with [`EvolveSettings::validate`].
+//! - [`evaluate_population`]: the fitness of many programs at once on a rayon
+//!   pool; the result does not depend on the number of threads.
+//! - [`start`] and [`resume`]: run generations, record each one (statistics,
+//!   best program, checkpoint) in one transaction, and report progress to an
+//!   [`Observer`], which can also ask the run to stop after a generation.
+#![warn(missing_docs)]
+
+mod error;
+mod evaluate;
+mod run;
+mod settings;
+
+pub use error::EvolveError;
+pub use evaluate::{evaluate_population, thread_pool};
+pub use run::{GenerationReport, Observer, Outcome, best_generation, creature_hash, resume, start};
+pub use settings::{EvolveSettings, SettingsError};

@@ -1,0 +1,227 @@
+//! End-to-end runs: thread-count invariance, interrupt and resume, instability, GA against random search.
+
+use std::path::PathBuf;
+
+use sinew_core::{Creature, TaskKind, evaluate};
+use sinew_evolve::{EvolveError, EvolveSettings, GenerationReport, Observer, resume, start};
+use sinew_ga::{OpcodeSampler, random_genome};
+use sinew_rng::SinewRng;
+use sinew_store::{RunStatus, Store};
+
+fn example(name: &str) -> String {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/creatures")
+        .join(format!("{name}.toml"));
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn small_settings(threads: usize) -> EvolveSettings {
+    let mut s = EvolveSettings {
+        seed: 42,
+        threads,
+        seconds: Some(2.0),
+        ..EvolveSettings::default()
+    };
+    s.ga.population_size = 16;
+    s.ga.termination.max_generations = Some(5);
+    s
+}
+
+struct Quiet;
+impl Observer for Quiet {
+    fn generation(&mut self, _: &GenerationReport<'_>) {}
+}
+
+/// Asks to stop after `after` generations have been reported.
+struct StopAfter {
+    after: u32,
+    seen: u32,
+}
+impl Observer for StopAfter {
+    fn generation(&mut self, _: &GenerationReport<'_>) {
+        self.seen += 1;
+    }
+    fn stop_requested(&self) -> bool {
+        self.seen >= self.after
+    }
+}
+
+fn store() -> (tempfile::TempDir, Store) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let store = Store::open(dir.path().join("runs.db")).expect("new store");
+    (dir, store)
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let text = example("inchworm");
+    let mut outcomes = Vec::new();
+    for threads in [1, 2, 8] {
+        let (_dir, mut store) = store();
+        let o = start(&mut store, &text, &small_settings(threads), &mut Quiet).expect("runs");
+        assert_eq!(o.status, RunStatus::Finished);
+        outcomes.push(o);
+    }
+    for o in &outcomes[1..] {
+        assert_eq!(o.best_program, outcomes[0].best_program);
+        assert_eq!(o.best_fitness.to_bits(), outcomes[0].best_fitness.to_bits());
+        let strip = |h: &[sinew_store::GenerationRecord]| {
+            h.iter()
+                .map(|g| {
+                    (
+                        g.generation,
+                        g.best.to_bits(),
+                        g.mean.to_bits(),
+                        g.worst.to_bits(),
+                        g.best_program_json.clone(),
+                    )
+                })
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(strip(&o.history), strip(&outcomes[0].history));
+    }
+    assert_eq!(outcomes[0].generations, 6);
+    assert_eq!(outcomes[0].evaluations, 6 * 16);
+}
+
+#[test]
+fn the_best_program_plays_back_to_the_reported_fitness() {
+    let text = example("inchworm");
+    let (_dir, mut store) = store();
+    let settings = small_settings(2);
+    let o = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
+    let creature = Creature::from_toml(&text).expect("valid");
+    let task = settings.task.build(settings.seconds);
+    let replay = evaluate(&creature, &o.best_program.opcodes, task.as_ref());
+    assert_eq!(replay.fitness.to_bits(), o.best_fitness.to_bits());
+    assert!(o.best_program.looped, "walk programs loop");
+}
+
+#[test]
+fn an_interrupted_run_resumes_to_the_identical_result() {
+    let text = example("inchworm");
+    let (_dir, mut store) = store();
+    let uninterrupted = start(&mut store, &text, &small_settings(2), &mut Quiet).expect("runs");
+
+    let mut stopper = StopAfter { after: 2, seen: 0 };
+    let partial = start(&mut store, &text, &small_settings(2), &mut stopper).expect("runs");
+    assert_eq!(partial.status, RunStatus::Interrupted);
+    assert_eq!(partial.generations, 2);
+    assert_eq!(
+        store.run(partial.run_id).expect("stored").summary.status,
+        RunStatus::Interrupted
+    );
+
+    // Resume with a different thread count: the result must not change.
+    let resumed = resume(&mut store, partial.run_id, Some(1), &mut Quiet).expect("resumes");
+    assert_eq!(resumed.status, RunStatus::Finished);
+    assert_eq!(resumed.best_program, uninterrupted.best_program);
+    assert_eq!(
+        resumed.best_fitness.to_bits(),
+        uninterrupted.best_fitness.to_bits()
+    );
+    assert_eq!(resumed.history.len(), uninterrupted.history.len());
+    for (a, b) in resumed.history.iter().zip(&uninterrupted.history) {
+        assert_eq!(
+            (a.generation, a.best.to_bits(), a.mean.to_bits()),
+            (b.generation, b.best.to_bits(), b.mean.to_bits())
+        );
+        assert_eq!(a.best_program_json, b.best_program_json);
+    }
+    // A finished run cannot be resumed.
+    assert!(matches!(
+        resume(&mut store, partial.run_id, None, &mut Quiet),
+        Err(EvolveError::NotResumable { .. })
+    ));
+}
+
+#[test]
+fn a_creature_that_always_blows_up_is_reported_not_evolved() {
+    let bomb = r#"
+        name = "bomb"
+        [[particle]]
+        name = "a"
+        position = [0.0, 1.0]
+        mass = 0.001
+        [[particle]]
+        name = "b"
+        position = [0.1, 1.0]
+        mass = 0.001
+        [[spring]]
+        between = ["a", "b"]
+        stiffness = 1e9
+    "#;
+    let (_dir, mut store) = store();
+    let mut settings = small_settings(1);
+    // With no "nothing" op-codes every random program sets the spring's
+    // state within its first few op-codes; either new natural length puts a
+    // k = 1e9 N/m spring on 1 g masses out of balance, which blows up.
+    settings.ga.nothing_ratio = 0.0;
+    let result = start(&mut store, bomb, &settings, &mut Quiet);
+    match result {
+        Err(EvolveError::AllUnstable { generation }) => assert_eq!(generation, 0),
+        other => panic!("expected AllUnstable, got {other:?}"),
+    }
+    let runs = store.list_runs().expect("listed");
+    assert_eq!(runs[0].status, RunStatus::Interrupted);
+}
+
+#[test]
+fn bad_settings_are_refused_before_anything_is_written() {
+    let (_dir, mut store) = store();
+    let mut s = small_settings(1);
+    s.ga.crossover_rate = 1.5;
+    assert!(matches!(
+        start(&mut store, &example("inchworm"), &s, &mut Quiet),
+        Err(EvolveError::Settings(_))
+    ));
+    assert!(matches!(
+        start(&mut store, "name = 3", &small_settings(1), &mut Quiet),
+        Err(EvolveError::Creature(_))
+    ));
+    assert!(store.list_runs().expect("listed").is_empty());
+}
+
+/// Best of `n` random programs drawn like the GA's initial population.
+fn random_search_best(text: &str, settings: &EvolveSettings, n: usize) -> f64 {
+    let creature = Creature::from_toml(text).expect("valid");
+    let sampler = OpcodeSampler::new(creature.opcode_count(), settings.ga.nothing_ratio)
+        .expect("valid ratio");
+    let task = settings.task.build(settings.seconds);
+    let mut rng = SinewRng::from_seed(settings.seed ^ 0x5eed);
+    (0..n)
+        .map(|_| {
+            let genome: Vec<u32> = random_genome(
+                settings.ga.initial_min_length,
+                settings.ga.initial_max_length,
+                &sampler,
+                &mut rng,
+            );
+            evaluate(&creature, &genome, task.as_ref()).fitness
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[test]
+fn the_ga_beats_random_search_at_equal_evaluations() {
+    for (name, task) in [("inchworm", TaskKind::Walk), ("biped", TaskKind::Walk)] {
+        let text = example(name);
+        let mut settings = EvolveSettings {
+            task,
+            seed: 7,
+            threads: 2,
+            ..EvolveSettings::default()
+        };
+        settings.ga.population_size = 30;
+        settings.ga.termination.max_generations = Some(19);
+        let (_dir, mut store) = store();
+        let ga = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
+        assert_eq!(ga.evaluations, 600);
+        let random = random_search_best(&text, &settings, 600);
+        assert!(
+            ga.best_fitness > random,
+            "{name}: GA best {} should beat random search best {random} at 600 evaluations",
+            ga.best_fitness
+        );
+    }
+}
