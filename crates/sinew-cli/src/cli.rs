@@ -47,7 +47,12 @@ pub enum Command {
         #[arg(long, short = 'p')]
         program: PathBuf,
         /// Simulated time to play, in seconds (0 < S <= 1000000).
-        #[arg(long, short = 's', default_value_t = 5.0)]
+        #[arg(
+            long,
+            short = 's',
+            default_value_t = 5.0,
+            allow_negative_numbers = true
+        )]
         seconds: f64,
         /// Print one JSON object instead of text.
         #[arg(long)]
@@ -64,7 +69,12 @@ pub enum Command {
         #[arg(long, short = 'p')]
         program: PathBuf,
         /// Simulated time to play, in seconds.
-        #[arg(long, short = 's', default_value_t = 5.0)]
+        #[arg(
+            long,
+            short = 's',
+            default_value_t = 5.0,
+            allow_negative_numbers = true
+        )]
         seconds: f64,
         /// Write a row every N physics steps (1 = every step). The start (t = 0) is always written.
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
@@ -115,10 +125,10 @@ pub struct EvolveArgs {
     #[arg(long, short = 'g')]
     pub generations: Option<u32>,
     /// Stop early once the best fitness reaches this value (m).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub target: Option<f64>,
     /// Simulated seconds per evaluation. Default 5 for walk, 3 for jump.
-    #[arg(long, short = 's')]
+    #[arg(long, short = 's', allow_negative_numbers = true)]
     pub seconds: Option<f64>,
     /// Seed of the run's random generator; the same seed gives the same run. Default 1.
     #[arg(long)]
@@ -127,10 +137,10 @@ pub struct EvolveArgs {
     #[arg(long, short = 'j')]
     pub threads: Option<usize>,
     /// Crossover probability per pair, 0..=1. Default 0.9.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub crossover: Option<f64>,
     /// Probability of each of the four mutators per child, 0..=1 (sets all four). Defaults 0.05 to 0.1.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub mutation: Option<f64>,
     /// Parent selection: roulette (fitness-proportional, the paper's), tournament or rank.
     #[arg(long, value_parser = ["roulette", "tournament", "rank"])]
@@ -217,7 +227,7 @@ pub enum ProgramCommand {
         #[arg(long, default_value_t = 0)]
         seed: u64,
         /// Fraction of "nothing" op-codes, 0 <= R < 1 (the paper's one third by default).
-        #[arg(long, default_value_t = 1.0 / 3.0)]
+        #[arg(long, default_value_t = 1.0 / 3.0, allow_negative_numbers = true)]
         nothing_ratio: f64,
         /// Play once instead of looping (for jumps).
         #[arg(long)]

@@ -1,0 +1,367 @@
+//! `sinew evolve` and `sinew runs` end to end: crash (SIGKILL) and Ctrl-C (SIGINT) recovery,
+//! playback of the result, concurrent readers, and refusal of bad settings.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+use sinew_store::Store;
+
+fn sinew() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_sinew"))
+}
+
+fn inchworm() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/creatures/inchworm.toml")
+}
+
+/// Settings small enough to run in a second or two, big enough to be interrupted mid-run.
+const SMALL: &[&str] = &[
+    "--population",
+    "16",
+    "--generations",
+    "60",
+    "--seconds",
+    "0.5",
+    "--seed",
+    "5",
+];
+
+fn run_ok(cmd: &mut Command) -> Output {
+    let out = cmd.output().expect("sinew runs");
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstderr: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn json(out: &Output) -> Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout is not JSON ({e}): {}",
+            String::from_utf8_lossy(&out.stdout)
+        )
+    })
+}
+
+fn evolve_json(store: &Path, extra: &[&str]) -> Value {
+    let out = run_ok(
+        sinew()
+            .arg("evolve")
+            .arg(inchworm())
+            .args(SMALL)
+            .args(extra)
+            .arg("--store")
+            .arg(store)
+            .args(["--json", "--quiet"]),
+    );
+    json(&out)
+}
+
+/// The parts of a result that must be identical between an interrupted-and-resumed run and an uninterrupted one.
+fn essence(v: &Value) -> Value {
+    let history: Vec<Value> = v["history"]
+        .as_array()
+        .expect("history")
+        .iter()
+        .map(|g| {
+            serde_json::json!([
+                g["generation"],
+                g["best"],
+                g["mean"],
+                g["median"],
+                g["worst"],
+                g["diversity"],
+                g["evaluations"]
+            ])
+        })
+        .collect();
+    serde_json::json!({
+        "generations": v["generations"],
+        "evaluations": v["evaluations"],
+        "best_fitness": v["best_fitness"],
+        "best_program": v["best_program"],
+        "history": history,
+    })
+}
+
+/// Waits until the store shows at least `n` generations of run 1, polling read-only.
+fn wait_for_generations(store: &Path, n: u32, child: &mut std::process::Child) {
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        if let Ok(s) = Store::open_read_only(store) {
+            if let Ok(runs) = s.list_runs() {
+                if runs.first().is_some_and(|r| r.generations_done >= n) {
+                    return;
+                }
+            }
+        }
+        if let Ok(Some(status)) = child.try_wait() {
+            panic!("sinew evolve ended ({status}) before reaching generation {n}");
+        }
+        assert!(Instant::now() < deadline, "no progress within 120 s");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+fn spawn_evolve(store: &Path) -> std::process::Child {
+    sinew()
+        .arg("evolve")
+        .arg(inchworm())
+        .args(SMALL)
+        .arg("--store")
+        .arg(store)
+        .args(["--json", "--quiet"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawns")
+}
+
+#[test]
+fn sigkill_loses_at_most_one_generation_and_resume_is_bit_identical() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let reference = evolve_json(&dir.path().join("reference.db"), &[]);
+
+    let store = dir.path().join("killed.db");
+    let mut child = spawn_evolve(&store);
+    wait_for_generations(&store, 3, &mut child);
+    child.kill().expect("SIGKILL");
+    let _ = child.wait();
+
+    let before = Store::open_read_only(&store)
+        .expect("store survives")
+        .list_runs()
+        .expect("runs");
+    assert_eq!(before.len(), 1);
+    let done = before[0].generations_done;
+    assert!(
+        done >= 3 && done < 60,
+        "killed mid-run, at {done} generations"
+    );
+    assert_eq!(
+        before[0].status.to_string(),
+        "running",
+        "a killed run is left as running"
+    );
+
+    let resumed = json(&run_ok(
+        sinew()
+            .args([
+                "evolve",
+                "--resume",
+                "1",
+                "--json",
+                "--quiet",
+                "--threads",
+                "1",
+                "--store",
+            ])
+            .arg(&store),
+    ));
+    assert_eq!(resumed["status"], "finished");
+    assert_eq!(essence(&resumed), essence(&reference));
+}
+
+#[test]
+fn ctrl_c_stops_after_the_generation_marks_the_run_interrupted_and_resumes() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let reference = evolve_json(&dir.path().join("reference.db"), &[]);
+    let store = dir.path().join("interrupted.db");
+    let mut child = spawn_evolve(&store);
+    wait_for_generations(&store, 2, &mut child);
+    let pid = child.id().to_string();
+    let sent = Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .expect("kill runs");
+    assert!(sent.success());
+    let status = child.wait().expect("exits");
+    assert_eq!(status.code(), Some(130), "Ctrl-C exits with 130");
+    let runs = Store::open_read_only(&store)
+        .expect("store")
+        .list_runs()
+        .expect("runs");
+    assert_eq!(runs[0].status.to_string(), "interrupted");
+    assert!(runs[0].generations_done < 60);
+
+    let resumed = json(&run_ok(
+        sinew()
+            .args(["evolve", "--resume", "1", "--json", "--quiet", "--store"])
+            .arg(&store),
+    ));
+    assert_eq!(essence(&resumed), essence(&reference));
+}
+
+#[test]
+fn the_best_program_plays_back_to_the_reported_fitness_and_exports() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let store = dir.path().join("s.db");
+    let best = dir.path().join("best.json");
+    let result = evolve_json(&store, &["--out", best.to_str().expect("utf-8 path")]);
+    assert!(result["run_id"].as_i64().is_some());
+    assert_eq!(result["history"].as_array().map(Vec::len), Some(60));
+    for key in ["generation", "best", "mean", "worst"] {
+        assert!(result["history"][0][key].is_number(), "history has {key}");
+    }
+    let played = json(&run_ok(
+        sinew()
+            .arg("run")
+            .arg(inchworm())
+            .arg("--program")
+            .arg(&best)
+            .args(["--seconds", "0.5", "--json"]),
+    ));
+    assert_eq!(
+        played["displacement"], result["best_fitness"],
+        "sinew run reproduces the fitness exactly"
+    );
+
+    // runs list / show / export.
+    let list = json(&run_ok(
+        sinew()
+            .args(["runs", "list", "--json", "--store"])
+            .arg(&store),
+    ));
+    let row = &list[0];
+    assert_eq!(row["run_id"], result["run_id"]);
+    assert_eq!(row["status"], "finished");
+    assert_eq!(row["generations_done"], 60);
+    assert_eq!(row["creature"], "inchworm");
+    assert_eq!(row["task"], "walk");
+    assert_eq!(row["best_fitness"], result["best_fitness"]);
+
+    let show = json(&run_ok(
+        sinew()
+            .args(["runs", "show", "1", "--json", "--store"])
+            .arg(&store),
+    ));
+    assert_eq!(show["settings"]["ga"]["population_size"], 16);
+    assert_eq!(show["history"].as_array().map(Vec::len), Some(60));
+
+    let exported = dir.path().join("exported.json");
+    run_ok(
+        sinew()
+            .args(["runs", "export", "1", "--best", "-o"])
+            .arg(&exported)
+            .arg("--store")
+            .arg(&store),
+    );
+    assert_eq!(
+        std::fs::read_to_string(&exported).expect("written").trim(),
+        std::fs::read_to_string(&best).expect("written").trim()
+    );
+    let csv = dir.path().join("history.csv");
+    run_ok(
+        sinew()
+            .args(["runs", "export", "1", "--history", "-o"])
+            .arg(&csv)
+            .arg("--store")
+            .arg(&store),
+    );
+    let text = std::fs::read_to_string(&csv).expect("written");
+    assert!(text.starts_with("generation,best,mean,median,worst"));
+    assert_eq!(text.lines().count(), 61);
+}
+
+#[test]
+fn a_reader_can_list_while_a_run_evolves() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let store = dir.path().join("shared.db");
+    let mut child = spawn_evolve(&store);
+    wait_for_generations(&store, 1, &mut child);
+    let list = json(&run_ok(
+        sinew()
+            .args(["runs", "list", "--json", "--store"])
+            .arg(&store),
+    ));
+    assert_eq!(list[0]["run_id"], 1);
+    let status = child.wait().expect("finishes");
+    assert!(status.success());
+}
+
+fn expect_refusal(args: &[&str], needle: &str) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let store = dir.path().join("never.db");
+    let out = sinew()
+        .arg("evolve")
+        .arg(inchworm())
+        .args(args)
+        .arg("--store")
+        .arg(&store)
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert!(
+        stderr.contains(needle),
+        "{args:?}: stderr lacks {needle:?}: {stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(
+        !store.exists(),
+        "{args:?}: nothing may be written before the settings are checked"
+    );
+}
+
+#[test]
+fn bad_settings_are_refused_before_any_work() {
+    expect_refusal(&["--population", "0"], "population_size");
+    expect_refusal(&["--generations", "0"], "--generations");
+    expect_refusal(&["--generations", "-3"], "-3");
+    expect_refusal(&["--crossover", "1.5"], "crossover_rate");
+    expect_refusal(&["--mutation", "-0.1"], "mutation");
+    expect_refusal(&["--task", "swim"], "swim");
+    expect_refusal(&["--selection", "lottery"], "lottery");
+    expect_refusal(&["--elitism", "60"], "elitism");
+    expect_refusal(&["--seconds", "0"], "seconds");
+    expect_refusal(
+        &["--config", "/nonexistent/run.toml"],
+        "could not read config file",
+    );
+    let dir = tempfile::tempdir().expect("temp dir");
+    let config = dir.path().join("run.toml");
+    std::fs::write(&config, "task = \"walk\"\n[ga]\npopulaton_size = 10\n").expect("written");
+    expect_refusal(
+        &["--config", config.to_str().expect("utf-8")],
+        "populaton_size",
+    );
+    expect_refusal(
+        &["--config", config.to_str().expect("utf-8")],
+        "run.toml:3:1",
+    );
+}
+
+#[test]
+fn a_file_that_is_not_a_store_is_refused_and_left_untouched() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let notes = dir.path().join("notes.txt");
+    std::fs::write(&notes, "my notes, not a database\n").expect("written");
+    let out = sinew()
+        .arg("evolve")
+        .arg(inchworm())
+        .args(SMALL)
+        .arg("--store")
+        .arg(&notes)
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        std::fs::read_to_string(&notes).expect("still there"),
+        "my notes, not a database\n"
+    );
+    let out = sinew()
+        .args(["runs", "show", "7", "--store"])
+        .arg(dir.path().join("missing.db"))
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        !dir.path().join("missing.db").exists(),
+        "reading commands never create a store"
+    );
+}
