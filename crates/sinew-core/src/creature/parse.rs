@@ -411,31 +411,29 @@ impl<'s> Validator<'s> {
         let explicit: Vec<Option<&Name>> = explicit.collect();
         let slots: Vec<(&mut String, String)> = slots.collect();
         let mut seen: BTreeMap<String, Range<usize>> = BTreeMap::new();
-        for given in &explicit {
-            if let Some(n) = given {
-                let text = n.get_ref().trim().to_owned();
-                if text.is_empty() {
-                    self.push(
-                        Problem::new(ProblemKind::OutOfRange, format!("empty {kind} name"))
-                            .at(n.span(), "empty")
-                            .help("give it a name or remove the `name` key to use the default"),
-                    );
-                } else if let Some(first) = seen.get(&text) {
-                    let line_hint = format!(
-                        "the first {kind} named `{text}` is on line {}",
-                        self.line_of(first.start)
-                    );
-                    self.push(
-                        Problem::new(
-                            ProblemKind::DuplicateName,
-                            format!("duplicate {kind} name `{text}`"),
-                        )
-                        .at(n.span(), "used again here")
-                        .help(format!("{line_hint}; names of {kind}s must be unique")),
-                    );
-                } else {
-                    seen.insert(text, n.span());
-                }
+        for n in explicit.iter().flatten() {
+            let text = n.get_ref().trim().to_owned();
+            if text.is_empty() {
+                self.push(
+                    Problem::new(ProblemKind::OutOfRange, format!("empty {kind} name"))
+                        .at(n.span(), "empty")
+                        .help("give it a name or remove the `name` key to use the default"),
+                );
+            } else if let Some(first) = seen.get(&text) {
+                let line_hint = format!(
+                    "the first {kind} named `{text}` is on line {}",
+                    self.line_of(first.start)
+                );
+                self.push(
+                    Problem::new(
+                        ProblemKind::DuplicateName,
+                        format!("duplicate {kind} name `{text}`"),
+                    )
+                    .at(n.span(), "used again here")
+                    .help(format!("{line_hint}; names of {kind}s must be unique")),
+                );
+            } else {
+                seen.insert(text, n.span());
             }
         }
         // Default names need every part: with one missing, the slots no longer line up.
