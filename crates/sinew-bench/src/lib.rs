@@ -1,0 +1,2 @@
+//! Benchmarks (work in progress).
+#![warn(missing_docs)]

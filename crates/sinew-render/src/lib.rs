@@ -1,0 +1,2 @@
+//! Rendering (work in progress).
+#![warn(missing_docs)]

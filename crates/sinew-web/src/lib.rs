@@ -1,0 +1,2 @@
+//! Web app (work in progress).
+#![warn(missing_docs)]
