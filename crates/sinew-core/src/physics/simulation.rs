@@ -44,9 +44,14 @@ const EPSILON_LENGTH: f64 = 1.0e-12;
 struct BoneConstraint {
     a: usize,
     b: usize,
-    rest: f64,
+    /// Rest length squared, m².
+    rest2: f64,
 }
 
+/// A joint limit, with the allowed range also stored as a cone (mid-angle
+/// direction and the cosine of the half-width) so the common case, a bend
+/// inside its limits, is decided with a few multiplications instead of an
+/// `atan2`. The angle itself is computed only when the limit is violated.
 #[derive(Clone, Copy, Debug)]
 struct JointConstraint {
     a: usize,
@@ -54,6 +59,40 @@ struct JointConstraint {
     c: usize,
     min: f64,
     max: f64,
+    cos_mid: f64,
+    sin_mid: f64,
+    cos_half: f64,
+}
+
+impl JointConstraint {
+    fn new(particles: [usize; 3], min: f64, max: f64) -> Self {
+        let mid = 0.5 * (min + max);
+        let half = 0.5 * (max - min);
+        Self {
+            a: particles[0],
+            b: particles[1],
+            c: particles[2],
+            min,
+            max,
+            cos_mid: libm::cos(mid),
+            sin_mid: libm::sin(mid),
+            cos_half: libm::cos(half),
+        }
+    }
+
+    /// `true` when the bend whose (cosine, sine) direction is `(dot, cross)`
+    /// (unnormalised) lies within the limits: `cos(θ − mid) >= cos(half)`,
+    /// tested without a square root by comparing squares with signs.
+    fn contains(&self, dot: f64, cross: f64) -> bool {
+        let proj = dot * self.cos_mid + cross * self.sin_mid;
+        let r2 = dot * dot + cross * cross;
+        let bound2 = self.cos_half * self.cos_half * r2;
+        if self.cos_half >= 0.0 {
+            proj >= 0.0 && proj * proj >= bound2
+        } else {
+            proj >= 0.0 || proj * proj <= bound2
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -191,19 +230,13 @@ impl Simulation {
                 .map(|b| BoneConstraint {
                     a: b.a,
                     b: b.b,
-                    rest: b.length,
+                    rest2: b.length * b.length,
                 })
                 .collect(),
             joints: creature
                 .joints()
                 .iter()
-                .map(|j| JointConstraint {
-                    a: j.particles[0],
-                    b: j.particles[1],
-                    c: j.particles[2],
-                    min: j.min_angle,
-                    max: j.max_angle,
-                })
+                .map(|j| JointConstraint::new(j.particles, j.min_angle, j.max_angle))
                 .collect(),
             springs: creature
                 .springs()
@@ -500,6 +533,12 @@ impl Simulation {
         }
     }
 
+    /// Bones use Jakobsen's square-root-free projection: the correction factor
+    /// `(d² − r²)/(d² + r²)` replaces the exact `1 − r/|d|`. Both are 0 exactly
+    /// when `|d| = r`, so the fixed point the passes converge to is the same;
+    /// they differ by `O(ε²)` for a bone stretched by a fraction `ε`, which only
+    /// changes how fast the passes converge, not where. It saves a square root
+    /// per bone per pass.
     fn relax_bones(&mut self) {
         for b in &self.bones {
             let (wa, wb) = (self.weight[b.a], self.weight[b.b]);
@@ -508,11 +547,8 @@ impl Simulation {
                 continue;
             }
             let d = self.pos[b.b] - self.pos[b.a];
-            let len = d.length();
-            if len < EPSILON_LENGTH {
-                continue;
-            }
-            let k = (len - b.rest) / (len * wsum);
+            let d2 = d.length_squared();
+            let k = (d2 - b.rest2) / ((d2 + b.rest2) * wsum);
             self.pos[b.a] += d * (wa * k);
             self.pos[b.b] -= d * (wb * k);
         }
@@ -521,12 +557,13 @@ impl Simulation {
     fn relax_joints(&mut self) {
         for j in &self.joints {
             let (pa, pb, pc) = (self.pos[j.a], self.pos[j.b], self.pos[j.c]);
+            let (d1, d2) = (pb - pa, pc - pb);
+            if j.contains(d1.dot(d2), d1.cross(d2)) {
+                continue;
+            }
             let Some((theta, ga, gb, gc)) = angle_gradients(pa, pb, pc) else {
                 continue;
             };
-            if theta >= j.min && theta <= j.max {
-                continue;
-            }
             // Distance to each limit the short way round; move to the nearer one.
             let to_min = wrap_angle(theta - j.min);
             let to_max = wrap_angle(theta - j.max);
@@ -620,11 +657,12 @@ impl Simulation {
 
     fn is_sane(&self) -> bool {
         let max_step = MAX_SPEED * self.dt;
+        let max_step2 = max_step * max_step;
         self.pos.iter().zip(&self.prev).all(|(p, q)| {
             // Written so that NaN fails every comparison and so counts as insane.
             p.x.abs() <= MAX_COORDINATE
                 && p.y.abs() <= MAX_COORDINATE
-                && (*p - *q).length() <= max_step
+                && (*p - *q).length_squared() <= max_step2
         })
     }
 
