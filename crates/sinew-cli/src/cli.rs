@@ -115,8 +115,8 @@ pub struct EvolveArgs {
         "crossover", "mutation", "selection", "elitism", "config",
     ])]
     pub resume: Option<String>,
-    /// What to evolve for: walk (looped program, fitness = distance, m) or jump (played once, fitness = height gain, m).
-    #[arg(long, value_parser = ["walk", "jump"])]
+    /// What to evolve for: walk (looped, fitness = distance, m), jump (played once, fitness = peak height gain, m) or climb (looped, fitness = final height gain, m).
+    #[arg(long, value_parser = ["walk", "jump", "climb"])]
     pub task: Option<String>,
     /// Programs per generation (>= 2). Default 60.
     #[arg(long, short = 'n')]

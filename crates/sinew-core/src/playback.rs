@@ -36,6 +36,8 @@ pub struct RunReport {
     pub displacement: f64,
     /// Peak height gain of the centre of mass over its start, m, `>= 0`.
     pub max_height: f64,
+    /// Height gain of the centre of mass at the end over its start, m (negative if it ends lower).
+    pub height_gain: f64,
     /// `true` when the simulation became unstable; the measures are then those of the last stable step.
     pub unstable: bool,
     /// Simulated time at which it became unstable, s.
@@ -207,6 +209,7 @@ impl Playback {
             opcodes_issued: self.issued,
             displacement: self.last_com.x - self.start_com.x,
             max_height: self.max_height,
+            height_gain: self.last_com.y - self.start_com.y,
             unstable: self.unstable_at.is_some(),
             unstable_at: self.unstable_at.map(|s| s as f64 / self.physics_hz as f64),
             state_hash: self.sim.state_hash(),

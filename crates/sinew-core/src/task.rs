@@ -52,6 +52,37 @@ pub struct Jump {
     pub seconds: f64,
 }
 
+/// Climbing: the program loops; fitness is the height gain of the centre of
+/// mass at the end of the evaluation time over its start, in metres: a
+/// climber must stay up, not just leap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Climb {
+    /// Evaluation time, s. Default 5.
+    pub seconds: f64,
+}
+
+impl Task for Climb {
+    fn name(&self) -> &'static str {
+        "climb"
+    }
+    fn looped(&self) -> bool {
+        true
+    }
+    fn seconds(&self) -> f64 {
+        self.seconds
+    }
+    fn fitness(&self, report: &RunReport) -> f64 {
+        if report.unstable {
+            UNSTABLE_FITNESS
+        } else {
+            report.height_gain
+        }
+    }
+    fn fitness_description(&self) -> &'static str {
+        "height gain of the centre of mass at the end of the evaluation time, m (program looped)"
+    }
+}
+
 impl Task for Walk {
     fn name(&self) -> &'static str {
         "walk"
@@ -104,17 +135,19 @@ pub enum TaskKind {
     Walk,
     /// [`Jump`].
     Jump,
+    /// [`Climb`].
+    Climb,
 }
 
 impl TaskKind {
     /// Every built-in task.
-    pub const ALL: [TaskKind; 2] = [TaskKind::Walk, TaskKind::Jump];
+    pub const ALL: [TaskKind; 3] = [TaskKind::Walk, TaskKind::Jump, TaskKind::Climb];
 
-    /// The default evaluation time of this task, s: 5 for walk, 3 for jump.
+    /// The default evaluation time of this task, s: 5 for walk and climb, 3 for jump.
     #[must_use]
     pub fn default_seconds(self) -> f64 {
         match self {
-            Self::Walk => 5.0,
+            Self::Walk | Self::Climb => 5.0,
             Self::Jump => 3.0,
         }
     }
@@ -126,6 +159,7 @@ impl TaskKind {
         match self {
             Self::Walk => Box::new(Walk { seconds }),
             Self::Jump => Box::new(Jump { seconds }),
+            Self::Climb => Box::new(Climb { seconds }),
         }
     }
 
@@ -135,6 +169,7 @@ impl TaskKind {
         match self {
             Self::Walk => "walk",
             Self::Jump => "jump",
+            Self::Climb => "climb",
         }
     }
 }
@@ -147,7 +182,7 @@ impl fmt::Display for TaskKind {
 
 /// An unknown task name.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("unknown task `{0}`; the tasks are: walk, jump")]
+#[error("unknown task `{0}`; the tasks are: walk, jump, climb")]
 pub struct UnknownTask(pub String);
 
 impl FromStr for TaskKind {
@@ -156,6 +191,7 @@ impl FromStr for TaskKind {
         match s {
             "walk" => Ok(Self::Walk),
             "jump" => Ok(Self::Jump),
+            "climb" => Ok(Self::Climb),
             other => Err(UnknownTask(other.to_owned())),
         }
     }
