@@ -101,6 +101,15 @@ not depend on --threads. See docs/evolution.md for every setting.")]
     /// List, show and export the runs in a run store.
     #[command(subcommand)]
     Runs(RunsCommand),
+    /// Measure speed: physics steps per second per core and 5 s walk evaluations per second.
+    #[command(after_help = "Examples:
+  sinew bench                      # the example quadruped (run from the sinew folder)
+  sinew bench --all --json         # every example creature
+  sinew bench my.toml --program my.json --threads 2
+
+Figures are medians of --repeats samples of --sample-seconds each; machines
+shared with other work give noisy figures. See BENCHMARKS.md.")]
+    Bench(BenchArgs),
 }
 
 /// `sinew evolve ...`
@@ -163,6 +172,32 @@ pub struct EvolveArgs {
     /// No progress output.
     #[arg(long, short = 'q')]
     pub quiet: bool,
+}
+
+/// `sinew bench ...`
+#[derive(Debug, clap::Args)]
+pub struct BenchArgs {
+    /// The creature (TOML). Default: examples/creatures/quadruped.toml.
+    #[arg(conflicts_with = "all")]
+    pub creature: Option<PathBuf>,
+    /// The program to play (JSON). Default: examples/programs/<creature name>.json.
+    #[arg(long, short = 'p', conflicts_with = "all")]
+    pub program: Option<PathBuf>,
+    /// Measure every creature in examples/creatures with its program in examples/programs.
+    #[arg(long)]
+    pub all: bool,
+    /// Threads for the parallel figure (0 = one per core).
+    #[arg(long, short = 'j', default_value_t = 0)]
+    pub threads: usize,
+    /// Samples per figure; the median is reported.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    pub repeats: u64,
+    /// Wall seconds per sample.
+    #[arg(long, default_value_t = 1.0)]
+    pub sample_seconds: f64,
+    /// Print JSON (one object, or an array with --all).
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `sinew runs ...`

@@ -12,11 +12,13 @@
 //!   [`Observer`], which can also ask the run to stop after a generation.
 #![warn(missing_docs)]
 
+mod bench;
 mod error;
 mod evaluate;
 mod run;
 mod settings;
 
+pub use bench::{BENCH_SECONDS, BenchReport, bench};
 pub use error::EvolveError;
 pub use evaluate::{evaluate_population, thread_pool};
 pub use run::{GenerationReport, Observer, Outcome, best_generation, creature_hash, resume, start};

@@ -1,5 +1,6 @@
 //! The subcommands, one file each; [`run`] dispatches to them.
 
+mod bench;
 mod check;
 mod evolve;
 mod program;
@@ -53,6 +54,7 @@ pub fn run() -> CliResult {
         }
         Command::Evolve(args) => evolve::run(&args),
         Command::Runs(command) => runs::run(&command),
+        Command::Bench(args) => bench::run(&args),
     }
 }
 
