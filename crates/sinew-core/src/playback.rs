@@ -71,6 +71,8 @@ pub struct Playback {
     physics_hz: u64,
     opcode_hz: u64,
     issued: u64,
+    /// `(steps · opcode_hz) mod physics_hz`: the paper's `accumOpDT` in exact units of `1/(physics_hz·opcode_hz)` s.
+    accumulator: u64,
     last_opcode: Option<usize>,
     start_com: Vec2,
     last_com: Vec2,
@@ -93,6 +95,7 @@ impl Playback {
             physics_hz: u64::from(settings.physics_hz),
             opcode_hz: u64::from(settings.opcode_hz),
             issued: 0,
+            accumulator: 0,
             last_opcode: None,
             start_com: com,
             last_com: com,
@@ -113,6 +116,7 @@ impl Playback {
         self.opcodes.extend_from_slice(opcodes);
         self.looped = looped;
         self.issued = 0;
+        self.accumulator = 0;
         self.last_opcode = None;
         self.start_com = self.sim.center_of_mass();
         self.last_com = self.start_com;
@@ -155,9 +159,12 @@ impl Playback {
         if self.unstable_at.is_some() {
             return;
         }
-        let k = self.sim.steps() + 1;
-        let due = k * self.opcode_hz / self.physics_hz;
-        while self.issued < due {
+        // The paper's accumulator in integers: after step k it holds
+        // (k·opcode_hz) mod physics_hz, and one op-code is issued each time
+        // it wraps, so exactly ⌊k·opcode_hz/physics_hz⌋ are issued before step k.
+        self.accumulator += self.opcode_hz;
+        while self.accumulator >= self.physics_hz {
+            self.accumulator -= self.physics_hz;
             self.issue_next();
         }
         self.sim.step();
