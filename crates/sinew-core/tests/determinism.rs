@@ -69,7 +69,7 @@ fn program() -> Program {
 ///
 /// If a deliberate physics change moves it, update it in the same commit and
 /// say why in the commit message; an accidental change is a determinism bug.
-const GOLDEN_HASH: u64 = 0xb34e_7688_9f88_e5d6;
+const GOLDEN_HASH: u64 = 0x56f8_c05b_ce0c_319e;
 
 #[test]
 fn repeated_runs_are_bit_identical() {

@@ -15,7 +15,7 @@ pub const DEFAULT_PHYSICS_HZ: u32 = 500;
 /// Op-codes per second when `[simulation] opcode_hz` is absent (the paper's `OPCODE_DT = 1/200`).
 pub const DEFAULT_OPCODE_HZ: u32 = 200;
 /// Constraint relaxation passes per physics step when `[simulation] iterations` is absent.
-pub const DEFAULT_ITERATIONS: u32 = 10;
+pub const DEFAULT_ITERATIONS: u32 = 4;
 /// Contracted natural length of a spring, as a fraction of its rest length (the paper's "half").
 pub const DEFAULT_CONTRACTED_RATIO: f64 = 0.5;
 /// Stretched natural length of a spring, as a multiple of its rest length (the paper's "double").
@@ -71,7 +71,7 @@ pub struct SimulationSettings {
     pub physics_hz: u32,
     /// Op-codes issued per second, `1..=100000`. Default 200 (one every 1/200 s).
     pub opcode_hz: u32,
-    /// Constraint relaxation passes per step, `1..=1000`. Default 10.
+    /// Constraint relaxation passes per step, `1..=1000`. Default 4.
     pub iterations: u32,
 }
 
