@@ -246,7 +246,7 @@ impl Observer for Progress {
         if std::io::stderr().is_terminal() {
             let bar = ProgressBar::new(0);
             let style = ProgressStyle::with_template(
-                "{spinner} gen {pos}/{len} [{bar:30}] {msg} ETA {eta}",
+                "{spinner} gen {pos}/{len} [{bar:20}] {msg} ETA {eta}",
             )
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> ");
@@ -265,23 +265,22 @@ impl Observer for Progress {
         let elapsed = self.started.elapsed().as_secs_f64().max(1e-9);
         let rate = s.evaluations.saturating_sub(self.evaluations_before) as f64 / elapsed;
         let total = r.last_generation.map(|g| u64::from(g) + 1);
-        let msg = format!(
-            "best {:+.4}  mean {:+.4}  worst {:+.4}  {:.0} evals/s",
-            s.best, s.mean, s.worst, rate
-        );
         match &self.bar {
             Some(bar) => {
                 if let Some(t) = total {
                     bar.set_length(t);
                 }
                 bar.set_position(u64::from(s.generation) + 1);
-                bar.set_message(msg);
+                bar.set_message(format!("best {:+.3} mean {:+.3} {rate:.0} ev/s", s.best, s.mean));
             }
             None => {
                 let of = total.map(|t| format!("/{t}")).unwrap_or_default();
                 eprintln!(
-                    "gen {}{of}  {msg}  evaluations {}",
+                    "gen {}{of}  best {:+.4}  mean {:+.4}  worst {:+.4}  {rate:.0} evals/s  evaluations {}",
                     s.generation + 1,
+                    s.best,
+                    s.mean,
+                    s.worst,
                     s.evaluations
                 );
             }
@@ -300,7 +299,7 @@ fn tell_how_to_watch(outcome: &Outcome, settings: &EvolveSettings, args: &Evolve
         _ => "finished",
     };
     eprintln!(
-        "run {}: {status} after {} generations, {} evaluations; best fitness {:.4} m ({})",
+        "run {}: {status} after {} generations ({} evaluations); best fitness {:.4}\n  fitness = {}",
         outcome.run_id,
         outcome.generations,
         outcome.evaluations,
