@@ -12,6 +12,7 @@ use clap::{Parser, Subcommand};
 #[command(after_help = "Examples:
   sinew evolve examples/creatures/inchworm.toml --out best.json
   sinew run examples/creatures/inchworm.toml --program best.json
+  sinew render examples/creatures/inchworm.toml --program best.json -o walk.gif
   sinew runs list
   sinew check examples/creatures/inchworm.toml
   sinew program random examples/creatures/inchworm.toml --length 12 --seed 7
@@ -101,6 +102,28 @@ not depend on --threads. See docs/evolution.md for every setting.")]
     /// List, show and export the runs in a run store.
     #[command(subcommand)]
     Runs(RunsCommand),
+    /// Serve the local web app: runs, live fitness charts, replays and creatures in a browser.
+    #[command(after_help = "Examples:
+  sinew serve                          # http://127.0.0.1:7878, runs of ./sinew.db
+  sinew serve --store runs.db --port 8080
+  sinew serve --port 0                 # any free port; the URL is printed at start
+
+Open the printed URL in a browser. Runs in progress update live while another
+`sinew evolve` writes to the same store. The store is only read, never written.
+The server listens on 127.0.0.1 (this machine only) unless --host says otherwise;
+there is no password, so a --host other than loopback shows your runs to anyone
+who can reach the machine. Stop with Ctrl-C. See docs/web.md.")]
+    Serve {
+        /// The run store (SQLite) to show; it need not exist yet.
+        #[arg(long, default_value = "sinew.db", value_name = "PATH")]
+        store: PathBuf,
+        /// The address to listen on: 127.0.0.1 (this machine only), ::1, or e.g. 0.0.0.0 (every network; warns).
+        #[arg(long, default_value = "127.0.0.1", value_name = "ADDRESS")]
+        host: String,
+        /// The TCP port; 0 picks a free one.
+        #[arg(long, default_value_t = 7878)]
+        port: u16,
+    },
     /// Measure speed: physics steps per second per core and 5 s walk evaluations per second.
     #[command(after_help = "Examples:
   sinew bench                      # the example quadruped (run from the sinew folder)
@@ -110,6 +133,38 @@ not depend on --threads. See docs/evolution.md for every setting.")]
 Figures are medians of --repeats samples of --sample-seconds each; machines
 shared with other work give noisy figures. See BENCHMARKS.md.")]
     Bench(BenchArgs),
+    /// Draw a program: a GIF animation, or a PNG or SVG strobe of its poses.
+    #[command(after_help = "Examples:
+  sinew render examples/creatures/inchworm.toml -p best.json -o walk.gif
+  sinew render examples/creatures/inchworm.toml -p best.json -o walk.png --poses 8
+  sinew render examples/creatures/inchworm.toml -p best.json -o walk.svg --size 1200x280
+  sinew render --run 3 -o best.gif          # the best program of stored run 3
+  sinew render --run 3 --generation 0 -o first.png
+
+The format is the output's extension: .gif (animation, camera follows the
+creature), .png or .svg (one strobe picture, older poses fading). A frame is
+sampled every round(physics_hz / fps) physics steps of the same deterministic
+playback `sinew run` uses. See docs/rendering.md for the legend.")]
+    Render(Box<RenderArgs>),
+    /// Chart a run's best, mean and worst fitness per generation (SVG or PNG).
+    #[command(after_help = "Examples:
+  sinew plot 1 -o fitness.svg
+  sinew plot 3 --store runs.db -o fitness.png --size 960x540
+
+The format is the output's extension. See docs/rendering.md.")]
+    Plot {
+        /// The run's id (from `sinew runs list`).
+        run_id: String,
+        /// The run store (SQLite).
+        #[arg(long, default_value = "sinew.db", value_name = "PATH")]
+        store: PathBuf,
+        /// The chart to write: .svg or .png.
+        #[arg(long, short = 'o', value_name = "OUT.svg|png")]
+        output: PathBuf,
+        /// Chart size in pixels, WIDTHxHEIGHT, each 16 to 4096.
+        #[arg(long, default_value = "640x360", value_name = "WxH")]
+        size: String,
+    },
 }
 
 /// `sinew evolve ...`
@@ -278,4 +333,44 @@ pub enum ProgramCommand {
         /// The program file (JSON).
         program: PathBuf,
     },
+}
+
+/// `sinew render ...`
+#[derive(Debug, clap::Args)]
+pub struct RenderArgs {
+    /// The creature file (TOML). Not needed with --run (the run's stored creature is used).
+    #[arg(required_unless_present = "run", conflicts_with = "run")]
+    pub creature: Option<PathBuf>,
+    /// The program file (JSON). Not needed with --run.
+    #[arg(
+        long,
+        short = 'p',
+        required_unless_present = "run",
+        conflicts_with = "run"
+    )]
+    pub program: Option<PathBuf>,
+    /// The picture to write: .gif (animation), .png or .svg (strobe).
+    #[arg(long, short = 'o', value_name = "OUT.gif|png|svg")]
+    pub output: PathBuf,
+    /// Simulated time to play, in seconds (0 < S <= 3600). Default 5; with --run, the run's evaluation time.
+    #[arg(long, short = 's', allow_negative_numbers = true)]
+    pub seconds: Option<f64>,
+    /// Frames per second of simulated time, 1 to 50 (GIF frames; the strobe's path detail).
+    #[arg(long, default_value_t = 30)]
+    pub fps: u32,
+    /// Picture size in pixels, WIDTHxHEIGHT, each 16 to 4096.
+    #[arg(long, default_value = "640x360", value_name = "WxH")]
+    pub size: String,
+    /// Poses drawn in a PNG or SVG strobe, 1 to 100.
+    #[arg(long, default_value_t = 10)]
+    pub poses: u32,
+    /// Render the best program of a stored run (instead of CREATURE and --program).
+    #[arg(long, value_name = "RUN_ID")]
+    pub run: Option<String>,
+    /// With --run: the generation whose best program to render. Default: the run's best generation.
+    #[arg(long, requires = "run")]
+    pub generation: Option<u32>,
+    /// The run store (SQLite), read with --run.
+    #[arg(long, default_value = "sinew.db", value_name = "PATH")]
+    pub store: PathBuf,
 }

@@ -140,7 +140,7 @@ fn sigkill_loses_at_most_one_generation_and_resume_is_bit_identical() {
     assert_eq!(before.len(), 1);
     let done = before[0].generations_done;
     assert!(
-        done >= 3 && done < 60,
+        (3..60).contains(&done),
         "killed mid-run, at {done} generations"
     );
     assert_eq!(

@@ -271,7 +271,10 @@ impl Observer for Progress {
                     bar.set_length(t);
                 }
                 bar.set_position(u64::from(s.generation) + 1);
-                bar.set_message(format!("best {:+.3} mean {:+.3} {rate:.0} ev/s", s.best, s.mean));
+                bar.set_message(format!(
+                    "best {:+.3} mean {:+.3} {rate:.0} ev/s",
+                    s.best, s.mean
+                ));
             }
             None => {
                 let of = total.map(|t| format!("/{t}")).unwrap_or_default();

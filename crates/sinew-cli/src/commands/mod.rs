@@ -3,9 +3,12 @@
 mod bench;
 mod check;
 mod evolve;
+mod plot;
 mod program;
+mod render;
 mod run;
 mod runs;
+mod serve;
 mod trace;
 
 use clap::Parser;
@@ -54,7 +57,15 @@ pub fn run() -> CliResult {
         }
         Command::Evolve(args) => evolve::run(&args),
         Command::Runs(command) => runs::run(&command),
+        Command::Serve { store, host, port } => serve::run(&store, &host, port),
         Command::Bench(args) => bench::run(&args),
+        Command::Render(args) => render::run(&args),
+        Command::Plot {
+            run_id,
+            store,
+            output,
+            size,
+        } => plot::run(&run_id, &store, &output, &size),
     }
 }
 

@@ -1,0 +1,191 @@
+//! `sinew render`: a GIF animation or a PNG/SVG strobe of a program, from files or a stored run.
+
+use std::path::Path;
+
+use sinew_core::{Creature, Program};
+use sinew_evolve::EvolveSettings;
+use sinew_render::{DEFAULT_SECONDS, RenderError, RenderOptions, Scene};
+
+use super::runs::{open_store, parse_run_id, store_error};
+use crate::cli::RenderArgs;
+use crate::error::{CliError, CliResult};
+use crate::input::{check_seconds, load_creature, load_program};
+
+/// The output formats, chosen by the file extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    Gif,
+    Png,
+    Svg,
+}
+
+pub fn run(args: &RenderArgs) -> CliResult {
+    let format = format_of(&args.output)?;
+    let (width, height) = parse_size(&args.size)?;
+    if let Some(s) = args.seconds {
+        check_seconds(s)?;
+    }
+    // Check the picture options before reading anything, with the final seconds filled in later.
+    let mut options = RenderOptions::default()
+        .size(width, height)
+        .fps(args.fps)
+        .poses(args.poses)
+        .seconds(args.seconds.unwrap_or(DEFAULT_SECONDS));
+    options.validate().map_err(render_error)?;
+
+    let (creature, program, what) = match &args.run {
+        Some(run_id) => {
+            let (creature, program, seconds, what) =
+                from_store(run_id, args.generation, &args.store)?;
+            options = options.seconds(args.seconds.unwrap_or(seconds));
+            (creature, program, what)
+        }
+        None => {
+            let (Some(creature), Some(program)) = (&args.creature, &args.program) else {
+                return Err(CliError::input(
+                    "give a creature and --program, or --run RUN_ID",
+                    Some(
+                        "for example: sinew render CREATURE.toml --program PROG.json -o out.gif"
+                            .to_owned(),
+                    ),
+                ));
+            };
+            let (c, _) = load_creature(creature)?;
+            (c, load_program(program)?, String::new())
+        }
+    };
+    options.validate().map_err(render_error)?;
+
+    let scene =
+        Scene::new(&creature, &program, options.seconds, options.fps).map_err(render_error)?;
+    let bytes = match format {
+        Format::Gif => sinew_render::scene_gif(&creature, &scene, &options),
+        Format::Png => sinew_render::scene_png(&creature, &scene, &options),
+        Format::Svg => sinew_render::scene_svg(&creature, &scene, &options).map(String::into_bytes),
+    }
+    .map_err(render_error)?;
+    std::fs::write(&args.output, &bytes).map_err(|e| {
+        CliError::input(
+            format!("could not write `{}`: {e}", args.output.display()),
+            Some("check that the folder exists and is writable".to_owned()),
+        )
+    })?;
+    let content = match format {
+        Format::Gif => format!("{} frames at {} fps", scene.poses().len(), options.fps),
+        Format::Png | Format::Svg => format!(
+            "strobe of {} poses",
+            options.poses.min(scene.poses().len() as u32)
+        ),
+    };
+    eprintln!(
+        "wrote {} ({}x{}, {}, {} s{what}, {} KB)",
+        args.output.display(),
+        options.width,
+        options.height,
+        content,
+        options.seconds,
+        bytes.len().div_ceil(1024)
+    );
+    if let Some(t) = scene.report().unstable_at {
+        eprintln!(
+            "warning: the simulation became unstable at t = {t} s; the picture stops at the last stable pose"
+        );
+    }
+    Ok(())
+}
+
+/// The creature, the best program of a generation (default: the best generation), the run's
+/// evaluation time, and words saying which program it is.
+fn from_store(
+    run_id: &str,
+    generation: Option<u32>,
+    store: &Path,
+) -> CliResult<(Creature, Program, f64, String)> {
+    let run_id = parse_run_id(run_id)?;
+    let store = open_store(store, true)?;
+    let detail = store.run(run_id).map_err(store_error)?;
+    let record = match generation {
+        Some(g) => store.generation(run_id, g).map_err(store_error)?,
+        None => {
+            let history = store.history(run_id).map_err(store_error)?;
+            sinew_evolve::best_generation(&history)
+                .cloned()
+                .ok_or_else(|| {
+                    CliError::input(
+                        format!("run {run_id} has no generations yet"),
+                        Some("wait for its first generation, or give another run".to_owned()),
+                    )
+                })?
+        }
+    };
+    let creature = Creature::from_toml(&detail.creature_text).map_err(|e| {
+        CliError::failure(format!(
+            "the creature stored with run {run_id} is not valid: {e}"
+        ))
+    })?;
+    let program = Program::from_json(&record.best_program_json).map_err(|e| {
+        CliError::failure(format!(
+            "the best program of generation {} of run {run_id} is not valid: {e}",
+            record.generation
+        ))
+    })?;
+    let seconds = serde_json::from_str::<EvolveSettings>(&detail.settings_json)
+        .map(|s| s.resolved_seconds())
+        .unwrap_or(DEFAULT_SECONDS);
+    let what = format!(
+        ", run {run_id} generation {} best {:.4} m",
+        record.generation, record.best
+    );
+    Ok((creature, program, seconds, what))
+}
+
+fn format_of(path: &Path) -> CliResult<Format> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("gif") => Ok(Format::Gif),
+        Some("png") => Ok(Format::Png),
+        Some("svg") => Ok(Format::Svg),
+        other => Err(CliError::input(
+            format!(
+                "cannot tell the picture format of `{}`{}",
+                path.display(),
+                other.map_or_else(String::new, |e| format!(
+                    ": `.{e}` is not a format sinew writes"
+                ))
+            ),
+            Some(
+                "end the output file name with .gif (animation), .png or .svg (strobe)".to_owned(),
+            ),
+        )),
+    }
+}
+
+/// Parses `WIDTHxHEIGHT` (e.g. `640x360`).
+pub fn parse_size(text: &str) -> CliResult<(u32, u32)> {
+    let bad = || {
+        CliError::input(
+            format!("--size `{text}` is not WIDTHxHEIGHT"),
+            Some("give the size in pixels as WIDTHxHEIGHT, for example --size 640x360".to_owned()),
+        )
+    };
+    let (w, h) = text.trim().split_once(['x', 'X']).ok_or_else(bad)?;
+    let w = w.trim().parse::<u32>().map_err(|_| bad())?;
+    let h = h.trim().parse::<u32>().map_err(|_| bad())?;
+    sinew_render::RenderOptions::default()
+        .size(w, h)
+        .validate()
+        .map_err(render_error)?;
+    Ok((w, h))
+}
+
+/// Bad options are the user's input (exit 2); encoder failures are failures (exit 1).
+pub fn render_error(e: RenderError) -> CliError {
+    if e.is_invalid_input() {
+        CliError::input(e.to_string(), None)
+    } else {
+        CliError::failure(e.to_string())
+    }
+}
