@@ -1,0 +1,267 @@
+// End-to-end test of `sinew serve` in a real headless Chromium (Debian's /usr/bin/chromium,
+// driven by playwright-core; no browser is downloaded).
+//
+// It evolves a small run with the real binary, serves it on 127.0.0.1 with a free port, and
+// checks as a person would: the runs page lists the run and picks up a second run live, the
+// run page draws its fitness chart, the replay plays (the canvas changes), the creature page
+// draws the body, the downloads answer, and no page logs a console error or throws.
+// Screenshots go to target/browser/. Run with scripts/browser-test.
+
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { spawn, execFileSync } from "node:child_process";
+import { existsSync, mkdirSync, mkdtempSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { dirname, join, resolve } from "node:path";
+import { fileURLToPath } from "node:url";
+import { chromium } from "playwright-core";
+
+const root = resolve(dirname(fileURLToPath(import.meta.url)), "..", "..");
+const sinew = process.env.SINEW_BIN || join(root, "target", "debug", "sinew");
+const out = join(root, "target", "browser");
+const store = join(out, "e2e.db");
+const chromiumPath = process.env.CHROMIUM || "/usr/bin/chromium";
+const CHROMIUM_ARGS = [
+  "--headless",
+  "--no-sandbox",
+  "--disable-gpu",
+  "--disable-background-networking",
+  "--disable-component-update",
+  "--disable-quic",
+  "--no-first-run",
+  "--disable-sync",
+];
+
+/** `sinew evolve` of the example inchworm into the test store (a few tenths of a second). */
+function evolve(seed) {
+  execFileSync(
+    sinew,
+    [
+      "evolve",
+      "examples/creatures/inchworm.toml",
+      "--population", "8",
+      "--generations", "3",
+      "--seconds", "1",
+      "--seed", String(seed),
+      "--store", store,
+      "--quiet",
+    ],
+    { cwd: root, stdio: ["ignore", "ignore", "inherit"] },
+  );
+}
+
+/** Starts `sinew serve --port 0` and resolves with its URL, read from its first line. */
+function serve() {
+  const child = spawn(sinew, ["serve", "--store", store, "--port", "0"], {
+    cwd: root,
+    stdio: ["ignore", "pipe", "pipe"],
+  });
+  let stderr = "";
+  const url = new Promise((resolveUrl, reject) => {
+    const timer = setTimeout(() => reject(new Error(`sinew serve printed no URL:\n${stderr}`)), 30000);
+    child.stderr.on("data", (chunk) => {
+      stderr += chunk;
+      const match = /^serving (http:\/\/127\.0\.0\.1:\d+) \(local only\)$/m.exec(stderr);
+      if (match) {
+        clearTimeout(timer);
+        resolveUrl(match[1]);
+      }
+    });
+    child.on("exit", (code) => {
+      clearTimeout(timer);
+      reject(new Error(`sinew serve exited with ${code}:\n${stderr}`));
+    });
+  });
+  return { child, url, log: () => stderr };
+}
+
+/** Stops the server with SIGTERM and resolves with its exit code. */
+function stop(child) {
+  return new Promise((resolveCode) => {
+    if (child.exitCode !== null) {
+      resolveCode(child.exitCode);
+      return;
+    }
+    const timer = setTimeout(() => child.kill("SIGKILL"), 10000);
+    child.once("exit", (code, signal) => {
+      clearTimeout(timer);
+      resolveCode(code === null ? signal : code);
+    });
+    child.kill("SIGTERM");
+  });
+}
+
+/** Pixels of a canvas: how many are drawn (not transparent, not white), how many are green-ish, a checksum. */
+async function canvasStats(page, selector) {
+  return page.$eval(selector, (canvas) => {
+    const { width, height } = canvas;
+    const data = canvas.getContext("2d").getImageData(0, 0, width, height).data;
+    let drawn = 0;
+    let green = 0;
+    let sum = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const [r, g, b, a] = [data[i], data[i + 1], data[i + 2], data[i + 3]];
+      if (a > 0 && !(r > 245 && g > 245 && b > 245)) drawn += 1;
+      // The best line, #16a34a.
+      if (a > 200 && Math.abs(r - 22) < 30 && Math.abs(g - 163) < 30 && Math.abs(b - 74) < 30) green += 1;
+      sum = (sum * 31 + r * 3 + g * 5 + b * 7 + a) % 2147483647;
+    }
+    return { width, height, drawn, green, sum };
+  });
+}
+
+test("sinew serve in a real browser", { timeout: 180000 }, async (t) => {
+  assert.ok(existsSync(sinew), `no sinew binary at ${sinew}: run cargo build -p sinew-cli`);
+  assert.ok(existsSync(chromiumPath), `no Chromium at ${chromiumPath}: apt-get install -y chromium`);
+  mkdirSync(out, { recursive: true });
+  for (const suffix of ["", "-wal", "-shm"]) rmSync(store + suffix, { force: true });
+  evolve(1);
+
+  const server = serve();
+  const base = await server.url;
+  const profile = mkdtempSync(join(tmpdir(), "sinew-chromium-"));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: chromiumPath,
+    headless: true,
+    args: CHROMIUM_ARGS,
+    viewport: { width: 1400, height: 1000 },
+  });
+  const problems = [];
+  const page = context.pages()[0] || (await context.newPage());
+  page.on("console", (message) => {
+    if (message.type() === "error") problems.push(`console error: ${message.text()}`);
+  });
+  page.on("pageerror", (error) => problems.push(`page error: ${error.message}`));
+  page.on("requestfailed", (request) => {
+    // Leaving a page aborts its poll in flight (net::ERR_ABORTED); any other failure counts.
+    const why = request.failure()?.errorText ?? "";
+    if (!why.includes("ERR_ABORTED")) problems.push(`request failed: ${request.url()} (${why})`);
+  });
+
+  try {
+    await t.test("the runs page lists the run", async () => {
+      await page.goto(`${base}/`);
+      const row = page.locator('tr[data-run="1"]');
+      await row.waitFor({ timeout: 15000 });
+      const text = await row.innerText();
+      assert.match(text, /inchworm/);
+      assert.match(text, /walk/);
+      assert.match(text, /finished/);
+      assert.match(text, /3 \/ 3/);
+      assert.match(text, /\d+\.\d{4} m/);
+      await page.locator("#live.on").waitFor({ timeout: 5000 });
+      await page.screenshot({ path: join(out, "runs.png"), fullPage: true });
+    });
+
+    await t.test("a run evolving into the same store appears without a reload", async () => {
+      const marker = await page.evaluate(() => (window.__sameDocument = Math.random()));
+      evolve(2);
+      await page.locator('tr[data-run="2"]').waitFor({ timeout: 10000 });
+      assert.equal(await page.evaluate(() => window.__sameDocument), marker, "the page was not reloaded");
+      assert.equal(await page.locator("#runs tr").count(), 2);
+      await page.screenshot({ path: join(out, "runs-live.png"), fullPage: true });
+    });
+
+    await t.test("the run page draws the fitness chart", async () => {
+      await page.locator('tr[data-run="1"] a.run-link').click();
+      await page.waitForURL(`${base}/runs/1`);
+      await page.locator("#generation option").nth(2).waitFor({ state: "attached", timeout: 15000 });
+      assert.equal(await page.locator("#generation option").count(), 3);
+      await page.waitForFunction(() => document.getElementById("title").textContent.includes("inchworm"));
+      const chart = await canvasStats(page, "#chart");
+      assert.ok(chart.width > 100 && chart.height > 100, JSON.stringify(chart));
+      assert.ok(chart.drawn > 2000, `chart has ${chart.drawn} drawn pixels`);
+      assert.ok(chart.green > 50, `chart has ${chart.green} pixels of the best line`);
+      const settings = await page.locator("#ga-settings").innerText();
+      assert.match(settings, /population size\s+8/);
+    });
+
+    await t.test("the replay plays: the canvas changes and the listing follows", async () => {
+      await page.waitForFunction(() => Number(document.getElementById("scrub").max) > 10, null, { timeout: 15000 });
+      const before = await canvasStats(page, "#scene");
+      assert.ok(before.drawn > 1000, `scene has ${before.drawn} drawn pixels`);
+      const timeBefore = await page.locator("#time").innerText();
+      await page.locator("#play").click();
+      await page.waitForFunction(() => document.getElementById("scrub").value !== "0", null, { timeout: 5000 });
+      await page.waitForTimeout(600);
+      const during = await canvasStats(page, "#scene");
+      assert.notEqual(during.sum, before.sum, "the replay canvas did not change while playing");
+      assert.notEqual(await page.locator("#time").innerText(), timeBefore);
+      assert.equal(await page.locator("#play").innerText(), "Pause");
+      assert.equal(await page.locator(".listing li.current").count(), 1);
+      await page.screenshot({ path: join(out, "run.png"), fullPage: true });
+      await page.locator("#play").click();
+      assert.equal(await page.locator("#play").innerText(), "Play");
+      // Scrub and step.
+      const scrubTo = (frame) =>
+        page.$eval(
+          "#scrub",
+          (input, value) => {
+            input.value = String(value);
+            input.dispatchEvent(new Event("input", { bubbles: true }));
+          },
+          frame,
+        );
+      await scrubTo(5);
+      await page.locator("#forward").click();
+      assert.equal(await page.locator("#scrub").inputValue(), "6");
+      await page.locator("#back").click();
+      await page.locator("#back").click();
+      assert.equal(await page.locator("#scrub").inputValue(), "4");
+      await scrubTo(0);
+      assert.match(await page.locator("#time").innerText(), /^0\.00 \//);
+      assert.match(await page.locator("#distance").innerText(), /^-?0\.000 m$/);
+      // Another generation.
+      await page.locator("#generation").selectOption("0");
+      await page.waitForFunction(() => document.getElementById("dl-program").href.includes("/generations/0/"));
+    });
+
+    await t.test("downloads answer with a program and a GIF", async () => {
+      const program = await page.evaluate(async () => {
+        const response = await fetch(document.getElementById("dl-program").href);
+        return { status: response.status, body: await response.json() };
+      });
+      assert.equal(program.status, 200);
+      assert.ok(Array.isArray(program.body.opcodes) && program.body.opcodes.length > 0);
+      assert.equal(program.body.loop, true);
+      const gif = await page.evaluate(async () => {
+        const response = await fetch(document.getElementById("dl-gif").href);
+        const bytes = new Uint8Array(await response.arrayBuffer());
+        return { status: response.status, type: response.headers.get("content-type"), head: String.fromCharCode(...bytes.slice(0, 6)) };
+      });
+      assert.deepEqual(gif, { status: 200, type: "image/gif", head: "GIF89a" });
+    });
+
+    await t.test("the creature page draws the body with its parts", async () => {
+      await page.goto(`${base}/runs/1/creature`);
+      await page.waitForFunction(() => document.getElementById("title").textContent === "inchworm");
+      const scene = await canvasStats(page, "#scene");
+      assert.ok(scene.drawn > 1000, `creature canvas has ${scene.drawn} drawn pixels`);
+      const parts = await page.locator("#parts").innerText();
+      for (const name of ["tail", "middle", "head", "belly", "back_foot", "front_foot"]) {
+        assert.ok(parts.includes(name), `${name} missing from the parts`);
+      }
+      assert.match(await page.locator("#opcodes").innerText(), /claw front_foot: grip/);
+      await page.screenshot({ path: join(out, "creature.png"), fullPage: true });
+    });
+
+    await t.test("unknown runs show an error page, not a broken app", async () => {
+      const seen = problems.length;
+      const response = await page.goto(`${base}/runs/999`);
+      assert.equal(response.status(), 404);
+      assert.match(await page.locator("body").innerText(), /no run 999/);
+      // The browser logs the 404 of the page itself; that one is expected.
+      const fresh = problems.splice(seen).filter((p) => !/status of 404/.test(p));
+      problems.push(...fresh);
+    });
+
+    await t.test("no console errors and no page errors", () => {
+      assert.deepEqual(problems, []);
+    });
+  } finally {
+    await context.close();
+    rmSync(profile, { recursive: true, force: true });
+    const code = await stop(server.child);
+    assert.equal(code, 0, `sinew serve exited with ${code} after SIGTERM:\n${server.log()}`);
+  }
+});
