@@ -2,12 +2,12 @@
 
 /** The colours of docs/web.md's legend (the same as app.css's variables). */
 export const COLORS = {
-  best: "#16a34a",
-  mean: "#2563eb",
-  worst: "#9ca3af",
-  contracted: "#e8590c",
-  relaxed: "#868e96",
-  stretched: "#7048e8",
+  best: "#2e9e44",
+  mean: "#2f6fd6",
+  worst: "#9a9a9a",
+  contracted: "#e03e2f",
+  relaxed: "#9aa3ae",
+  stretched: "#237fd8",
   bone: "#334155",
   particle: "#1d2630",
   claw: "#c92a2a",
