@@ -572,7 +572,14 @@ fn negative_seconds_as_a_separate_argument() {
         Path::new("-1"),
     ]);
     let err = assert_refused(&out);
-    assert_says(&err, &["--seconds must be a number greater than 0", "not -1", "help:"]);
+    assert_says(
+        &err,
+        &[
+            "--seconds must be a number greater than 0",
+            "not -1",
+            "help:",
+        ],
+    );
 }
 
 #[test]
