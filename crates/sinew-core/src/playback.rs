@@ -159,15 +159,41 @@ impl Playback {
         if self.unstable_at.is_some() {
             return;
         }
-        // The paper's accumulator in integers: after step k it holds
-        // (k·opcode_hz) mod physics_hz, and one op-code is issued each time
-        // it wraps, so exactly ⌊k·opcode_hz/physics_hz⌋ are issued before step k.
+        self.issue_due();
+        self.sim.step();
+        self.after_step();
+    }
+
+    /// Steps several playbacks of the same creature together (see
+    /// [`Simulation::step_together`]): bit-identical to calling
+    /// [`Playback::step`] on each, faster on a modern core.
+    pub fn step_together(playbacks: &mut [Playback]) {
+        for p in playbacks.iter_mut() {
+            if p.unstable_at.is_none() {
+                p.issue_due();
+            }
+        }
+        Simulation::step_together(playbacks, simulation_of);
+        for p in playbacks.iter_mut() {
+            if p.unstable_at.is_none() {
+                p.after_step();
+            }
+        }
+    }
+
+    /// The paper's op-code accumulator, in integers: after step k it holds
+    /// (k·opcode_hz) mod physics_hz, and one op-code is issued each time it
+    /// wraps, so exactly ⌊k·opcode_hz/physics_hz⌋ are issued before step k.
+    fn issue_due(&mut self) {
         self.accumulator += self.opcode_hz;
         while self.accumulator >= self.physics_hz {
             self.accumulator -= self.physics_hz;
             self.issue_next();
         }
-        self.sim.step();
+    }
+
+    /// Updates the running measures after the simulation stepped.
+    fn after_step(&mut self) {
         if self.sim.is_unstable() {
             self.unstable_at = Some(self.sim.steps());
             return;
@@ -223,6 +249,10 @@ impl Playback {
             final_center_of_mass: self.last_com,
         }
     }
+}
+
+fn simulation_of(p: &mut Playback) -> &mut Simulation {
+    &mut p.sim
 }
 
 /// Plays `program` on `creature` for `seconds` of simulated time and reports the measures.

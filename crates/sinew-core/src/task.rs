@@ -214,12 +214,17 @@ pub fn evaluate(creature: &Creature, opcodes: &[u32], task: &dyn Task) -> Evalua
     Evaluator::new(creature).evaluate(opcodes, task)
 }
 
+/// Programs played side by side by [`Evaluator::evaluate_batch`]: enough
+/// independent work to fill a core's pipelines, few enough that the lanes
+/// stay in cache.
+pub const LANES: usize = 4;
+
 /// Evaluates many programs on one creature, reusing the simulation's buffers:
 /// nothing is allocated per step, and per evaluation only if a program is
 /// longer than any before it.
 #[derive(Clone, Debug)]
 pub struct Evaluator {
-    playback: Playback,
+    lanes: Vec<Playback>,
     physics_hz: u32,
 }
 
@@ -227,21 +232,54 @@ impl Evaluator {
     /// An evaluator for `creature`.
     #[must_use]
     pub fn new(creature: &Creature) -> Self {
+        let idle = Playback::new(creature, &Program::new(Vec::new(), true));
         Self {
-            playback: Playback::new(creature, &Program::new(Vec::new(), true)),
+            lanes: vec![idle; LANES],
             physics_hz: creature.simulation().physics_hz,
         }
     }
 
     /// Scores `opcodes` for `task`. Bit-identical to [`evaluate`] with the same arguments.
     pub fn evaluate(&mut self, opcodes: &[u32], task: &dyn Task) -> Evaluation {
-        self.playback.restart_with(opcodes, task.looped());
-        self.playback
-            .run_steps(steps_for_seconds(task.seconds(), self.physics_hz));
-        let report = self.playback.report();
+        let lane = &mut self.lanes[0];
+        lane.restart_with(opcodes, task.looped());
+        lane.run_steps(steps_for_seconds(task.seconds(), self.physics_hz));
+        let report = lane.report();
         Evaluation {
             fitness: task.fitness(&report),
             report,
+        }
+    }
+
+    /// Scores each program for `task`, appending the results to `out` in
+    /// order. Plays up to [`LANES`] programs side by side
+    /// ([`Playback::step_together`]); each result is bit-identical to
+    /// [`Evaluator::evaluate`] of that program alone.
+    pub fn evaluate_batch<P: AsRef<[u32]>>(
+        &mut self,
+        programs: &[P],
+        task: &dyn Task,
+        out: &mut Vec<Evaluation>,
+    ) {
+        let steps = steps_for_seconds(task.seconds(), self.physics_hz);
+        for chunk in programs.chunks(LANES) {
+            let lanes = &mut self.lanes[..chunk.len()];
+            for (lane, program) in lanes.iter_mut().zip(chunk) {
+                lane.restart_with(program.as_ref(), task.looped());
+            }
+            for _ in 0..steps {
+                if lanes.iter().all(Playback::is_unstable) {
+                    break;
+                }
+                Playback::step_together(lanes);
+            }
+            out.extend(lanes.iter().map(|lane| {
+                let report = lane.report();
+                Evaluation {
+                    fitness: task.fitness(&report),
+                    report,
+                }
+            }));
         }
     }
 }

@@ -150,3 +150,39 @@ fn opcode_timing_is_exact_over_long_runs() {
     assert_eq!(r.steps, 1_800_000);
     assert_eq!(r.opcodes_issued, 720_000);
 }
+
+#[test]
+fn playing_programs_side_by_side_is_bit_identical_to_playing_them_alone() {
+    use sinew_core::{Evaluator, TaskKind, evaluate};
+    // Lanes that finish, lanes that blow up at different times, a climber with claws and a wall.
+    let climber_path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/creatures/wall_climber.toml"
+    );
+    let climber =
+        Creature::from_toml(&std::fs::read_to_string(climber_path).expect("example exists"))
+            .expect("valid example");
+    let bomb = Creature::from_toml(
+        "name = \"bomb\"\n[[particle]]\nname = \"a\"\nposition = [0.0, 1.0]\nmass = 0.001\n\
+         [[particle]]\nname = \"b\"\nposition = [0.1, 1.0]\nmass = 0.001\n\
+         [[spring]]\nbetween = [\"a\", \"b\"]\nstiffness = 1e7\n",
+    )
+    .expect("valid");
+    let mut rng = SinewRng::from_seed(5);
+    for creature in [critter(), climber, bomb] {
+        let n = u64::from(creature.opcode_count()) * 3 / 2 + 1;
+        let programs: Vec<Vec<u32>> = (0..11)
+            .map(|i| (0..(3 + i * 7)).map(|_| rng.below(n) as u32).collect())
+            .collect();
+        for kind in TaskKind::ALL {
+            let task = kind.build(Some(2.0));
+            let mut batch = Vec::new();
+            Evaluator::new(&creature).evaluate_batch(&programs, task.as_ref(), &mut batch);
+            assert_eq!(batch.len(), programs.len());
+            for (p, together) in programs.iter().zip(&batch) {
+                let alone = evaluate(&creature, p, task.as_ref());
+                assert_eq!(together, &alone, "{} {kind}: {p:?}", creature.name());
+            }
+        }
+    }
+}

@@ -24,7 +24,7 @@ pub struct BenchReport {
     pub particles: usize,
     /// Its constraint count per relaxation pass (bones + joints).
     pub constraints: usize,
-    /// Physics steps per second on one core (median).
+    /// Physics steps per second on one core (median), counting the steps of the 1-thread evaluations.
     pub steps_per_second_per_core: f64,
     /// 5 s walk evaluations per second on one thread (median).
     pub evaluations_per_second_1_thread: f64,
@@ -67,35 +67,33 @@ pub fn bench(
     let pool = thread_pool(threads)?;
     let threads = pool.current_num_threads();
 
-    let mut evaluator = Evaluator::new(creature);
-    // Warm up caches and the branch predictor.
-    let _ = evaluator.evaluate(program, &task);
-    let mut steps_rate = Vec::with_capacity(repeats);
-    let mut single_rate = Vec::with_capacity(repeats);
-    for _ in 0..repeats {
-        let start = Instant::now();
-        let (mut steps, mut evaluations) = (0u64, 0u64);
-        while start.elapsed() < sample {
-            steps += evaluator.evaluate(program, &task).report.steps;
-            evaluations += 1;
-        }
-        let secs = start.elapsed().as_secs_f64();
-        steps_rate.push(steps as f64 / secs);
-        single_rate.push(evaluations as f64 / secs);
-    }
-
-    // A batch big enough to keep every thread busy with little imbalance.
+    // Both figures use evolution's own path: `evaluate_population` on a pool.
+    let single_pool = thread_pool(1)?;
+    let steps_per_evaluation = {
+        let mut evaluator = Evaluator::new(creature);
+        evaluator.evaluate(program, &task).report.steps
+    };
     let batch: Vec<Vec<u32>> = vec![program.to_vec(); 16 * threads];
-    let _ = evaluate_population(&pool, creature, &task, &batch);
-    let mut parallel_rate = Vec::with_capacity(repeats);
-    for _ in 0..repeats {
-        let start = Instant::now();
-        let mut evaluations = 0u64;
-        while start.elapsed() < sample {
-            evaluations += evaluate_population(&pool, creature, &task, &batch).len() as u64;
+    let measure = |pool: &rayon::ThreadPool| {
+        // Warm up caches, the branch predictor and the pool's threads.
+        let _ = evaluate_population(pool, creature, &task, &batch);
+        let mut rates = Vec::with_capacity(repeats);
+        for _ in 0..repeats {
+            let start = Instant::now();
+            let mut evaluations = 0u64;
+            while start.elapsed() < sample {
+                evaluations += evaluate_population(pool, creature, &task, &batch).len() as u64;
+            }
+            rates.push(evaluations as f64 / start.elapsed().as_secs_f64());
         }
-        parallel_rate.push(evaluations as f64 / start.elapsed().as_secs_f64());
-    }
+        rates
+    };
+    let single_rate = measure(&single_pool);
+    let parallel_rate = measure(&pool);
+    let steps_rate: Vec<f64> = single_rate
+        .iter()
+        .map(|r| r * steps_per_evaluation as f64)
+        .collect();
 
     let single = median(single_rate);
     let parallel = median(parallel_rate);
@@ -135,6 +133,7 @@ mod tests {
         assert!(r.evaluations_per_second_1_thread > 0.0 && r.evaluations_per_second > 0.0);
         // Every evaluation is 2500 steps, so the two single-thread figures agree.
         let implied = r.steps_per_second_per_core / 2500.0;
+        assert!(r.speedup > 0.0);
         assert!((implied - r.evaluations_per_second_1_thread).abs() / implied < 1e-9);
     }
 }

@@ -2,16 +2,13 @@
 //!
 //! Each program's fitness is a pure function of (creature, op-codes, task),
 //! so which thread computes it cannot matter; results are collected in
-//! population order. Each rayon work item holds one [`Evaluator`], whose
+//! population order. Each rayon worker holds one [`Evaluator`], whose
 //! simulation buffers are reused from program to program.
 
 use rayon::prelude::*;
-use sinew_core::{Creature, Evaluator, Task};
+use sinew_core::{Creature, Evaluator, LANES, Task};
 
 use crate::error::EvolveError;
-
-/// Programs per rayon work item: enough to reuse an evaluator many times, few enough to balance two cores.
-const MIN_PROGRAMS_PER_ITEM: usize = 4;
 
 /// A pool of `threads` workers (0: one per core).
 ///
@@ -29,6 +26,9 @@ pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, EvolveError> {
 }
 
 /// The fitness of each program, in order, computed on `pool`.
+///
+/// Work items are groups of [`LANES`] programs, which one [`Evaluator`]
+/// plays side by side ([`Evaluator::evaluate_batch`]).
 #[must_use]
 pub fn evaluate_population(
     pool: &rayon::ThreadPool,
@@ -36,14 +36,18 @@ pub fn evaluate_population(
     task: &dyn Task,
     programs: &[Vec<u32>],
 ) -> Vec<f64> {
-    pool.install(|| {
+    let groups: Vec<Vec<f64>> = pool.install(|| {
         programs
-            .par_iter()
-            .with_min_len(MIN_PROGRAMS_PER_ITEM)
+            .par_chunks(LANES)
             .map_init(
-                || Evaluator::new(creature),
-                |evaluator, program| evaluator.evaluate(program, task).fitness,
+                || (Evaluator::new(creature), Vec::with_capacity(LANES)),
+                |(evaluator, results), group| {
+                    results.clear();
+                    evaluator.evaluate_batch(group, task, results);
+                    results.iter().map(|e| e.fitness).collect()
+                },
             )
             .collect()
-    })
+    });
+    groups.concat()
 }

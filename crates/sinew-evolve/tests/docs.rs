@@ -10,7 +10,9 @@ fn the_documented_config_is_the_default() {
     let end = start + doc[start..].find("```").expect("closed block");
     let settings =
         EvolveSettings::from_toml(&doc[start..end]).expect("the documented config parses");
-    let mut expected = EvolveSettings::default();
-    expected.seconds = Some(5.0);
+    let expected = EvolveSettings {
+        seconds: Some(5.0),
+        ..EvolveSettings::default()
+    };
     assert_eq!(settings, expected);
 }

@@ -457,14 +457,95 @@ impl Simulation {
         if self.unstable {
             return;
         }
-        self.accumulate_forces();
-        self.integrate();
-        self.push.fill(0.0);
+        self.begin_step();
         for _ in 0..self.iterations {
             self.relax_bones();
             self.relax_joints();
             self.resolve_contacts();
         }
+        self.end_step();
+    }
+
+    /// Advances several simulations of the same creature by one step each,
+    /// interleaving their constraint relaxation.
+    ///
+    /// Gauss–Seidel relaxation is one long chain of dependent arithmetic
+    /// (each bone reads the positions the previous one wrote), so a single
+    /// simulation leaves most of a modern core idle waiting on latency.
+    /// Relaxing bone `i` of every simulation before bone `i + 1` gives the
+    /// core independent chains to overlap. Each simulation still performs
+    /// exactly the operations of [`Simulation::step`] in exactly the same
+    /// order, so the result is bit-identical to stepping each alone (a test
+    /// checks this). Simulations that are unstable are left alone; if the
+    /// simulations are not of one creature, each is simply stepped alone.
+    pub fn step_together<T>(items: &mut [T], sim: impl Fn(&mut T) -> &mut Simulation) {
+        let Some(first) = items.first_mut() else {
+            return;
+        };
+        let (bones, joints, iterations, particles) = {
+            let s = sim(first);
+            (s.bones.len(), s.joints.len(), s.iterations, s.pos.len())
+        };
+        let same_shape = items.iter_mut().all(|item| {
+            let s = sim(item);
+            s.bones.len() == bones
+                && s.joints.len() == joints
+                && s.iterations == iterations
+                && s.pos.len() == particles
+        });
+        if !same_shape {
+            for item in items.iter_mut() {
+                sim(item).step();
+            }
+            return;
+        }
+        for item in items.iter_mut() {
+            let s = sim(item);
+            if !s.unstable {
+                s.begin_step();
+            }
+        }
+        for _ in 0..iterations {
+            for i in 0..bones {
+                for item in items.iter_mut() {
+                    let s = sim(item);
+                    if !s.unstable {
+                        relax_bone(&mut s.pos, &s.weight, &s.bones[i]);
+                    }
+                }
+            }
+            for i in 0..joints {
+                for item in items.iter_mut() {
+                    let s = sim(item);
+                    if !s.unstable {
+                        relax_joint(&mut s.pos, &s.weight, &s.joints[i]);
+                    }
+                }
+            }
+            for item in items.iter_mut() {
+                let s = sim(item);
+                if !s.unstable {
+                    s.resolve_contacts();
+                }
+            }
+        }
+        for item in items.iter_mut() {
+            let s = sim(item);
+            if !s.unstable {
+                s.end_step();
+            }
+        }
+    }
+
+    /// Forces, integration and contact bookkeeping: everything before relaxation.
+    fn begin_step(&mut self) {
+        self.accumulate_forces();
+        self.integrate();
+        self.push.fill(0.0);
+    }
+
+    /// Friction, segment sides, claws, the step count and the stability check: everything after relaxation.
+    fn end_step(&mut self) {
         self.apply_friction();
         self.update_sides();
         for c in 0..self.claw_particle.len() {
@@ -533,55 +614,15 @@ impl Simulation {
         }
     }
 
-    /// Bones use Jakobsen's square-root-free projection: the correction factor
-    /// `(d² − r²)/(d² + r²)` replaces the exact `1 − r/|d|`. Both are 0 exactly
-    /// when `|d| = r`, so the fixed point the passes converge to is the same;
-    /// they differ by `O(ε²)` for a bone stretched by a fraction `ε`, which only
-    /// changes how fast the passes converge, not where. It saves a square root
-    /// per bone per pass.
     fn relax_bones(&mut self) {
         for b in &self.bones {
-            let (wa, wb) = (self.weight[b.a], self.weight[b.b]);
-            let wsum = wa + wb;
-            if wsum == 0.0 {
-                continue;
-            }
-            let d = self.pos[b.b] - self.pos[b.a];
-            let d2 = d.length_squared();
-            let k = (d2 - b.rest2) / ((d2 + b.rest2) * wsum);
-            self.pos[b.a] += d * (wa * k);
-            self.pos[b.b] -= d * (wb * k);
+            relax_bone(&mut self.pos, &self.weight, b);
         }
     }
 
     fn relax_joints(&mut self) {
         for j in &self.joints {
-            let (pa, pb, pc) = (self.pos[j.a], self.pos[j.b], self.pos[j.c]);
-            let (d1, d2) = (pb - pa, pc - pb);
-            if j.contains(d1.dot(d2), d1.cross(d2)) {
-                continue;
-            }
-            let Some((theta, ga, gb, gc)) = angle_gradients(pa, pb, pc) else {
-                continue;
-            };
-            // Distance to each limit the short way round; move to the nearer one.
-            let to_min = wrap_angle(theta - j.min);
-            let to_max = wrap_angle(theta - j.max);
-            let error = if to_min.abs() < to_max.abs() {
-                to_min
-            } else {
-                to_max
-            };
-            let (wa, wb, wc) = (self.weight[j.a], self.weight[j.b], self.weight[j.c]);
-            let denom =
-                wa * ga.length_squared() + wb * gb.length_squared() + wc * gc.length_squared();
-            if denom < EPSILON_LENGTH {
-                continue;
-            }
-            let lambda = -error / denom;
-            self.pos[j.a] += ga * (wa * lambda);
-            self.pos[j.b] += gb * (wb * lambda);
-            self.pos[j.c] += gc * (wc * lambda);
+            relax_joint(&mut self.pos, &self.weight, j);
         }
     }
 
@@ -707,6 +748,57 @@ impl Simulation {
             self.pos[particles[2]],
         )
     }
+}
+
+/// Relaxes one bone. Bones use Jakobsen's square-root-free projection: the
+/// correction factor `(d² − r²)/(d² + r²)` replaces the exact `1 − r/|d|`.
+/// Both are 0 exactly when `|d| = r`, so the fixed point the passes converge
+/// to is the same; they differ by `O(ε²)` for a bone stretched by a fraction
+/// `ε`, which only changes how fast the passes converge, not where. It saves
+/// a square root per bone per pass.
+#[inline(always)]
+fn relax_bone(pos: &mut [Vec2], weight: &[f64], b: &BoneConstraint) {
+    let (wa, wb) = (weight[b.a], weight[b.b]);
+    let wsum = wa + wb;
+    if wsum == 0.0 {
+        return;
+    }
+    let d = pos[b.b] - pos[b.a];
+    let d2 = d.length_squared();
+    let k = (d2 - b.rest2) / ((d2 + b.rest2) * wsum);
+    pos[b.a] += d * (wa * k);
+    pos[b.b] -= d * (wb * k);
+}
+
+/// Relaxes one joint limit: nothing when the bend is inside its limits,
+/// otherwise a position-based correction to the nearer limit.
+#[inline(always)]
+fn relax_joint(pos: &mut [Vec2], weight: &[f64], j: &JointConstraint) {
+    let (pa, pb, pc) = (pos[j.a], pos[j.b], pos[j.c]);
+    let (d1, d2) = (pb - pa, pc - pb);
+    if j.contains(d1.dot(d2), d1.cross(d2)) {
+        return;
+    }
+    let Some((theta, ga, gb, gc)) = angle_gradients(pa, pb, pc) else {
+        return;
+    };
+    // Distance to each limit the short way round; move to the nearer one.
+    let to_min = wrap_angle(theta - j.min);
+    let to_max = wrap_angle(theta - j.max);
+    let error = if to_min.abs() < to_max.abs() {
+        to_min
+    } else {
+        to_max
+    };
+    let (wa, wb, wc) = (weight[j.a], weight[j.b], weight[j.c]);
+    let denom = wa * ga.length_squared() + wb * gb.length_squared() + wc * gc.length_squared();
+    if denom < EPSILON_LENGTH {
+        return;
+    }
+    let lambda = -error / denom;
+    pos[j.a] += ga * (wa * lambda);
+    pos[j.b] += gb * (wb * lambda);
+    pos[j.c] += gc * (wc * lambda);
 }
 
 /// The bend angle `θ` at `b` and its gradients with respect to `a`, `b` and `c`.
