@@ -21,5 +21,8 @@ mod settings;
 pub use bench::{BENCH_SECONDS, BenchReport, bench};
 pub use error::EvolveError;
 pub use evaluate::{evaluate_population, thread_pool};
-pub use run::{GenerationReport, Observer, Outcome, best_generation, creature_hash, resume, start};
+pub use run::{
+    GenerationReport, HistoryEntry, Observer, Outcome, best_generation, creature_hash, resume,
+    start,
+};
 pub use settings::{EvolveSettings, SettingsError};

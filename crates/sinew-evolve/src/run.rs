@@ -82,6 +82,52 @@ pub fn best_generation(history: &[GenerationRecord]) -> Option<&GenerationRecord
         })
 }
 
+/// One generation's statistics without its program: the JSON shape of a
+/// history entry, shared by `sinew evolve --json` and the web app.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct HistoryEntry {
+    /// Generation number, from 0 (the random one).
+    pub generation: u32,
+    /// Best fitness of the generation.
+    pub best: f64,
+    /// Mean fitness (finite values only).
+    pub mean: f64,
+    /// Median fitness.
+    pub median: f64,
+    /// Worst finite fitness.
+    pub worst: f64,
+    /// Population standard deviation of the fitness.
+    pub std_dev: f64,
+    /// Mean program length, op-codes.
+    pub mean_length: f64,
+    /// Distinct programs in the generation.
+    pub diversity: u32,
+    /// Evaluations so far, this generation included.
+    pub evaluations: u64,
+    /// Wall time the generation took, s.
+    pub wall_seconds: f64,
+    /// The fitness of the generation's best program (equal to `best`).
+    pub best_fitness: f64,
+}
+
+impl From<&GenerationRecord> for HistoryEntry {
+    fn from(g: &GenerationRecord) -> Self {
+        Self {
+            generation: g.generation,
+            best: g.best,
+            mean: g.mean,
+            median: g.median,
+            worst: g.worst,
+            std_dev: g.std_dev,
+            mean_length: g.mean_length,
+            diversity: g.diversity,
+            evaluations: g.evaluations,
+            wall_seconds: g.wall_seconds,
+            best_fitness: g.best_fitness,
+        }
+    }
+}
+
 /// A hex fingerprint (FNV-1a 64) of a creature file's text, recorded with the run.
 #[must_use]
 pub fn creature_hash(text: &str) -> String {

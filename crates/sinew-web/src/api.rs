@@ -8,7 +8,7 @@ use axum::routing::get;
 use axum::{Json, Router};
 use serde::{Deserialize, Serialize};
 use sinew_core::{Creature, OpcodeTable, Program, Task, TaskKind};
-use sinew_evolve::{EvolveSettings, best_generation};
+use sinew_evolve::{EvolveSettings, HistoryEntry, best_generation};
 use sinew_store::{GenerationRecord, RunDetail, RunId, RunSummary, Store};
 
 use crate::creature::CreatureJson;
@@ -205,39 +205,6 @@ async fn run_detail(State(state): State<AppState>, id: OneId) -> Result<Response
     Ok(json(&detail))
 }
 
-#[derive(Serialize)]
-struct HistoryRow {
-    generation: u32,
-    best: f64,
-    mean: f64,
-    median: f64,
-    worst: f64,
-    std_dev: f64,
-    mean_length: f64,
-    diversity: u32,
-    evaluations: u64,
-    wall_seconds: f64,
-    best_fitness: f64,
-}
-
-impl From<&GenerationRecord> for HistoryRow {
-    fn from(g: &GenerationRecord) -> Self {
-        Self {
-            generation: g.generation,
-            best: g.best,
-            mean: g.mean,
-            median: g.median,
-            worst: g.worst,
-            std_dev: g.std_dev,
-            mean_length: g.mean_length,
-            diversity: g.diversity,
-            evaluations: g.evaluations,
-            wall_seconds: g.wall_seconds,
-            best_fitness: g.best_fitness,
-        }
-    }
-}
-
 /// `GET /api/runs/{id}/history`: per-generation statistics, in generation order.
 async fn history(State(state): State<AppState>, id: OneId) -> Result<Response, ApiError> {
     let Path(id) = id.map_err(|e| path_error(&e))?;
@@ -247,7 +214,7 @@ async fn history(State(state): State<AppState>, id: OneId) -> Result<Response, A
             Ok(store
                 .history(run_id)?
                 .iter()
-                .map(HistoryRow::from)
+                .map(HistoryEntry::from)
                 .collect::<Vec<_>>())
         })
         .await?;

@@ -10,7 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use sinew_core::TaskKind;
 use sinew_evolve::{
-    EvolveError, EvolveSettings, GenerationReport, Observer, Outcome, SettingsError,
+    EvolveError, EvolveSettings, GenerationReport, HistoryEntry, Observer, Outcome, SettingsError,
 };
 use sinew_ga::SelectionKind;
 use sinew_store::{RunId, RunStatus};
@@ -349,21 +349,7 @@ struct ResultJson<'a> {
     evaluations: u64,
     best_fitness: f64,
     best_program: &'a sinew_core::Program,
-    history: Vec<HistoryJson>,
-}
-
-#[derive(Serialize)]
-struct HistoryJson {
-    generation: u32,
-    best: f64,
-    mean: f64,
-    median: f64,
-    worst: f64,
-    std_dev: f64,
-    mean_length: f64,
-    diversity: u32,
-    evaluations: u64,
-    wall_seconds: f64,
+    history: Vec<HistoryEntry>,
 }
 
 impl<'a> ResultJson<'a> {
@@ -379,22 +365,7 @@ impl<'a> ResultJson<'a> {
             evaluations: o.evaluations,
             best_fitness: o.best_fitness,
             best_program: &o.best_program,
-            history: o
-                .history
-                .iter()
-                .map(|g| HistoryJson {
-                    generation: g.generation,
-                    best: g.best,
-                    mean: g.mean,
-                    median: g.median,
-                    worst: g.worst,
-                    std_dev: g.std_dev,
-                    mean_length: g.mean_length,
-                    diversity: g.diversity,
-                    evaluations: g.evaluations,
-                    wall_seconds: g.wall_seconds,
-                })
-                .collect(),
+            history: o.history.iter().map(HistoryEntry::from).collect(),
         }
     }
 }
