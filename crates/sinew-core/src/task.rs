@@ -20,6 +20,15 @@ use crate::program::Program;
 /// The fitness of a run that became unstable: the worst value there is.
 pub const UNSTABLE_FITNESS: f64 = f64::NEG_INFINITY;
 
+/// `value`, or [`UNSTABLE_FITNESS`] if the run blew up: every task scores through this.
+fn unless_unstable(report: &RunReport, value: f64) -> f64 {
+    if report.unstable {
+        UNSTABLE_FITNESS
+    } else {
+        value
+    }
+}
+
 /// A goal to evolve for.
 pub trait Task: Send + Sync + fmt::Debug {
     /// Short name, as typed on the command line (`walk`).
@@ -72,11 +81,7 @@ impl Task for Climb {
         self.seconds
     }
     fn fitness(&self, report: &RunReport) -> f64 {
-        if report.unstable {
-            UNSTABLE_FITNESS
-        } else {
-            report.height_gain
-        }
+        unless_unstable(report, report.height_gain)
     }
     fn fitness_description(&self) -> &'static str {
         "height gain of the centre of mass at the end of the evaluation time, m (program looped)"
@@ -94,11 +99,7 @@ impl Task for Walk {
         self.seconds
     }
     fn fitness(&self, report: &RunReport) -> f64 {
-        if report.unstable {
-            UNSTABLE_FITNESS
-        } else {
-            report.displacement
-        }
+        unless_unstable(report, report.displacement)
     }
     fn fitness_description(&self) -> &'static str {
         "horizontal displacement of the centre of mass after the evaluation time, m (program looped)"
@@ -116,11 +117,7 @@ impl Task for Jump {
         self.seconds
     }
     fn fitness(&self, report: &RunReport) -> f64 {
-        if report.unstable {
-            UNSTABLE_FITNESS
-        } else {
-            report.max_height
-        }
+        unless_unstable(report, report.max_height)
     }
     fn fitness_description(&self) -> &'static str {
         "peak height gain of the centre of mass during the evaluation time, m (program played once)"
