@@ -17,7 +17,8 @@ use clap::{Parser, Subcommand};
   sinew check examples/creatures/inchworm.toml
   sinew program random examples/creatures/inchworm.toml --length 12 --seed 7
 
-Docs: docs/creature-format.md, docs/programs.md, docs/physics.md, docs/evolution.md.
+Docs: docs/creature-format.md, docs/programs.md, docs/physics.md, docs/evolution.md,
+docs/rendering.md, docs/web.md, BENCHMARKS.md.
 Exit codes: 0 success, 1 failure, 2 bad input, 130 interrupted by Ctrl-C.")]
 pub struct Cli {
     /// What to do.
@@ -30,6 +31,7 @@ pub struct Cli {
 pub enum Command {
     /// Validate a creature file and summarise it (parts, op-codes).
     #[command(after_help = "Example:\n  sinew check examples/creatures/inchworm.toml --json")]
+    #[command(display_order = 8)]
     Check {
         /// The creature file (TOML); see docs/creature-format.md.
         creature: PathBuf,
@@ -41,6 +43,7 @@ pub enum Command {
     #[command(
         after_help = "Example:\n  sinew run examples/creatures/inchworm.toml --program examples/programs/inchworm.json --seconds 10"
     )]
+    #[command(display_order = 6)]
     Run {
         /// The creature file (TOML).
         creature: PathBuf,
@@ -63,6 +66,7 @@ pub enum Command {
     #[command(
         after_help = "Example:\n  sinew trace examples/creatures/inchworm.toml --program examples/programs/inchworm.json --every 10 -o trace.csv"
     )]
+    #[command(display_order = 7)]
     Trace {
         /// The creature file (TOML).
         creature: PathBuf,
@@ -86,6 +90,7 @@ pub enum Command {
     },
     /// Make or explain programs.
     #[command(subcommand)]
+    #[command(display_order = 9)]
     Program(ProgramCommand),
     /// Evolve a program for a creature with a genetic algorithm (the main job).
     #[command(after_help = "Examples:
@@ -98,9 +103,11 @@ Every generation is committed to the run store (./sinew.db by default) with a
 checkpoint, so Ctrl-C or a crash loses at most the generation in flight, and
 --resume finishes the run exactly as if it had never stopped. The result does
 not depend on --threads. See docs/evolution.md for every setting.")]
+    #[command(display_order = 1)]
     Evolve(Box<EvolveArgs>),
     /// List, show and export the runs in a run store.
     #[command(subcommand)]
+    #[command(display_order = 2)]
     Runs(RunsCommand),
     /// Serve the local web app: runs, live fitness charts, replays and creatures in a browser.
     #[command(after_help = "Examples:
@@ -113,6 +120,7 @@ Open the printed URL in a browser. Runs in progress update live while another
 The server listens on 127.0.0.1 (this machine only) unless --host says otherwise;
 there is no password, so a --host other than loopback shows your runs to anyone
 who can reach the machine. Stop with Ctrl-C. See docs/web.md.")]
+    #[command(display_order = 5)]
     Serve {
         /// The run store (SQLite) to show; it need not exist yet.
         #[arg(long, default_value = "sinew.db", value_name = "PATH")]
@@ -132,6 +140,7 @@ who can reach the machine. Stop with Ctrl-C. See docs/web.md.")]
 
 Figures are medians of --repeats samples of --sample-seconds each; machines
 shared with other work give noisy figures. See BENCHMARKS.md.")]
+    #[command(display_order = 10)]
     Bench(BenchArgs),
     /// Draw a program: a GIF animation, or a PNG or SVG strobe of its poses.
     #[command(after_help = "Examples:
@@ -145,6 +154,7 @@ The format is the output's extension: .gif (animation, camera follows the
 creature), .png or .svg (one strobe picture, older poses fading). A frame is
 sampled every round(physics_hz / fps) physics steps of the same deterministic
 playback `sinew run` uses. See docs/rendering.md for the legend.")]
+    #[command(display_order = 3)]
     Render(Box<RenderArgs>),
     /// Chart a run's best, mean and worst fitness per generation (SVG or PNG).
     #[command(after_help = "Examples:
@@ -152,6 +162,7 @@ playback `sinew run` uses. See docs/rendering.md for the legend.")]
   sinew plot 3 --store runs.db -o fitness.png --size 960x540
 
 The format is the output's extension. See docs/rendering.md.")]
+    #[command(display_order = 4)]
     Plot {
         /// The run's id (from `sinew runs list`).
         run_id: String,
