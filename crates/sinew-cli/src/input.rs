@@ -116,10 +116,7 @@ pub fn load_program(path: &Path) -> CliResult<Program> {
 
 /// The 1-based line and column just after `before` (the valid start of a file).
 fn line_column(before: &[u8]) -> (usize, usize) {
-    let text = String::from_utf8_lossy(before);
-    let line = text.matches('\n').count() + 1;
-    let column = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
+    sinew_core::line_column(&String::from_utf8_lossy(before))
 }
 
 /// The byte offset of a 1-based line and column (as serde_json counts them), on a character boundary.

@@ -23,7 +23,7 @@ mod program;
 mod task;
 mod vec2;
 
-pub use creature::{Creature, CreatureError, Problem, ProblemKind};
+pub use creature::{Creature, CreatureError, Problem, ProblemKind, line_column};
 pub use opcode::{Action, ClawCommand, MuscleState, OpcodeTable};
 pub use physics::Simulation;
 pub use playback::{GameTick, Playback, RunReport, play, steps_for_seconds};

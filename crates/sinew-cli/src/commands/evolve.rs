@@ -152,9 +152,7 @@ fn settings_error(e: &SettingsError, file: Option<(&Path, &str)>) -> CliError {
             },
             Some((path, text)),
         ) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            let (line, col) = sinew_core::line_column(text.get(..span.start).unwrap_or(text));
             (
                 format!("{}:{line}:{col}: ", path.display()),
                 "see docs/evolution.md for every setting",

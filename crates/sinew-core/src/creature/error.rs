@@ -82,11 +82,17 @@ impl Problem {
     #[must_use]
     pub fn line_column(&self, source: &str) -> Option<(usize, usize)> {
         let start = self.span.as_ref()?.start.min(source.len());
-        let before = source.get(..start)?;
-        let line = before.matches('\n').count() + 1;
-        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        Some((line, column))
+        Some(line_column(source.get(..start)?))
     }
+}
+
+/// The 1-based line and column (in characters) of the position just after
+/// `before`, where `before` is the start of a text up to that position.
+#[must_use]
+pub fn line_column(before: &str) -> (usize, usize) {
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
 }
 
 impl fmt::Display for Problem {

@@ -7,7 +7,7 @@ mod file;
 mod model;
 mod parse;
 
-pub use error::{CreatureError, Problem, ProblemKind};
+pub use error::{CreatureError, Problem, ProblemKind, line_column};
 pub use model::{
     Bone, Claw, Creature, DEFAULT_CONTRACTED_RATIO, DEFAULT_FRICTION, DEFAULT_GRAVITY,
     DEFAULT_GRIP_DISTANCE, DEFAULT_ITERATIONS, DEFAULT_OPCODE_HZ, DEFAULT_PHYSICS_HZ,
