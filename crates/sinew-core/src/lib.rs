@@ -25,7 +25,7 @@ mod vec2;
 
 pub use creature::{Creature, CreatureError, Problem, ProblemKind, line_column};
 pub use opcode::{Action, ClawCommand, MuscleState, OpcodeTable};
-pub use physics::Simulation;
+pub use physics::{LANE_WIDTH, LaneBuffers, Simulation};
 pub use playback::{GameTick, Playback, RunReport, play, steps_for_seconds};
 pub use program::{Program, ProgramError};
 pub use task::{

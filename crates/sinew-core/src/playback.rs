@@ -19,7 +19,7 @@ use core::time::Duration;
 
 use crate::creature::Creature;
 use crate::opcode::OpcodeTable;
-use crate::physics::Simulation;
+use crate::physics::{LaneBuffers, Simulation};
 use crate::program::Program;
 use crate::vec2::Vec2;
 
@@ -166,14 +166,15 @@ impl Playback {
 
     /// Steps several playbacks of the same creature together (see
     /// [`Simulation::step_together`]): bit-identical to calling
-    /// [`Playback::step`] on each, faster on a modern core.
-    pub fn step_together(playbacks: &mut [Playback]) {
+    /// [`Playback::step`] on each, several times faster. Reuse one
+    /// `buffers` for every call.
+    pub fn step_together(playbacks: &mut [Playback], buffers: &mut LaneBuffers) {
         for p in playbacks.iter_mut() {
             if p.unstable_at.is_none() {
                 p.issue_due();
             }
         }
-        Simulation::step_together(playbacks, simulation_of);
+        Simulation::step_together(playbacks, simulation_of, buffers);
         for p in playbacks.iter_mut() {
             if p.unstable_at.is_none() {
                 p.after_step();

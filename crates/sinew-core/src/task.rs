@@ -14,6 +14,7 @@ use core::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use crate::creature::Creature;
+use crate::physics::{LANE_WIDTH, LaneBuffers};
 use crate::playback::{Playback, RunReport, steps_for_seconds};
 use crate::program::Program;
 
@@ -211,10 +212,9 @@ pub fn evaluate(creature: &Creature, opcodes: &[u32], task: &dyn Task) -> Evalua
     Evaluator::new(creature).evaluate(opcodes, task)
 }
 
-/// Programs played side by side by [`Evaluator::evaluate_batch`]: enough
-/// independent work to fill a core's pipelines, few enough that the lanes
-/// stay in cache.
-pub const LANES: usize = 4;
+/// Programs played side by side by [`Evaluator::evaluate_batch`]: one per
+/// vector lane of [`Simulation::step_together`](crate::Simulation::step_together).
+pub const LANES: usize = LANE_WIDTH;
 
 /// Evaluates many programs on one creature, reusing the simulation's buffers:
 /// nothing is allocated per step, and per evaluation only if a program is
@@ -222,6 +222,7 @@ pub const LANES: usize = 4;
 #[derive(Clone, Debug)]
 pub struct Evaluator {
     lanes: Vec<Playback>,
+    buffers: LaneBuffers,
     physics_hz: u32,
 }
 
@@ -232,6 +233,7 @@ impl Evaluator {
         let idle = Playback::new(creature, &Program::new(Vec::new(), true));
         Self {
             lanes: vec![idle; LANES],
+            buffers: LaneBuffers::new(),
             physics_hz: creature.simulation().physics_hz,
         }
     }
@@ -268,7 +270,7 @@ impl Evaluator {
                 if lanes.iter().all(Playback::is_unstable) {
                     break;
                 }
-                Playback::step_together(lanes);
+                Playback::step_together(lanes, &mut self.buffers);
             }
             out.extend(lanes.iter().map(|lane| {
                 let report = lane.report();

@@ -151,31 +151,53 @@ fn opcode_timing_is_exact_over_long_runs() {
     assert_eq!(r.opcodes_issued, 720_000);
 }
 
-#[test]
-fn playing_programs_side_by_side_is_bit_identical_to_playing_them_alone() {
-    use sinew_core::{Evaluator, TaskKind, evaluate};
-    // Lanes that finish, lanes that blow up at different times, a climber with claws and a wall.
-    let climber_path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/creatures/wall_climber.toml"
-    );
-    let climber =
-        Creature::from_toml(&std::fs::read_to_string(climber_path).expect("example exists"))
-            .expect("valid example");
-    let bomb = Creature::from_toml(
+/// Every example creature, each with the path it was read from.
+fn examples() -> Vec<Creature> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/creatures");
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .expect("examples exist")
+        .map(|e| e.expect("readable").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 8, "found {} examples", paths.len());
+    paths
+        .iter()
+        .map(|p| {
+            Creature::from_toml(&std::fs::read_to_string(p).expect("readable"))
+                .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+        })
+        .collect()
+}
+
+/// A creature that explodes within a few steps (a stiff spring between feather-light particles).
+fn bomb() -> Creature {
+    Creature::from_toml(
         "name = \"bomb\"\n[[particle]]\nname = \"a\"\nposition = [0.0, 1.0]\nmass = 0.001\n\
          [[particle]]\nname = \"b\"\nposition = [0.1, 1.0]\nmass = 0.001\n\
          [[spring]]\nbetween = [\"a\", \"b\"]\nstiffness = 1e7\n",
     )
-    .expect("valid");
+    .expect("valid")
+}
+
+#[test]
+fn playing_programs_side_by_side_is_bit_identical_to_playing_them_alone() {
+    use sinew_core::{Evaluator, TaskKind, evaluate};
+    // Every example (springs, torsion springs, joints, claws, walls), the
+    // critter and a creature that blows up; 19 programs fill two full
+    // chunks of lanes and one partly idle chunk, and lanes blow up at
+    // different times.
     let mut rng = SinewRng::from_seed(5);
-    for creature in [critter(), climber, bomb] {
+    let mut creatures = examples();
+    creatures.push(critter());
+    creatures.push(bomb());
+    for creature in creatures {
         let n = u64::from(creature.opcode_count()) * 3 / 2 + 1;
-        let programs: Vec<Vec<u32>> = (0..11)
+        let programs: Vec<Vec<u32>> = (0..19)
             .map(|i| (0..(3 + i * 7)).map(|_| rng.below(n) as u32).collect())
             .collect();
         for kind in TaskKind::ALL {
-            let task = kind.build(Some(2.0));
+            let task = kind.build(Some(1.0));
             let mut batch = Vec::new();
             Evaluator::new(&creature).evaluate_batch(&programs, task.as_ref(), &mut batch);
             assert_eq!(batch.len(), programs.len());
@@ -184,5 +206,77 @@ fn playing_programs_side_by_side_is_bit_identical_to_playing_them_alone() {
                 assert_eq!(together, &alone, "{} {kind}: {p:?}", creature.name());
             }
         }
+    }
+}
+
+#[test]
+fn simulations_stepped_together_match_alone_every_step_whatever_their_mix() {
+    use sinew_core::{Action, LaneBuffers, MuscleState, Simulation};
+    // Lanes that started at different times (their first step differs),
+    // lanes of two different creatures in one call (stepped alone), and one
+    // set of buffers reused for creatures of different sizes.
+    let mut creatures = examples();
+    creatures.push(critter());
+    let mut buffers = LaneBuffers::new();
+    for pair in creatures.windows(2) {
+        let make = |c: &Creature, program: u64| {
+            let mut p = Playback::new(c, &Program::new(vec![0], true));
+            let opcodes: Vec<u32> = {
+                let mut rng = SinewRng::from_seed(program);
+                let n = u64::from(c.opcode_count()) * 3 / 2 + 1;
+                (0..40).map(|_| rng.below(n) as u32).collect()
+            };
+            p.restart_with(&opcodes, true);
+            p
+        };
+        // Lanes 0..8: one creature, each built on its own (equal models, not
+        // shared ones). Lanes 8..12: the two creatures alternating.
+        let mut together: Vec<Playback> = (0..12)
+            .map(|i| make(&pair[usize::from(i >= 8 && i % 2 == 1)], i as u64))
+            .collect();
+        let mut alone = together.clone();
+        // Stagger: lane i has already taken i steps.
+        for (i, (t, a)) in together.iter_mut().zip(alone.iter_mut()).enumerate() {
+            t.run_steps(i as u64);
+            a.run_steps(i as u64);
+        }
+        for step in 0..300 {
+            Playback::step_together(&mut together, &mut buffers);
+            for a in alone.iter_mut() {
+                a.step();
+            }
+            for (lane, (t, a)) in together.iter().zip(&alone).enumerate() {
+                assert_eq!(
+                    t.simulation().state_hash(),
+                    a.simulation().state_hash(),
+                    "{} / {}: lane {lane} differs after step {step}",
+                    pair[0].name(),
+                    pair[1].name()
+                );
+            }
+        }
+    }
+    // The bare simulation API: a chunk whose first lane is unstable.
+    let mut sims: Vec<Simulation> = vec![Simulation::new(&bomb()); 3];
+    let contract = Action::Spring {
+        index: 0,
+        state: MuscleState::Contracted,
+    };
+    sims[0].apply(contract);
+    let mut reference = sims.clone();
+    for _ in 0..50 {
+        sims[0].step();
+        reference[0].step();
+    }
+    assert!(sims[0].is_unstable());
+    assert!(!sims[1].is_unstable());
+    for _ in 0..100 {
+        Simulation::step_together(&mut sims, |s| s, &mut buffers);
+        for r in reference.iter_mut() {
+            r.step();
+        }
+    }
+    for (s, r) in sims.iter().zip(&reference) {
+        assert_eq!(s.state_hash(), r.state_hash());
     }
 }

@@ -3,7 +3,9 @@
 //! See [`Simulation`] for the step, and `docs/physics.md` for the model and its choices.
 
 mod hash;
+mod lanes;
 mod simulation;
 
 pub use hash::StateHasher;
+pub use lanes::{LANE_WIDTH, LaneBuffers};
 pub use simulation::{MAX_COORDINATE, MAX_SPEED, Simulation};

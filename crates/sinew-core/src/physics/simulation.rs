@@ -7,7 +7,7 @@
 //! as arrays of [`Vec2`] (interleaved x, y) rather than separate x and y
 //! arrays: creatures are small (tens of particles), every constraint touches
 //! both coordinates of a particle at once, and a pair in one cache line beats
-//! two streams. Constraints store particle indices and precomputed constants
+//! two streams. Model store particle indices and precomputed constants
 //! only; per-step quantities (effective inverse mass, contact push) have their
 //! own arrays so they can be cleared with one `fill`.
 //!
@@ -31,37 +31,39 @@
 use crate::creature::{Creature, bend_angle};
 use crate::opcode::{Action, ClawCommand, MuscleState};
 use crate::physics::hash::StateHasher;
+use crate::physics::lanes::{LANE_WIDTH, LaneBuffers};
 use crate::vec2::{Vec2, wrap_angle};
+use std::sync::Arc;
 
 /// A particle farther than this from the origin (m) makes the simulation unstable.
 pub const MAX_COORDINATE: f64 = 1.0e6;
 /// A particle faster than this (m/s) makes the simulation unstable.
 pub const MAX_SPEED: f64 = 1.0e3;
 /// Lengths below this (m) are treated as degenerate and skipped by constraints and forces.
-const EPSILON_LENGTH: f64 = 1.0e-12;
+pub(super) const EPSILON_LENGTH: f64 = 1.0e-12;
 
-#[derive(Clone, Copy, Debug)]
-struct BoneConstraint {
-    a: usize,
-    b: usize,
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct BoneConstraint {
+    pub(super) a: usize,
+    pub(super) b: usize,
     /// Rest length squared, m².
-    rest2: f64,
+    pub(super) rest2: f64,
 }
 
 /// A joint limit, with the allowed range also stored as a cone (mid-angle
 /// direction and the cosine of the half-width) so the common case, a bend
 /// inside its limits, is decided with a few multiplications instead of an
 /// `atan2`. The angle itself is computed only when the limit is violated.
-#[derive(Clone, Copy, Debug)]
-struct JointConstraint {
-    a: usize,
-    b: usize,
-    c: usize,
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct JointConstraint {
+    pub(super) a: usize,
+    pub(super) b: usize,
+    pub(super) c: usize,
     min: f64,
     max: f64,
-    cos_mid: f64,
-    sin_mid: f64,
-    cos_half: f64,
+    pub(super) cos_mid: f64,
+    pub(super) sin_mid: f64,
+    pub(super) cos_half: f64,
 }
 
 impl JointConstraint {
@@ -95,115 +97,81 @@ impl JointConstraint {
     }
 }
 
-#[derive(Clone, Copy, Debug)]
-struct LinearMuscle {
-    a: usize,
-    b: usize,
-    stiffness: f64,
-    damping: f64,
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct LinearMuscle {
+    pub(super) a: usize,
+    pub(super) b: usize,
+    pub(super) stiffness: f64,
+    pub(super) damping: f64,
     /// Natural length per state, indexed by `MuscleState::code()`.
-    lengths: [f64; 3],
+    pub(super) lengths: [f64; 3],
 }
 
-#[derive(Clone, Copy, Debug)]
-struct AngularMuscle {
-    a: usize,
-    b: usize,
-    c: usize,
-    stiffness: f64,
-    damping: f64,
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct AngularMuscle {
+    pub(super) a: usize,
+    pub(super) b: usize,
+    pub(super) c: usize,
+    pub(super) stiffness: f64,
+    pub(super) damping: f64,
     /// Natural angle per state, indexed by `MuscleState::code()`.
-    angles: [f64; 3],
+    pub(super) angles: [f64; 3],
 }
 
-#[derive(Clone, Copy, Debug)]
-struct Surface {
-    from: Vec2,
-    dir: Vec2,
-    inv_len2: f64,
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Surface {
+    pub(super) from: Vec2,
+    pub(super) dir: Vec2,
+    pub(super) inv_len2: f64,
     /// Unit normal, counter-clockwise of `dir` (the segment's "left" side).
-    normal: Vec2,
-    friction: f64,
+    pub(super) normal: Vec2,
+    pub(super) friction: f64,
 }
 
-/// The full dynamic state of one creature in its world.
-#[derive(Clone, Debug)]
-pub struct Simulation {
-    // Constants of the run.
-    dt: f64,
-    dt2: f64,
-    inv_dt: f64,
-    velocity_keep: f64,
-    gravity: Vec2,
-    ground: f64,
-    friction: f64,
-    grip_distance: f64,
-    iterations: u32,
-    total_mass: f64,
-
-    // Particles.
-    initial: Vec<Vec2>,
-    pos: Vec<Vec2>,
-    prev: Vec<Vec2>,
-    force: Vec<Vec2>,
-    mass: Vec<f64>,
-    inv_mass: Vec<f64>,
-    /// Inverse mass this step: `inv_mass`, or 0 while anchored by a claw.
-    weight: Vec<f64>,
-    /// Total distance (m) contacts pushed each particle out this step.
-    push: Vec<f64>,
-    /// Normal of the last surface that pushed each particle.
-    contact_normal: Vec<Vec2>,
-    /// Friction coefficient of that surface.
-    contact_friction: Vec<f64>,
-
-    // Constraints and actuators.
-    bones: Vec<BoneConstraint>,
-    joints: Vec<JointConstraint>,
-    springs: Vec<LinearMuscle>,
-    spring_state: Vec<MuscleState>,
-    torsions: Vec<AngularMuscle>,
-    torsion_state: Vec<MuscleState>,
-    claw_particle: Vec<usize>,
-    claw_sticky: Vec<bool>,
-    claw_anchor: Vec<Option<Vec2>>,
-
-    // Surfaces, and for each (particle, segment) the side (+1 or −1) the particle is on.
-    surfaces: Vec<Surface>,
-    side: Vec<f64>,
-
-    steps: u64,
-    unstable: bool,
+/// The fixed part of a simulation: everything a step reads that never
+/// changes during a run (world constants, masses, constraints, muscles and
+/// surfaces).
+///
+/// Shared behind an `Arc` by every clone of a [`Simulation`], so
+/// [`Simulation::step_together`] can tell with one pointer comparison that
+/// its lanes simulate the same creature and may share one copy of it.
+#[derive(Debug, PartialEq)]
+pub(super) struct Model {
+    pub(super) particles: usize,
+    pub(super) iterations: u32,
+    /// Step length, s.
+    pub(super) dt: f64,
+    pub(super) dt2: f64,
+    /// Physics frequency, Hz (`1/dt`).
+    pub(super) inv_dt: f64,
+    /// Fraction of velocity kept per step after air damping, `e^(−c·dt)`.
+    pub(super) velocity_keep: f64,
+    pub(super) gravity: Vec2,
+    pub(super) ground: f64,
+    pub(super) friction: f64,
+    pub(super) grip_distance: f64,
+    pub(super) total_mass: f64,
+    pub(super) initial: Vec<Vec2>,
+    pub(super) mass: Vec<f64>,
+    pub(super) inv_mass: Vec<f64>,
+    pub(super) bones: Vec<BoneConstraint>,
+    pub(super) joints: Vec<JointConstraint>,
+    pub(super) springs: Vec<LinearMuscle>,
+    pub(super) torsions: Vec<AngularMuscle>,
+    pub(super) claw_particle: Vec<usize>,
+    pub(super) surfaces: Vec<Surface>,
 }
 
-impl Simulation {
-    /// The simulation of `creature` at rest in its initial pose, all muscles relaxed, all claws released.
-    #[must_use]
-    pub fn new(creature: &Creature) -> Self {
+impl Model {
+    fn new(creature: &Creature) -> Self {
         let settings = creature.simulation();
         let world = creature.world();
         let dt = 1.0 / f64::from(settings.physics_hz);
         let particles = creature.particles();
-        let initial: Vec<Vec2> = particles.iter().map(|p| p.position).collect();
         let mass: Vec<f64> = particles.iter().map(|p| p.mass).collect();
-        let inv_mass: Vec<f64> = mass.iter().map(|m| 1.0 / m).collect();
-        let n = particles.len();
-        let surfaces: Vec<Surface> = world
-            .segments
-            .iter()
-            .map(|s| {
-                let dir = s.to - s.from;
-                let len2 = dir.length_squared();
-                Surface {
-                    from: s.from,
-                    dir,
-                    inv_len2: 1.0 / len2,
-                    normal: dir.perp() * (1.0 / len2.sqrt()),
-                    friction: s.friction,
-                }
-            })
-            .collect();
-        let mut sim = Self {
+        Self {
+            particles: particles.len(),
+            iterations: settings.iterations,
             dt,
             dt2: dt * dt,
             inv_dt: f64::from(settings.physics_hz),
@@ -212,18 +180,10 @@ impl Simulation {
             ground: world.ground,
             friction: world.friction,
             grip_distance: world.grip_distance,
-            iterations: settings.iterations,
             total_mass: mass.iter().sum(),
-            pos: initial.clone(),
-            prev: initial.clone(),
-            initial,
-            force: vec![Vec2::ZERO; n],
-            weight: inv_mass.clone(),
+            initial: particles.iter().map(|p| p.position).collect(),
+            inv_mass: mass.iter().map(|m| 1.0 / m).collect(),
             mass,
-            inv_mass,
-            push: vec![0.0; n],
-            contact_normal: vec![Vec2::ZERO; n],
-            contact_friction: vec![0.0; n],
             bones: creature
                 .bones()
                 .iter()
@@ -253,7 +213,6 @@ impl Simulation {
                     ],
                 })
                 .collect(),
-            spring_state: vec![MuscleState::Relaxed; creature.springs().len()],
             torsions: creature
                 .torsion_springs()
                 .iter()
@@ -266,14 +225,80 @@ impl Simulation {
                     angles: [t.contracted_angle, t.rest_angle, t.stretched_angle],
                 })
                 .collect(),
-            torsion_state: vec![MuscleState::Relaxed; creature.torsion_springs().len()],
             claw_particle: creature.claws().iter().map(|c| c.particle).collect(),
-            claw_sticky: vec![false; creature.claws().len()],
-            claw_anchor: vec![None; creature.claws().len()],
-            side: vec![1.0; n * surfaces.len()],
-            surfaces,
+            surfaces: world
+                .segments
+                .iter()
+                .map(|s| {
+                    let dir = s.to - s.from;
+                    let len2 = dir.length_squared();
+                    Surface {
+                        from: s.from,
+                        dir,
+                        inv_len2: 1.0 / len2,
+                        normal: dir.perp() * (1.0 / len2.sqrt()),
+                        friction: s.friction,
+                    }
+                })
+                .collect(),
+        }
+    }
+}
+
+/// The full dynamic state of one creature in its world.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    /// The creature and world; shared by clones.
+    model: Arc<Model>,
+
+    // Particles.
+    pub(super) pos: Vec<Vec2>,
+    pub(super) prev: Vec<Vec2>,
+    pub(super) force: Vec<Vec2>,
+    /// Inverse mass this step: `inv_mass`, or 0 while anchored by a claw.
+    pub(super) weight: Vec<f64>,
+    /// Total distance (m) contacts pushed each particle out this step.
+    pub(super) push: Vec<f64>,
+    /// Normal of the last surface that pushed each particle.
+    pub(super) contact_normal: Vec<Vec2>,
+    /// Friction coefficient of that surface.
+    pub(super) contact_friction: Vec<f64>,
+
+    // Actuator and claw states.
+    pub(super) spring_state: Vec<MuscleState>,
+    pub(super) torsion_state: Vec<MuscleState>,
+    claw_sticky: Vec<bool>,
+    claw_anchor: Vec<Option<Vec2>>,
+
+    /// For each (particle, segment) the side (+1 or −1) the particle is on.
+    pub(super) side: Vec<f64>,
+
+    pub(super) steps: u64,
+    pub(super) unstable: bool,
+}
+
+impl Simulation {
+    /// The simulation of `creature` at rest in its initial pose, all muscles relaxed, all claws released.
+    #[must_use]
+    pub fn new(creature: &Creature) -> Self {
+        let model = Model::new(creature);
+        let n = model.particles;
+        let mut sim = Self {
+            pos: model.initial.clone(),
+            prev: model.initial.clone(),
+            force: vec![Vec2::ZERO; n],
+            weight: model.inv_mass.clone(),
+            push: vec![0.0; n],
+            contact_normal: vec![Vec2::ZERO; n],
+            contact_friction: vec![0.0; n],
+            spring_state: vec![MuscleState::Relaxed; model.springs.len()],
+            torsion_state: vec![MuscleState::Relaxed; model.torsions.len()],
+            claw_sticky: vec![false; model.claw_particle.len()],
+            claw_anchor: vec![None; model.claw_particle.len()],
+            side: vec![1.0; n * model.surfaces.len()],
             steps: 0,
             unstable: false,
+            model: Arc::new(model),
         };
         sim.reset();
         sim
@@ -281,16 +306,16 @@ impl Simulation {
 
     /// Returns to the initial state without allocating: the same as a fresh [`Simulation::new`].
     pub fn reset(&mut self) {
-        self.pos.copy_from_slice(&self.initial);
-        self.prev.copy_from_slice(&self.initial);
-        self.weight.copy_from_slice(&self.inv_mass);
+        self.pos.copy_from_slice(&self.model.initial);
+        self.prev.copy_from_slice(&self.model.initial);
+        self.weight.copy_from_slice(&self.model.inv_mass);
         self.spring_state.fill(MuscleState::Relaxed);
         self.torsion_state.fill(MuscleState::Relaxed);
         self.claw_sticky.fill(false);
         self.claw_anchor.fill(None);
-        let surfaces = self.surfaces.len();
-        for (i, p) in self.initial.iter().enumerate() {
-            for (s, surface) in self.surfaces.iter().enumerate() {
+        let surfaces = self.model.surfaces.len();
+        for (i, p) in self.model.initial.iter().enumerate() {
+            for (s, surface) in self.model.surfaces.iter().enumerate() {
                 // A particle exactly on a segment's line counts as on its left (normal) side.
                 let d = (*p - surface.from).dot(surface.normal);
                 self.side[i * surfaces + s] = if d < 0.0 { -1.0 } else { 1.0 };
@@ -303,7 +328,7 @@ impl Simulation {
     /// Physics step length, s.
     #[must_use]
     pub fn dt(&self) -> f64 {
-        self.dt
+        self.model.dt
     }
 
     /// Steps taken since the start.
@@ -315,7 +340,7 @@ impl Simulation {
     /// Simulated time since the start, s (`steps × dt`, computed without accumulation).
     #[must_use]
     pub fn time(&self) -> f64 {
-        self.steps as f64 / self.inv_dt
+        self.steps as f64 / self.model.inv_dt
     }
 
     /// `true` once the state has become non-finite or exploded; further steps do nothing.
@@ -341,17 +366,17 @@ impl Simulation {
         self.pos
             .iter()
             .zip(&self.prev)
-            .map(|(p, q)| (*p - *q) * self.inv_dt)
+            .map(|(p, q)| (*p - *q) * self.model.inv_dt)
     }
 
     /// The centre of mass, m.
     #[must_use]
     pub fn center_of_mass(&self) -> Vec2 {
         let mut sum = Vec2::ZERO;
-        for (p, m) in self.pos.iter().zip(&self.mass) {
+        for (p, m) in self.pos.iter().zip(&self.model.mass) {
             sum += *p * *m;
         }
-        sum * (1.0 / self.total_mass)
+        sum * (1.0 / self.model.total_mass)
     }
 
     /// Current state of each spring, in file order.
@@ -384,9 +409,12 @@ impl Simulation {
     #[must_use]
     pub fn mechanical_energy(&self) -> f64 {
         let mut e = 0.0;
-        for ((p, v), m) in self.pos.iter().zip(self.velocities()).zip(&self.mass) {
+        for ((p, v), m) in self.pos.iter().zip(self.velocities()).zip(&self.model.mass) {
             e += 0.5 * m * v.length_squared()
-                - m * self.gravity.dot(*p - Vec2::new(0.0, self.ground));
+                - m * self
+                    .model
+                    .gravity
+                    .dot(*p - Vec2::new(0.0, self.model.ground));
         }
         e
     }
@@ -405,7 +433,7 @@ impl Simulation {
                 }
             }
             Action::Claw { index, command } => {
-                if index >= self.claw_particle.len() {
+                if index >= self.model.claw_particle.len() {
                     return;
                 }
                 match command {
@@ -416,8 +444,8 @@ impl Simulation {
                     ClawCommand::Release => {
                         self.claw_sticky[index] = false;
                         if self.claw_anchor[index].take().is_some() {
-                            let p = self.claw_particle[index];
-                            self.weight[p] = self.inv_mass[p];
+                            let p = self.model.claw_particle[index];
+                            self.weight[p] = self.model.inv_mass[p];
                         }
                     }
                 }
@@ -430,7 +458,7 @@ impl Simulation {
         if !self.claw_sticky[index] || self.claw_anchor[index].is_some() {
             return;
         }
-        let p = self.claw_particle[index];
+        let p = self.model.claw_particle[index];
         if self.touching(p) {
             let at = self.pos[p];
             self.claw_anchor[index] = Some(at);
@@ -442,13 +470,13 @@ impl Simulation {
     /// `true` when particle `i` is within `grip_distance` of the floor or of a segment.
     fn touching(&self, i: usize) -> bool {
         let p = self.pos[i];
-        if p.y - self.ground <= self.grip_distance {
+        if p.y - self.model.ground <= self.model.grip_distance {
             return true;
         }
-        self.surfaces.iter().any(|s| {
+        self.model.surfaces.iter().any(|s| {
             let rel = p - s.from;
             let t = rel.dot(s.dir) * s.inv_len2;
-            (0.0..=1.0).contains(&t) && rel.dot(s.normal).abs() <= self.grip_distance
+            (0.0..=1.0).contains(&t) && rel.dot(s.normal).abs() <= self.model.grip_distance
         })
     }
 
@@ -458,7 +486,7 @@ impl Simulation {
             return;
         }
         self.begin_step();
-        for _ in 0..self.iterations {
+        for _ in 0..self.model.iterations {
             self.relax_bones();
             self.relax_joints();
             self.resolve_contacts();
@@ -467,73 +495,30 @@ impl Simulation {
     }
 
     /// Advances several simulations of the same creature by one step each,
-    /// interleaving their constraint relaxation.
+    /// relaxing their constraints side by side as vector lanes.
     ///
     /// Gauss–Seidel relaxation is one long chain of dependent arithmetic
     /// (each bone reads the positions the previous one wrote), so a single
-    /// simulation leaves most of a modern core idle waiting on latency.
-    /// Relaxing bone `i` of every simulation before bone `i + 1` gives the
-    /// core independent chains to overlap. Each simulation still performs
-    /// exactly the operations of [`Simulation::step`] in exactly the same
-    /// order, so the result is bit-identical to stepping each alone (a test
-    /// checks this). Simulations that are unstable are left alone; if the
-    /// simulations are not of one creature, each is simply stepped alone.
-    pub fn step_together<T>(items: &mut [T], sim: impl Fn(&mut T) -> &mut Simulation) {
-        let Some(first) = items.first_mut() else {
-            return;
-        };
-        let (bones, joints, iterations, particles) = {
-            let s = sim(first);
-            (s.bones.len(), s.joints.len(), s.iterations, s.pos.len())
-        };
-        let same_shape = items.iter_mut().all(|item| {
-            let s = sim(item);
-            s.bones.len() == bones
-                && s.joints.len() == joints
-                && s.iterations == iterations
-                && s.pos.len() == particles
-        });
-        if !same_shape {
-            for item in items.iter_mut() {
-                sim(item).step();
-            }
-            return;
-        }
-        for item in items.iter_mut() {
-            let s = sim(item);
-            if !s.unstable {
-                s.begin_step();
-            }
-        }
-        for _ in 0..iterations {
-            for i in 0..bones {
-                for item in items.iter_mut() {
-                    let s = sim(item);
-                    if !s.unstable {
-                        relax_bone(&mut s.pos, &s.weight, &s.bones[i]);
-                    }
-                }
-            }
-            for i in 0..joints {
-                for item in items.iter_mut() {
-                    let s = sim(item);
-                    if !s.unstable {
-                        relax_joint(&mut s.pos, &s.weight, &s.joints[i]);
-                    }
-                }
-            }
-            for item in items.iter_mut() {
-                let s = sim(item);
-                if !s.unstable {
-                    s.resolve_contacts();
-                }
-            }
-        }
-        for item in items.iter_mut() {
-            let s = sim(item);
-            if !s.unstable {
-                s.end_step();
-            }
+    /// simulation leaves most of a modern core idle. Up to [`LANE_WIDTH`]
+    /// simulations at a time are copied into `buffers` as structure-of-arrays
+    /// (`x[particle][lane]`), and each bone, joint check and contact is then
+    /// one vector operation across the lanes (see [`LaneBuffers`]). Each lane
+    /// still performs exactly the operations of [`Simulation::step`] in
+    /// exactly the same order, so the result is bit-identical to stepping
+    /// each simulation alone (tests check this bit for bit).
+    ///
+    /// Simulations that are unstable are left alone. Lanes share one copy of
+    /// the constraints, so simulations of different creatures (or of equal
+    /// creatures built separately with different constraints) are simply
+    /// stepped alone. `buffers` grows to the largest creature it has seen and
+    /// is reused: after the first call nothing is allocated.
+    pub fn step_together<T>(
+        items: &mut [T],
+        sim: impl Fn(&mut T) -> &mut Simulation,
+        buffers: &mut LaneBuffers,
+    ) {
+        for chunk in items.chunks_mut(LANE_WIDTH) {
+            step_chunk(chunk, &sim, buffers);
         }
     }
 
@@ -547,8 +532,13 @@ impl Simulation {
     /// Friction, segment sides, claws, the step count and the stability check: everything after relaxation.
     fn end_step(&mut self) {
         self.apply_friction();
+        self.finish_step();
+    }
+
+    /// Segment sides, claws, the step count and the stability check: everything after friction.
+    pub(super) fn finish_step(&mut self) {
         self.update_sides();
-        for c in 0..self.claw_particle.len() {
+        for c in 0..self.model.claw_particle.len() {
             self.try_anchor(c);
         }
         self.steps += 1;
@@ -556,10 +546,10 @@ impl Simulation {
     }
 
     fn accumulate_forces(&mut self) {
-        for (f, m) in self.force.iter_mut().zip(&self.mass) {
-            *f = self.gravity * *m;
+        for (f, m) in self.force.iter_mut().zip(&self.model.mass) {
+            *f = self.model.gravity * *m;
         }
-        for (s, state) in self.springs.iter().zip(&self.spring_state) {
+        for (s, state) in self.model.springs.iter().zip(&self.spring_state) {
             let d = self.pos[s.b] - self.pos[s.a];
             let len = d.length();
             if len < EPSILON_LENGTH {
@@ -568,26 +558,20 @@ impl Simulation {
             let n = d * (1.0 / len);
             let rel_v = ((self.pos[s.b] - self.prev[s.b]) - (self.pos[s.a] - self.prev[s.a]))
                 .dot(n)
-                * self.inv_dt;
+                * self.model.inv_dt;
             let magnitude =
                 s.stiffness * (s.lengths[state.code() as usize] - len) - s.damping * rel_v;
             self.force[s.b] += n * magnitude;
             self.force[s.a] -= n * magnitude;
         }
-        for (t, state) in self.torsions.iter().zip(&self.torsion_state) {
-            let (pa, pb, pc) = (self.pos[t.a], self.pos[t.b], self.pos[t.c]);
-            let Some((theta, ga, gb, gc)) = angle_gradients(pa, pb, pc) else {
-                continue;
-            };
-            let va = pa - self.prev[t.a];
-            let vb = pb - self.prev[t.b];
-            let vc = pc - self.prev[t.c];
-            let rate = (ga.dot(va) + gb.dot(vb) + gc.dot(vc)) * self.inv_dt;
-            let torque = t.stiffness * wrap_angle(t.angles[state.code() as usize] - theta)
-                - t.damping * rate;
-            self.force[t.a] += ga * torque;
-            self.force[t.b] += gb * torque;
-            self.force[t.c] += gc * torque;
+        for (t, state) in self.model.torsions.iter().zip(&self.torsion_state) {
+            let at = [self.pos[t.a], self.pos[t.b], self.pos[t.c]];
+            let before = [self.prev[t.a], self.prev[t.b], self.prev[t.c]];
+            if let Some([fa, fb, fc]) = torsion_forces(t, *state, at, before, self.model.inv_dt) {
+                self.force[t.a] += fa;
+                self.force[t.b] += fb;
+                self.force[t.c] += fc;
+            }
         }
     }
 
@@ -597,9 +581,9 @@ impl Simulation {
         // rest would fall as if it had started with velocity `a·dt/2`
         // (Jakobsen's plain start), an O(dt) error that never goes away.
         let accel_scale = if self.steps == 0 {
-            0.5 * self.dt2
+            0.5 * self.model.dt2
         } else {
-            self.dt2
+            self.model.dt2
         };
         for i in 0..self.pos.len() {
             if self.weight[i] == 0.0 {
@@ -608,38 +592,39 @@ impl Simulation {
                 continue;
             }
             let p = self.pos[i];
-            let v = (p - self.prev[i]) * self.velocity_keep;
+            let v = (p - self.prev[i]) * self.model.velocity_keep;
             self.prev[i] = p;
-            self.pos[i] = p + v + self.force[i] * (self.inv_mass[i] * accel_scale);
+            self.pos[i] = p + v + self.force[i] * (self.model.inv_mass[i] * accel_scale);
         }
     }
 
     fn relax_bones(&mut self) {
-        for b in &self.bones {
+        for b in &self.model.bones {
             relax_bone(&mut self.pos, &self.weight, b);
         }
     }
 
     fn relax_joints(&mut self) {
-        for j in &self.joints {
+        for j in &self.model.joints {
             relax_joint(&mut self.pos, &self.weight, j);
         }
     }
 
     fn resolve_contacts(&mut self) {
-        let surfaces = self.surfaces.len();
+        let c = &*self.model;
+        let surfaces = c.surfaces.len();
         for i in 0..self.pos.len() {
             if self.weight[i] == 0.0 {
                 continue;
             }
             let mut p = self.pos[i];
-            if p.y < self.ground {
-                self.push[i] += self.ground - p.y;
+            if p.y < c.ground {
+                self.push[i] += c.ground - p.y;
                 self.contact_normal[i] = Vec2::new(0.0, 1.0);
-                self.contact_friction[i] = self.friction;
-                p.y = self.ground;
+                self.contact_friction[i] = c.friction;
+                p.y = c.ground;
             }
-            for (s, surface) in self.surfaces.iter().enumerate() {
+            for (s, surface) in c.surfaces.iter().enumerate() {
                 let rel = p - surface.from;
                 let t = rel.dot(surface.dir) * surface.inv_len2;
                 if !(0.0..=1.0).contains(&t) {
@@ -679,12 +664,12 @@ impl Simulation {
     }
 
     fn update_sides(&mut self) {
-        let surfaces = self.surfaces.len();
+        let surfaces = self.model.surfaces.len();
         if surfaces == 0 {
             return;
         }
         for (i, p) in self.pos.iter().enumerate() {
-            for (s, surface) in self.surfaces.iter().enumerate() {
+            for (s, surface) in self.model.surfaces.iter().enumerate() {
                 let d = (*p - surface.from).dot(surface.normal);
                 // On the line itself the particle keeps the side it came from.
                 if d > 0.0 {
@@ -697,7 +682,7 @@ impl Simulation {
     }
 
     fn is_sane(&self) -> bool {
-        let max_step = MAX_SPEED * self.dt;
+        let max_step = MAX_SPEED * self.model.dt;
         let max_step2 = max_step * max_step;
         self.pos.iter().zip(&self.prev).all(|(p, q)| {
             // Written so that NaN fails every comparison and so counts as insane.
@@ -750,6 +735,60 @@ impl Simulation {
     }
 }
 
+/// One [`Simulation::step_together`] call for at most [`LANE_WIDTH`] simulations.
+fn step_chunk<T>(
+    chunk: &mut [T],
+    sim: &impl Fn(&mut T) -> &mut Simulation,
+    buffers: &mut LaneBuffers,
+) {
+    debug_assert!(chunk.len() <= LANE_WIDTH);
+    let Some(first) = chunk.iter_mut().position(|item| !sim(item).unstable) else {
+        return;
+    };
+    let shared = Arc::clone(&sim(&mut chunk[first]).model);
+    let one_creature = chunk.iter_mut().all(|item| {
+        let s = sim(item);
+        s.unstable || Arc::ptr_eq(&s.model, &shared) || *s.model == *shared
+    });
+    if !one_creature {
+        for item in chunk.iter_mut() {
+            sim(item).step();
+        }
+        return;
+    }
+    buffers.prepare(&shared);
+    let mut live = [false; LANE_WIDTH];
+    for (lane, item) in chunk.iter_mut().enumerate() {
+        let s = sim(item);
+        if !s.unstable {
+            buffers.load(lane, s, &shared);
+            live[lane] = true;
+        }
+    }
+    buffers.fill_idle(first, live, &shared);
+    {
+        // Torsion springs are applied lane by lane and need each lane's muscle states.
+        let states: [Option<&[MuscleState]>; LANE_WIDTH] = {
+            let mut states = [None; LANE_WIDTH];
+            for (slot, item) in states.iter_mut().zip(chunk.iter_mut()) {
+                let s: &Simulation = sim(item);
+                if !s.unstable {
+                    *slot = Some(&s.torsion_state[..]);
+                }
+            }
+            states
+        };
+        buffers.step(&shared, live, &states);
+    }
+    for (lane, item) in chunk.iter_mut().enumerate() {
+        if live[lane] {
+            let s = sim(item);
+            buffers.store(lane, s);
+            s.finish_step();
+        }
+    }
+}
+
 /// Relaxes one bone. Bones use Jakobsen's square-root-free projection: the
 /// correction factor `(d² − r²)/(d² + r²)` replaces the exact `1 − r/|d|`.
 /// Both are 0 exactly when `|d| = r`, so the fixed point the passes converge
@@ -779,9 +818,43 @@ fn relax_joint(pos: &mut [Vec2], weight: &[f64], j: &JointConstraint) {
     if j.contains(d1.dot(d2), d1.cross(d2)) {
         return;
     }
-    let Some((theta, ga, gb, gc)) = angle_gradients(pa, pb, pc) else {
-        return;
-    };
+    let w = [weight[j.a], weight[j.b], weight[j.c]];
+    if let Some([da, db, dc]) = joint_correction(j, [pa, pb, pc], w) {
+        pos[j.a] += da;
+        pos[j.b] += db;
+        pos[j.c] += dc;
+    }
+}
+
+/// The forces torsion spring `t` in `state` puts on its particles `a`, `b`
+/// and `c`, given their positions now and one step ago; `None` when an arm
+/// is degenerate. Shared by the scalar step and the vector lanes.
+pub(super) fn torsion_forces(
+    t: &AngularMuscle,
+    state: MuscleState,
+    [pa, pb, pc]: [Vec2; 3],
+    [qa, qb, qc]: [Vec2; 3],
+    inv_dt: f64,
+) -> Option<[Vec2; 3]> {
+    let (theta, ga, gb, gc) = angle_gradients(pa, pb, pc)?;
+    let rate = (ga.dot(pa - qa) + gb.dot(pb - qb) + gc.dot(pc - qc)) * inv_dt;
+    let torque =
+        t.stiffness * wrap_angle(t.angles[state.code() as usize] - theta) - t.damping * rate;
+    Some([ga * torque, gb * torque, gc * torque])
+}
+
+/// The moves of particles `a`, `b` and `c` that bring a joint whose bend is
+/// outside its limits to the nearer limit, given their positions and
+/// weights (inverse masses, 0 when anchored); `None` when no move is
+/// possible (a degenerate arm, or all three anchored). Shared by
+/// [`relax_joint`] and the vector lanes, which call it for the lanes whose
+/// bend is outside.
+pub(super) fn joint_correction(
+    j: &JointConstraint,
+    [pa, pb, pc]: [Vec2; 3],
+    [wa, wb, wc]: [f64; 3],
+) -> Option<[Vec2; 3]> {
+    let (theta, ga, gb, gc) = angle_gradients(pa, pb, pc)?;
     // Distance to each limit the short way round; move to the nearer one.
     let to_min = wrap_angle(theta - j.min);
     let to_max = wrap_angle(theta - j.max);
@@ -790,15 +863,12 @@ fn relax_joint(pos: &mut [Vec2], weight: &[f64], j: &JointConstraint) {
     } else {
         to_max
     };
-    let (wa, wb, wc) = (weight[j.a], weight[j.b], weight[j.c]);
     let denom = wa * ga.length_squared() + wb * gb.length_squared() + wc * gc.length_squared();
     if denom < EPSILON_LENGTH {
-        return;
+        return None;
     }
     let lambda = -error / denom;
-    pos[j.a] += ga * (wa * lambda);
-    pos[j.b] += gb * (wb * lambda);
-    pos[j.c] += gc * (wc * lambda);
+    Some([ga * (wa * lambda), gb * (wb * lambda), gc * (wc * lambda)])
 }
 
 /// The bend angle `θ` at `b` and its gradients with respect to `a`, `b` and `c`.

@@ -1,0 +1,649 @@
+//! Constraint relaxation of several simulations at once, as vector lanes.
+//!
+//! # Why
+//! Relaxation is most of a step's cost, and it is one long chain of
+//! dependent scalar arithmetic. Evolution plays many programs on one
+//! creature, and those simulations relax the same constraints in the same
+//! order with different numbers, exactly the shape SIMD wants: one vector
+//! operation does the same bone, joint check or contact for
+//! [`LANE_WIDTH`] programs.
+//!
+//! # Layout
+//! [`LaneBuffers`] holds the state relaxation touches as structure-of-arrays
+//! by lane: `x[particle]` is an [`LaneF64`] of the x coordinates of that particle
+//! in the four lanes, and so on for y, weights and contact bookkeeping. A
+//! step copies each lane's positions in after integration and out before
+//! friction (a few hundred moves, small next to the passes), so
+//! [`Simulation`](super::Simulation) keeps its interleaved layout and its
+//! API.
+//!
+//! # Bit-identical to the scalar step
+//! Each lane does exactly the IEEE-754 operations of the scalar code in the
+//! same order (no fused multiply-add: Rust never contracts `a * b + c`), so
+//! every lane's result is bit-identical to stepping that simulation alone.
+//! Where the scalar code branches, the lanes compute both outcomes and
+//! choose per lane with a bitwise [`select`], which keeps the untouched
+//! value's exact bits (including `-0.0` and NaN payloads) instead of adding
+//! a zero. The rare expensive branch, a joint outside its limits, is done
+//! per lane with the scalar code itself ([`joint_correction`]).
+//!
+//! The vector type is a plain `[f64; 4]` with element-wise operators that
+//! the compiler turns into SSE2/AVX/NEON instructions as the target allows;
+//! no `unsafe`, no target-specific code, the same results everywhere.
+
+use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+use super::simulation::{
+    BoneConstraint, EPSILON_LENGTH, JointConstraint, Model, Simulation, joint_correction,
+    torsion_forces,
+};
+use crate::opcode::MuscleState;
+use crate::vec2::Vec2;
+
+/// How many simulations [`Simulation::step_together`](super::Simulation::step_together)
+/// relaxes as one vector: the lanes of [`LaneBuffers`].
+pub const LANE_WIDTH: usize = 8;
+
+/// Four `f64`s operated on element-wise: one value per lane.
+///
+/// Aligned to 32 bytes so one value is one aligned 256-bit (or two 128-bit) load.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+struct LaneF64([f64; LANE_WIDTH]);
+
+/// A per-lane mask: each element all ones (true) or all zeros (false).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct LaneMask([u64; LANE_WIDTH]);
+
+/// All ones for `true`, all zeros for `false`.
+#[inline(always)]
+fn lane_mask(b: bool) -> u64 {
+    0u64.wrapping_sub(u64::from(b))
+}
+
+impl LaneF64 {
+    const ZERO: Self = Self([0.0; LANE_WIDTH]);
+
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        Self([v; LANE_WIDTH])
+    }
+
+    /// Per-lane square root (IEEE-754 correctly rounded, like `f64::sqrt`).
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Self(core::array::from_fn(|i| self.0[i].sqrt()))
+    }
+}
+
+macro_rules! lane_op {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl $trait for LaneF64 {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, o: Self) -> Self {
+                let (a, b) = (self.0, o.0);
+                Self(core::array::from_fn(|i| a[i] $op b[i]))
+            }
+        }
+    };
+}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl Neg for LaneF64 {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        let a = self.0;
+        Self(core::array::from_fn(|i| -a[i]))
+    }
+}
+
+macro_rules! lane_cmp {
+    ($name:ident, $op:tt) => {
+        #[inline(always)]
+        fn $name(self, o: Self) -> LaneMask {
+            let (a, b) = (self.0, o.0);
+            LaneMask(core::array::from_fn(|i| lane_mask(a[i] $op b[i])))
+        }
+    };
+}
+
+impl LaneF64 {
+    lane_cmp!(lt, <);
+    lane_cmp!(le, <=);
+    lane_cmp!(gt, >);
+    lane_cmp!(ge, >=);
+    lane_cmp!(ne, !=);
+}
+
+impl LaneMask {
+    #[inline(always)]
+    fn from_bools(b: [bool; LANE_WIDTH]) -> Self {
+        Self(core::array::from_fn(|i| lane_mask(b[i])))
+    }
+
+    #[inline(always)]
+    fn any(self) -> bool {
+        self.0.iter().fold(0, |acc, m| acc | m) != 0
+    }
+
+    #[inline(always)]
+    fn lane(self, lane: usize) -> bool {
+        self.0[lane] != 0
+    }
+}
+
+impl BitAnd for LaneMask {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, o: Self) -> Self {
+        let (a, b) = (self.0, o.0);
+        Self(core::array::from_fn(|i| a[i] & b[i]))
+    }
+}
+
+impl BitOr for LaneMask {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(self, o: Self) -> Self {
+        let (a, b) = (self.0, o.0);
+        Self(core::array::from_fn(|i| a[i] | b[i]))
+    }
+}
+
+impl Not for LaneMask {
+    type Output = Self;
+    #[inline(always)]
+    fn not(self) -> Self {
+        let a = self.0;
+        Self(core::array::from_fn(|i| !a[i]))
+    }
+}
+
+/// Per lane, `if_true` where `mask` is set and `if_false` elsewhere, bit for bit.
+#[inline(always)]
+fn select(mask: LaneMask, if_true: LaneF64, if_false: LaneF64) -> LaneF64 {
+    let pick = |i: usize| {
+        f64::from_bits(
+            (if_true.0[i].to_bits() & mask.0[i]) | (if_false.0[i].to_bits() & !mask.0[i]),
+        )
+    };
+    LaneF64(core::array::from_fn(pick))
+}
+
+/// Scratch state for stepping up to [`LANE_WIDTH`] simulations of one
+/// creature side by side; pass the same one to every
+/// [`Simulation::step_together`] call.
+///
+/// It grows to the largest creature it has been used with and never
+/// shrinks, so after the first step nothing is allocated.
+#[derive(Clone, Debug, Default)]
+pub struct LaneBuffers {
+    // Per particle: position, position one step ago, force.
+    x: Vec<LaneF64>,
+    y: Vec<LaneF64>,
+    prev_x: Vec<LaneF64>,
+    prev_y: Vec<LaneF64>,
+    force_x: Vec<LaneF64>,
+    force_y: Vec<LaneF64>,
+    /// Inverse mass this step (0 while anchored), per particle.
+    weight: Vec<LaneF64>,
+    /// Total contact push this step, per particle.
+    push: Vec<LaneF64>,
+    /// Normal and friction of the last surface that pushed each particle;
+    /// meaningful only where `push > 0`.
+    normal_x: Vec<LaneF64>,
+    normal_y: Vec<LaneF64>,
+    friction: Vec<LaneF64>,
+    /// Side of each (particle, segment), as in the simulation.
+    side: Vec<LaneF64>,
+    /// Natural length of each spring in its current state, m.
+    spring_length: Vec<LaneF64>,
+    /// Acceleration-to-displacement factor of this step (`½dt²` on a lane's first step, `dt²` after).
+    accel_scale: LaneF64,
+    /// Whether any loaded particle is anchored (weight 0) in any lane this step.
+    anchored: bool,
+}
+
+impl LaneBuffers {
+    /// Empty buffers; they size themselves on first use.
+    #[must_use]
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Makes room for `model`, clears the per-step flags and sets every lane's push to 0 for the new step.
+    pub(super) fn prepare(&mut self, model: &Model) {
+        let particles = model.particles;
+        for v in [
+            &mut self.x,
+            &mut self.y,
+            &mut self.prev_x,
+            &mut self.prev_y,
+            &mut self.force_x,
+            &mut self.force_y,
+            &mut self.weight,
+            &mut self.push,
+            &mut self.normal_x,
+            &mut self.normal_y,
+            &mut self.friction,
+        ] {
+            if v.len() < particles {
+                v.resize(particles, LaneF64::ZERO);
+            }
+        }
+        let sides = particles * model.surfaces.len();
+        if self.side.len() < sides {
+            self.side.resize(sides, LaneF64::ZERO);
+        }
+        if self.spring_length.len() < model.springs.len() {
+            self.spring_length
+                .resize(model.springs.len(), LaneF64::ZERO);
+        }
+        self.push[..particles].fill(LaneF64::ZERO);
+        self.anchored = false;
+    }
+
+    /// Copies one simulation's state into `lane`.
+    pub(super) fn load(&mut self, lane: usize, sim: &Simulation, model: &Model) {
+        let n = model.particles;
+        let (pos, prev, weight) = (&sim.pos[..n], &sim.prev[..n], &sim.weight[..n]);
+        let (x, y) = (&mut self.x[..n], &mut self.y[..n]);
+        let (prev_x, prev_y) = (&mut self.prev_x[..n], &mut self.prev_y[..n]);
+        let w = &mut self.weight[..n];
+        let lane = lane.min(LANE_WIDTH - 1);
+        for i in 0..n {
+            x[i].0[lane] = pos[i].x;
+            y[i].0[lane] = pos[i].y;
+            prev_x[i].0[lane] = prev[i].x;
+            prev_y[i].0[lane] = prev[i].y;
+            w[i].0[lane] = weight[i];
+            self.anchored |= weight[i] == 0.0;
+        }
+        for (dst, s) in self.side.iter_mut().zip(&sim.side) {
+            dst.0[lane] = *s;
+        }
+        for ((dst, spring), state) in self
+            .spring_length
+            .iter_mut()
+            .zip(&model.springs)
+            .zip(&sim.spring_state)
+        {
+            dst.0[lane] = spring.lengths[state.code() as usize];
+        }
+        // As in `Simulation::integrate`.
+        self.accel_scale.0[lane] = if sim.steps == 0 {
+            0.5 * model.dt2
+        } else {
+            model.dt2
+        };
+    }
+
+    /// Fills every lane not in `live` with a copy of lane `from`, so idle
+    /// lanes compute harmless numbers (never NaN from stale data) and never
+    /// trigger a lane's slow path.
+    pub(super) fn fill_idle(&mut self, from: usize, live: [bool; LANE_WIDTH], model: &Model) {
+        let particles = model.particles;
+        let sides = particles * model.surfaces.len();
+        let springs = model.springs.len();
+        for lane in (0..LANE_WIDTH).filter(|&l| !live[l]) {
+            for v in [
+                &mut self.x[..particles],
+                &mut self.y[..particles],
+                &mut self.prev_x[..particles],
+                &mut self.prev_y[..particles],
+                &mut self.weight[..particles],
+                &mut self.side[..sides],
+                &mut self.spring_length[..springs],
+            ] {
+                for value in v {
+                    value.0[lane] = value.0[from];
+                }
+            }
+            self.accel_scale.0[lane] = self.accel_scale.0[from];
+        }
+    }
+
+    /// Copies `lane`'s new positions and this step's contact results back into its simulation.
+    pub(super) fn store(&self, lane: usize, sim: &mut Simulation) {
+        let n = sim.pos.len();
+        let (x, y) = (&self.x[..n], &self.y[..n]);
+        let (prev_x, prev_y) = (&self.prev_x[..n], &self.prev_y[..n]);
+        let push = &self.push[..n];
+        let (pos, prev, sim_push) = (&mut sim.pos[..n], &mut sim.prev[..n], &mut sim.push[..n]);
+        let lane = lane.min(LANE_WIDTH - 1);
+        for i in 0..n {
+            pos[i] = Vec2::new(x[i].0[lane], y[i].0[lane]);
+            prev[i] = Vec2::new(prev_x[i].0[lane], prev_y[i].0[lane]);
+            let pushed = push[i].0[lane];
+            sim_push[i] = pushed;
+            // A contact always adds a positive push, so `push > 0` says a
+            // surface touched the particle this step and the normal and
+            // friction lanes hold that surface's; otherwise the simulation's
+            // own values from earlier steps stand, as in the scalar step.
+            if pushed > 0.0 {
+                sim.contact_normal[i] =
+                    Vec2::new(self.normal_x[i].0[lane], self.normal_y[i].0[lane]);
+                sim.contact_friction[i] = self.friction[i].0[lane];
+            }
+        }
+    }
+
+    /// One step up to friction for every lane: forces, integration,
+    /// `model.iterations` passes of bones, joints and contacts, then
+    /// friction; `live` marks the lanes that hold a real simulation and
+    /// `torsion_states` gives the torsion-spring states of those lanes.
+    pub(super) fn step(
+        &mut self,
+        model: &Model,
+        live: [bool; LANE_WIDTH],
+        torsion_states: &[Option<&[MuscleState]>; LANE_WIDTH],
+    ) {
+        self.accumulate_forces(model, live, torsion_states);
+        self.integrate(model);
+        let live = LaneMask::from_bools(live);
+        for _ in 0..model.iterations {
+            // Only anchored claws make a bone's total weight 0, so a step
+            // without them skips the per-lane guard against that.
+            if self.anchored {
+                for b in &model.bones {
+                    self.relax_bone::<true>(b);
+                }
+            } else {
+                for b in &model.bones {
+                    self.relax_bone::<false>(b);
+                }
+            }
+            for j in &model.joints {
+                self.relax_joint(j, live);
+            }
+            self.resolve_contacts(model);
+        }
+        self.apply_friction(model);
+    }
+
+    /// The lane form of `Simulation::accumulate_forces`: gravity, then
+    /// springs as vectors, then torsion springs lane by lane (they need
+    /// `atan2`), adding to each particle in the scalar order.
+    fn accumulate_forces(
+        &mut self,
+        model: &Model,
+        live: [bool; LANE_WIDTH],
+        torsion_states: &[Option<&[MuscleState]>; LANE_WIDTH],
+    ) {
+        for (i, m) in model.mass.iter().enumerate() {
+            let g = model.gravity * *m;
+            self.force_x[i] = LaneF64::splat(g.x);
+            self.force_y[i] = LaneF64::splat(g.y);
+        }
+        let inv_dt = LaneF64::splat(model.inv_dt);
+        for (spring, natural) in model.springs.iter().zip(&self.spring_length) {
+            let (a, b) = (spring.a, spring.b);
+            let dx = self.x[b] - self.x[a];
+            let dy = self.y[b] - self.y[a];
+            let len = (dx * dx + dy * dy).sqrt();
+            let long_enough = !len.lt(LaneF64::splat(EPSILON_LENGTH));
+            let inv_len = LaneF64::splat(1.0) / len;
+            let (nx, ny) = (dx * inv_len, dy * inv_len);
+            let rel_x = (self.x[b] - self.prev_x[b]) - (self.x[a] - self.prev_x[a]);
+            let rel_y = (self.y[b] - self.prev_y[b]) - (self.y[a] - self.prev_y[a]);
+            let rel_v = (rel_x * nx + rel_y * ny) * inv_dt;
+            let magnitude = LaneF64::splat(spring.stiffness) * (*natural - len)
+                - LaneF64::splat(spring.damping) * rel_v;
+            let (fx, fy) = (nx * magnitude, ny * magnitude);
+            self.force_x[b] = select(long_enough, self.force_x[b] + fx, self.force_x[b]);
+            self.force_y[b] = select(long_enough, self.force_y[b] + fy, self.force_y[b]);
+            self.force_x[a] = select(long_enough, self.force_x[a] - fx, self.force_x[a]);
+            self.force_y[a] = select(long_enough, self.force_y[a] - fy, self.force_y[a]);
+        }
+        if model.torsions.is_empty() {
+            return;
+        }
+        for lane in (0..LANE_WIDTH).filter(|&l| live[l]) {
+            let Some(states) = torsion_states[lane] else {
+                continue;
+            };
+            for (t, state) in model.torsions.iter().zip(states) {
+                let p = |i: usize| Vec2::new(self.x[i].0[lane], self.y[i].0[lane]);
+                let q = |i: usize| Vec2::new(self.prev_x[i].0[lane], self.prev_y[i].0[lane]);
+                let at = [p(t.a), p(t.b), p(t.c)];
+                let before = [q(t.a), q(t.b), q(t.c)];
+                if let Some(forces) = torsion_forces(t, *state, at, before, model.inv_dt) {
+                    for (i, f) in [t.a, t.b, t.c].into_iter().zip(forces) {
+                        self.force_x[i].0[lane] += f.x;
+                        self.force_y[i].0[lane] += f.y;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The lane form of `Simulation::integrate`, and the push reset.
+    fn integrate(&mut self, model: &Model) {
+        let keep = LaneF64::splat(model.velocity_keep);
+        for (i, inv_mass) in model.inv_mass.iter().enumerate() {
+            let (x, y) = (self.x[i], self.y[i]);
+            let vx = (x - self.prev_x[i]) * keep;
+            let vy = (y - self.prev_y[i]) * keep;
+            let scale = LaneF64::splat(*inv_mass) * self.accel_scale;
+            // An anchored particle stays where it is with no velocity; either way prev becomes the position.
+            let free = self.weight[i].ne(LaneF64::ZERO);
+            self.x[i] = select(free, x + vx + self.force_x[i] * scale, x);
+            self.y[i] = select(free, y + vy + self.force_y[i] * scale, y);
+            self.prev_x[i] = x;
+            self.prev_y[i] = y;
+        }
+    }
+
+    /// The lane form of `Simulation::apply_friction`.
+    fn apply_friction(&mut self, model: &Model) {
+        for i in 0..model.particles {
+            let push = self.push[i];
+            let applies = !push.le(LaneF64::ZERO) & self.weight[i].ne(LaneF64::ZERO);
+            if !applies.any() {
+                continue;
+            }
+            let (nx, ny) = (self.normal_x[i], self.normal_y[i]);
+            let mx = self.x[i] - self.prev_x[i];
+            let my = self.y[i] - self.prev_y[i];
+            let along = mx * nx + my * ny;
+            let tx = mx - nx * along;
+            let ty = my - ny * along;
+            let slide = (tx * tx + ty * ty).sqrt();
+            let limit = self.friction[i] * push;
+            let sticks = slide.le(limit);
+            let fraction = limit / slide;
+            let (x, y) = (self.x[i], self.y[i]);
+            let moved_x = select(sticks, x - tx, x - tx * fraction);
+            let moved_y = select(sticks, y - ty, y - ty * fraction);
+            self.x[i] = select(applies, moved_x, x);
+            self.y[i] = select(applies, moved_y, y);
+        }
+    }
+
+    /// The lane form of `relax_bone` in `simulation.rs`.
+    #[inline(always)]
+    fn relax_bone<const GUARD_ANCHORED: bool>(&mut self, b: &BoneConstraint) {
+        let (xa, ya, xb, yb) = (self.x[b.a], self.y[b.a], self.x[b.b], self.y[b.b]);
+        let (wa, wb) = (self.weight[b.a], self.weight[b.b]);
+        let wsum = wa + wb;
+        let dx = xb - xa;
+        let dy = yb - ya;
+        let d2 = dx * dx + dy * dy;
+        let rest2 = LaneF64::splat(b.rest2);
+        let k = (d2 - rest2) / ((d2 + rest2) * wsum);
+        let (ka, kb) = (wa * k, wb * k);
+        let (mut nxa, mut nya) = (xa + dx * ka, ya + dy * ka);
+        let (mut nxb, mut nyb) = (xb - dx * kb, yb - dy * kb);
+        if GUARD_ANCHORED {
+            // The scalar code returns early when both ends are anchored.
+            let moves = wsum.ne(LaneF64::ZERO);
+            nxa = select(moves, nxa, xa);
+            nya = select(moves, nya, ya);
+            nxb = select(moves, nxb, xb);
+            nyb = select(moves, nyb, yb);
+        }
+        self.x[b.a] = nxa;
+        self.y[b.a] = nya;
+        self.x[b.b] = nxb;
+        self.y[b.b] = nyb;
+    }
+
+    /// The lane form of `relax_joint` in `simulation.rs`: the limit check is
+    /// vectorised; lanes outside their limits get the scalar correction.
+    #[inline(always)]
+    fn relax_joint(&mut self, j: &JointConstraint, live: LaneMask) {
+        let (xa, ya) = (self.x[j.a], self.y[j.a]);
+        let (xb, yb) = (self.x[j.b], self.y[j.b]);
+        let (xc, yc) = (self.x[j.c], self.y[j.c]);
+        let (d1x, d1y) = (xb - xa, yb - ya);
+        let (d2x, d2y) = (xc - xb, yc - yb);
+        let dot = d1x * d2x + d1y * d2y;
+        let cross = d1x * d2y - d1y * d2x;
+        // JointConstraint::contains, lane by lane.
+        let proj = dot * LaneF64::splat(j.cos_mid) + cross * LaneF64::splat(j.sin_mid);
+        let r2 = dot * dot + cross * cross;
+        let bound2 = LaneF64::splat(j.cos_half * j.cos_half) * r2;
+        let proj2 = proj * proj;
+        let inside = if j.cos_half >= 0.0 {
+            proj.ge(LaneF64::ZERO) & proj2.ge(bound2)
+        } else {
+            proj.ge(LaneF64::ZERO) | proj2.le(bound2)
+        };
+        let outside = !inside & live;
+        if !outside.any() {
+            return;
+        }
+        for lane in (0..LANE_WIDTH).filter(|&l| outside.lane(l)) {
+            let at = |v: &[LaneF64], i: usize| v[i].0[lane];
+            let p = |i: usize| Vec2::new(at(&self.x, i), at(&self.y, i));
+            let w = [
+                at(&self.weight, j.a),
+                at(&self.weight, j.b),
+                at(&self.weight, j.c),
+            ];
+            if let Some(moves) = joint_correction(j, [p(j.a), p(j.b), p(j.c)], w) {
+                for (i, d) in [j.a, j.b, j.c].into_iter().zip(moves) {
+                    self.x[i].0[lane] += d.x;
+                    self.y[i].0[lane] += d.y;
+                }
+            }
+        }
+    }
+
+    /// The lane form of `resolve_contacts` in `simulation.rs`.
+    #[inline(always)]
+    fn resolve_contacts(&mut self, c: &Model) {
+        let ground = LaneF64::splat(c.ground);
+        let floor_friction = LaneF64::splat(c.friction);
+        let surfaces = c.surfaces.len();
+        for i in 0..c.particles {
+            let free = self.weight[i].ne(LaneF64::ZERO);
+            let (mut x, mut y) = (self.x[i], self.y[i]);
+            let mut push = self.push[i];
+            let (mut nx, mut ny) = (self.normal_x[i], self.normal_y[i]);
+            let mut friction = self.friction[i];
+
+            let below = y.lt(ground) & free;
+            if below.any() {
+                push = select(below, push + (ground - y), push);
+                nx = select(below, LaneF64::ZERO, nx);
+                ny = select(below, LaneF64::splat(1.0), ny);
+                friction = select(below, floor_friction, friction);
+                y = select(below, ground, y);
+            }
+
+            for (s, surface) in c.surfaces.iter().enumerate() {
+                let rel_x = x - LaneF64::splat(surface.from.x);
+                let rel_y = y - LaneF64::splat(surface.from.y);
+                let t = (rel_x * LaneF64::splat(surface.dir.x)
+                    + rel_y * LaneF64::splat(surface.dir.y))
+                    * LaneF64::splat(surface.inv_len2);
+                let within = t.ge(LaneF64::ZERO) & t.le(LaneF64::splat(1.0));
+                let side = self.side[i * surfaces + s];
+                let depth = -(rel_x * LaneF64::splat(surface.normal.x)
+                    + rel_y * LaneF64::splat(surface.normal.y))
+                    * side;
+                let hit = within & depth.gt(LaneF64::ZERO) & free;
+                let n_x = LaneF64::splat(surface.normal.x) * side;
+                let n_y = LaneF64::splat(surface.normal.y) * side;
+                x = select(hit, x + n_x * depth, x);
+                y = select(hit, y + n_y * depth, y);
+                push = select(hit, push + depth, push);
+                nx = select(hit, n_x, nx);
+                ny = select(hit, n_y, ny);
+                friction = select(hit, LaneF64::splat(surface.friction), friction);
+            }
+
+            self.x[i] = x;
+            self.y[i] = y;
+            self.push[i] = push;
+            self.normal_x[i] = nx;
+            self.normal_y[i] = ny;
+            self.friction[i] = friction;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{LANE_WIDTH, LaneF64, LaneMask, select};
+
+    /// A lane vector repeating `values` across all lanes.
+    fn lanes<T: Copy, const N: usize>(values: [T; N]) -> [T; LANE_WIDTH] {
+        core::array::from_fn(|i| values[i % N])
+    }
+
+    #[test]
+    fn select_keeps_the_exact_bits_of_the_value_it_keeps() {
+        let a = LaneF64(lanes([-0.0, f64::NAN, 1.0, f64::INFINITY]));
+        let b = LaneF64(lanes([0.0, 2.0, -0.0, 3.0]));
+        let mask = LaneMask::from_bools(lanes([true, false, false, true]));
+        let r = select(mask, a, b);
+        for lane in (0..LANE_WIDTH).step_by(4) {
+            assert_eq!(r.0[lane].to_bits(), (-0.0f64).to_bits());
+            assert_eq!(r.0[lane + 1].to_bits(), 2.0f64.to_bits());
+            assert_eq!(r.0[lane + 2].to_bits(), (-0.0f64).to_bits());
+            assert_eq!(r.0[lane + 3], f64::INFINITY);
+        }
+    }
+
+    #[test]
+    fn comparisons_are_false_for_nan_like_scalar_ones() {
+        let a = LaneF64(lanes([f64::NAN, 1.0, 2.0, f64::NAN]));
+        let b = LaneF64(lanes([0.0, 1.0, 1.0, f64::NAN]));
+        let mask = |m: [bool; 4]| LaneMask::from_bools(lanes(m));
+        assert_eq!(a.lt(b), mask([false, false, false, false]));
+        assert_eq!(a.le(b), mask([false, true, false, false]));
+        assert_eq!(a.gt(b), mask([false, false, true, false]));
+        assert_eq!(a.ge(b), mask([false, true, true, false]));
+        assert_eq!(a.ne(b), mask([true, false, true, true]));
+        assert!(!LaneMask::from_bools([false; LANE_WIDTH]).any());
+        let mut last = [false; LANE_WIDTH];
+        last[LANE_WIDTH - 1] = true;
+        assert!(LaneMask::from_bools(last).any());
+        assert!(LaneMask::from_bools(last).lane(LANE_WIDTH - 1));
+        assert!(!LaneMask::from_bools(last).lane(0));
+    }
+
+    #[test]
+    fn lane_arithmetic_is_the_scalar_arithmetic_in_every_lane() {
+        let a = LaneF64(core::array::from_fn(|i| 0.1 * (i as f64 + 1.0)));
+        let b = LaneF64(core::array::from_fn(|i| 3.7 - i as f64));
+        let check = |r: LaneF64, f: &dyn Fn(f64, f64) -> f64| {
+            for i in 0..LANE_WIDTH {
+                assert_eq!(r.0[i].to_bits(), f(a.0[i], b.0[i]).to_bits(), "lane {i}");
+            }
+        };
+        check(a + b, &|x, y| x + y);
+        check(a - b, &|x, y| x - y);
+        check(a * b, &|x, y| x * y);
+        check(a / b, &|x, y| x / y);
+        check(-a, &|x, _| -x);
+        check(a.sqrt(), &|x, _| x.sqrt());
+    }
+}
