@@ -543,19 +543,22 @@ impl LaneBuffers {
         let surfaces = c.surfaces.len();
         for i in 0..c.particles {
             let free = self.weight[i].ne(LaneF64::ZERO);
-            let (mut x, mut y) = (self.x[i], self.y[i]);
+            let mut y = self.y[i];
+            let below = y.lt(ground) & free;
+            if surfaces == 0 && !below.any() {
+                // Nothing touches this particle in any lane: nothing to write.
+                continue;
+            }
+            let mut x = self.x[i];
             let mut push = self.push[i];
             let (mut nx, mut ny) = (self.normal_x[i], self.normal_y[i]);
             let mut friction = self.friction[i];
 
-            let below = y.lt(ground) & free;
-            if below.any() {
-                push = select(below, push + (ground - y), push);
-                nx = select(below, LaneF64::ZERO, nx);
-                ny = select(below, LaneF64::splat(1.0), ny);
-                friction = select(below, floor_friction, friction);
-                y = select(below, ground, y);
-            }
+            push = select(below, push + (ground - y), push);
+            nx = select(below, LaneF64::ZERO, nx);
+            ny = select(below, LaneF64::splat(1.0), ny);
+            friction = select(below, floor_friction, friction);
+            y = select(below, ground, y);
 
             for (s, surface) in c.surfaces.iter().enumerate() {
                 let rel_x = x - LaneF64::splat(surface.from.x);
