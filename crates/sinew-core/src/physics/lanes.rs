@@ -175,6 +175,15 @@ fn select(mask: LaneMask, if_true: LaneF64, if_false: LaneF64) -> LaneF64 {
     LaneF64(core::array::from_fn(pick))
 }
 
+/// A particle's position and weight (inverse mass this step, 0 while
+/// anchored) in every lane.
+#[derive(Clone, Copy, Debug, Default)]
+struct LaneParticle {
+    x: LaneF64,
+    y: LaneF64,
+    weight: LaneF64,
+}
+
 /// Scratch state for stepping up to [`LANE_WIDTH`] simulations of one
 /// creature side by side; pass the same one to every
 /// [`Simulation::step_together`] call.
@@ -183,15 +192,14 @@ fn select(mask: LaneMask, if_true: LaneF64, if_false: LaneF64) -> LaneF64 {
 /// shrinks, so after the first step nothing is allocated.
 #[derive(Clone, Debug, Default)]
 pub struct LaneBuffers {
-    // Per particle: position, position one step ago, force.
-    x: Vec<LaneF64>,
-    y: Vec<LaneF64>,
+    /// Per particle: what relaxation reads and writes, together, so one
+    /// index (and one bounds check) reaches all three.
+    particles: Vec<LaneParticle>,
+    // Per particle: position one step ago, force.
     prev_x: Vec<LaneF64>,
     prev_y: Vec<LaneF64>,
     force_x: Vec<LaneF64>,
     force_y: Vec<LaneF64>,
-    /// Inverse mass this step (0 while anchored), per particle.
-    weight: Vec<LaneF64>,
     /// Total contact push this step, per particle.
     push: Vec<LaneF64>,
     /// Normal and friction of the last surface that pushed each particle;
@@ -219,14 +227,14 @@ impl LaneBuffers {
     /// Makes room for `model`, clears the per-step flags and sets every lane's push to 0 for the new step.
     pub(super) fn prepare(&mut self, model: &Model) {
         let particles = model.particles;
+        if self.particles.len() < particles {
+            self.particles.resize(particles, LaneParticle::default());
+        }
         for v in [
-            &mut self.x,
-            &mut self.y,
             &mut self.prev_x,
             &mut self.prev_y,
             &mut self.force_x,
             &mut self.force_y,
-            &mut self.weight,
             &mut self.push,
             &mut self.normal_x,
             &mut self.normal_y,
@@ -252,16 +260,15 @@ impl LaneBuffers {
     pub(super) fn load(&mut self, lane: usize, sim: &Simulation, model: &Model) {
         let n = model.particles;
         let (pos, prev, weight) = (&sim.pos[..n], &sim.prev[..n], &sim.weight[..n]);
-        let (x, y) = (&mut self.x[..n], &mut self.y[..n]);
+        let lanes = &mut self.particles[..n];
         let (prev_x, prev_y) = (&mut self.prev_x[..n], &mut self.prev_y[..n]);
-        let w = &mut self.weight[..n];
         let lane = lane.min(LANE_WIDTH - 1);
         for i in 0..n {
-            x[i].0[lane] = pos[i].x;
-            y[i].0[lane] = pos[i].y;
+            lanes[i].x.0[lane] = pos[i].x;
+            lanes[i].y.0[lane] = pos[i].y;
+            lanes[i].weight.0[lane] = weight[i];
             prev_x[i].0[lane] = prev[i].x;
             prev_y[i].0[lane] = prev[i].y;
-            w[i].0[lane] = weight[i];
             self.anchored |= weight[i] == 0.0;
         }
         for (dst, s) in self.side.iter_mut().zip(&sim.side) {
@@ -291,12 +298,14 @@ impl LaneBuffers {
         let sides = particles * model.surfaces.len();
         let springs = model.springs.len();
         for lane in (0..LANE_WIDTH).filter(|&l| !live[l]) {
+            for p in &mut self.particles[..particles] {
+                for value in [&mut p.x, &mut p.y, &mut p.weight] {
+                    value.0[lane] = value.0[from];
+                }
+            }
             for v in [
-                &mut self.x[..particles],
-                &mut self.y[..particles],
                 &mut self.prev_x[..particles],
                 &mut self.prev_y[..particles],
-                &mut self.weight[..particles],
                 &mut self.side[..sides],
                 &mut self.spring_length[..springs],
             ] {
@@ -311,13 +320,13 @@ impl LaneBuffers {
     /// Copies `lane`'s new positions and this step's contact results back into its simulation.
     pub(super) fn store(&self, lane: usize, sim: &mut Simulation) {
         let n = sim.pos.len();
-        let (x, y) = (&self.x[..n], &self.y[..n]);
+        let lanes = &self.particles[..n];
         let (prev_x, prev_y) = (&self.prev_x[..n], &self.prev_y[..n]);
         let push = &self.push[..n];
         let (pos, prev, sim_push) = (&mut sim.pos[..n], &mut sim.prev[..n], &mut sim.push[..n]);
         let lane = lane.min(LANE_WIDTH - 1);
         for i in 0..n {
-            pos[i] = Vec2::new(x[i].0[lane], y[i].0[lane]);
+            pos[i] = Vec2::new(lanes[i].x.0[lane], lanes[i].y.0[lane]);
             prev[i] = Vec2::new(prev_x[i].0[lane], prev_y[i].0[lane]);
             let pushed = push[i].0[lane];
             sim_push[i] = pushed;
@@ -383,14 +392,16 @@ impl LaneBuffers {
         let inv_dt = LaneF64::splat(model.inv_dt);
         for (spring, natural) in model.springs.iter().zip(&self.spring_length) {
             let (a, b) = (spring.a, spring.b);
-            let dx = self.x[b] - self.x[a];
-            let dy = self.y[b] - self.y[a];
+            let dx = self.particles[b].x - self.particles[a].x;
+            let dy = self.particles[b].y - self.particles[a].y;
             let len = (dx * dx + dy * dy).sqrt();
             let long_enough = !len.lt(LaneF64::splat(EPSILON_LENGTH));
             let inv_len = LaneF64::splat(1.0) / len;
             let (nx, ny) = (dx * inv_len, dy * inv_len);
-            let rel_x = (self.x[b] - self.prev_x[b]) - (self.x[a] - self.prev_x[a]);
-            let rel_y = (self.y[b] - self.prev_y[b]) - (self.y[a] - self.prev_y[a]);
+            let rel_x =
+                (self.particles[b].x - self.prev_x[b]) - (self.particles[a].x - self.prev_x[a]);
+            let rel_y =
+                (self.particles[b].y - self.prev_y[b]) - (self.particles[a].y - self.prev_y[a]);
             let rel_v = (rel_x * nx + rel_y * ny) * inv_dt;
             let magnitude = LaneF64::splat(spring.stiffness) * (*natural - len)
                 - LaneF64::splat(spring.damping) * rel_v;
@@ -408,7 +419,8 @@ impl LaneBuffers {
                 continue;
             };
             for (t, state) in model.torsions.iter().zip(states) {
-                let p = |i: usize| Vec2::new(self.x[i].0[lane], self.y[i].0[lane]);
+                let p =
+                    |i: usize| Vec2::new(self.particles[i].x.0[lane], self.particles[i].y.0[lane]);
                 let q = |i: usize| Vec2::new(self.prev_x[i].0[lane], self.prev_y[i].0[lane]);
                 let at = [p(t.a), p(t.b), p(t.c)];
                 let before = [q(t.a), q(t.b), q(t.c)];
@@ -426,14 +438,14 @@ impl LaneBuffers {
     fn integrate(&mut self, model: &Model) {
         let keep = LaneF64::splat(model.velocity_keep);
         for (i, inv_mass) in model.inv_mass.iter().enumerate() {
-            let (x, y) = (self.x[i], self.y[i]);
+            let (x, y) = (self.particles[i].x, self.particles[i].y);
             let vx = (x - self.prev_x[i]) * keep;
             let vy = (y - self.prev_y[i]) * keep;
             let scale = LaneF64::splat(*inv_mass) * self.accel_scale;
             // An anchored particle stays where it is with no velocity; either way prev becomes the position.
-            let free = self.weight[i].ne(LaneF64::ZERO);
-            self.x[i] = select(free, x + vx + self.force_x[i] * scale, x);
-            self.y[i] = select(free, y + vy + self.force_y[i] * scale, y);
+            let free = self.particles[i].weight.ne(LaneF64::ZERO);
+            self.particles[i].x = select(free, x + vx + self.force_x[i] * scale, x);
+            self.particles[i].y = select(free, y + vy + self.force_y[i] * scale, y);
             self.prev_x[i] = x;
             self.prev_y[i] = y;
         }
@@ -443,13 +455,13 @@ impl LaneBuffers {
     fn apply_friction(&mut self, model: &Model) {
         for i in 0..model.particles {
             let push = self.push[i];
-            let applies = !push.le(LaneF64::ZERO) & self.weight[i].ne(LaneF64::ZERO);
+            let applies = !push.le(LaneF64::ZERO) & self.particles[i].weight.ne(LaneF64::ZERO);
             if !applies.any() {
                 continue;
             }
             let (nx, ny) = (self.normal_x[i], self.normal_y[i]);
-            let mx = self.x[i] - self.prev_x[i];
-            let my = self.y[i] - self.prev_y[i];
+            let mx = self.particles[i].x - self.prev_x[i];
+            let my = self.particles[i].y - self.prev_y[i];
             let along = mx * nx + my * ny;
             let tx = mx - nx * along;
             let ty = my - ny * along;
@@ -457,19 +469,20 @@ impl LaneBuffers {
             let limit = self.friction[i] * push;
             let sticks = slide.le(limit);
             let fraction = limit / slide;
-            let (x, y) = (self.x[i], self.y[i]);
+            let (x, y) = (self.particles[i].x, self.particles[i].y);
             let moved_x = select(sticks, x - tx, x - tx * fraction);
             let moved_y = select(sticks, y - ty, y - ty * fraction);
-            self.x[i] = select(applies, moved_x, x);
-            self.y[i] = select(applies, moved_y, y);
+            self.particles[i].x = select(applies, moved_x, x);
+            self.particles[i].y = select(applies, moved_y, y);
         }
     }
 
     /// The lane form of `relax_bone` in `simulation.rs`.
     #[inline(always)]
     fn relax_bone<const GUARD_ANCHORED: bool>(&mut self, b: &BoneConstraint) {
-        let (xa, ya, xb, yb) = (self.x[b.a], self.y[b.a], self.x[b.b], self.y[b.b]);
-        let (wa, wb) = (self.weight[b.a], self.weight[b.b]);
+        let (pa, pb) = (self.particles[b.a], self.particles[b.b]);
+        let (xa, ya, wa) = (pa.x, pa.y, pa.weight);
+        let (xb, yb, wb) = (pb.x, pb.y, pb.weight);
         let wsum = wa + wb;
         let dx = xb - xa;
         let dy = yb - ya;
@@ -487,19 +500,22 @@ impl LaneBuffers {
             nxb = select(moves, nxb, xb);
             nyb = select(moves, nyb, yb);
         }
-        self.x[b.a] = nxa;
-        self.y[b.a] = nya;
-        self.x[b.b] = nxb;
-        self.y[b.b] = nyb;
+        let pa = &mut self.particles[b.a];
+        (pa.x, pa.y) = (nxa, nya);
+        let pb = &mut self.particles[b.b];
+        (pb.x, pb.y) = (nxb, nyb);
     }
 
     /// The lane form of `relax_joint` in `simulation.rs`: the limit check is
     /// vectorised; lanes outside their limits get the scalar correction.
     #[inline(always)]
     fn relax_joint(&mut self, j: &JointConstraint, live: LaneMask) {
-        let (xa, ya) = (self.x[j.a], self.y[j.a]);
-        let (xb, yb) = (self.x[j.b], self.y[j.b]);
-        let (xc, yc) = (self.x[j.c], self.y[j.c]);
+        let (pa, pb, pc) = (
+            self.particles[j.a],
+            self.particles[j.b],
+            self.particles[j.c],
+        );
+        let (xa, ya, xb, yb, xc, yc) = (pa.x, pa.y, pb.x, pb.y, pc.x, pc.y);
         let (d1x, d1y) = (xb - xa, yb - ya);
         let (d2x, d2y) = (xc - xb, yc - yb);
         let dot = d1x * d2x + d1y * d2y;
@@ -519,17 +535,17 @@ impl LaneBuffers {
             return;
         }
         for lane in (0..LANE_WIDTH).filter(|&l| outside.lane(l)) {
-            let at = |v: &[LaneF64], i: usize| v[i].0[lane];
-            let p = |i: usize| Vec2::new(at(&self.x, i), at(&self.y, i));
+            let at = |i: usize| &self.particles[i];
+            let p = |i: usize| Vec2::new(at(i).x.0[lane], at(i).y.0[lane]);
             let w = [
-                at(&self.weight, j.a),
-                at(&self.weight, j.b),
-                at(&self.weight, j.c),
+                at(j.a).weight.0[lane],
+                at(j.b).weight.0[lane],
+                at(j.c).weight.0[lane],
             ];
             if let Some(moves) = joint_correction(j, [p(j.a), p(j.b), p(j.c)], w) {
                 for (i, d) in [j.a, j.b, j.c].into_iter().zip(moves) {
-                    self.x[i].0[lane] += d.x;
-                    self.y[i].0[lane] += d.y;
+                    self.particles[i].x.0[lane] += d.x;
+                    self.particles[i].y.0[lane] += d.y;
                 }
             }
         }
@@ -542,14 +558,14 @@ impl LaneBuffers {
         let floor_friction = LaneF64::splat(c.friction);
         let surfaces = c.surfaces.len();
         for i in 0..c.particles {
-            let free = self.weight[i].ne(LaneF64::ZERO);
-            let mut y = self.y[i];
+            let free = self.particles[i].weight.ne(LaneF64::ZERO);
+            let mut y = self.particles[i].y;
             let below = y.lt(ground) & free;
             if surfaces == 0 && !below.any() {
                 // Nothing touches this particle in any lane: nothing to write.
                 continue;
             }
-            let mut x = self.x[i];
+            let mut x = self.particles[i].x;
             let mut push = self.push[i];
             let (mut nx, mut ny) = (self.normal_x[i], self.normal_y[i]);
             let mut friction = self.friction[i];
@@ -582,8 +598,8 @@ impl LaneBuffers {
                 friction = select(hit, LaneF64::splat(surface.friction), friction);
             }
 
-            self.x[i] = x;
-            self.y[i] = y;
+            self.particles[i].x = x;
+            self.particles[i].y = y;
             self.push[i] = push;
             self.normal_x[i] = nx;
             self.normal_y[i] = ny;
