@@ -29,7 +29,7 @@ pub use physics::{LANE_WIDTH, LaneBuffers, Simulation};
 pub use playback::{GameTick, Playback, RunReport, play, steps_for_seconds};
 pub use program::{Program, ProgramError};
 pub use task::{
-    Climb, Evaluation, Evaluator, Jump, LANES, Task, TaskKind, UNSTABLE_FITNESS, UnknownTask, Walk,
+    Climb, Evaluation, Evaluator, Jump, Task, TaskKind, UNSTABLE_FITNESS, UnknownTask, Walk,
     evaluate,
 };
 pub use vec2::{Vec2, signed_angle, wrap_angle};

@@ -212,10 +212,6 @@ pub fn evaluate(creature: &Creature, opcodes: &[u32], task: &dyn Task) -> Evalua
     Evaluator::new(creature).evaluate(opcodes, task)
 }
 
-/// Programs played side by side by [`Evaluator::evaluate_batch`]: one per
-/// vector lane of [`Simulation::step_together`](crate::Simulation::step_together).
-pub const LANES: usize = LANE_WIDTH;
-
 /// Evaluates many programs on one creature, reusing the simulation's buffers:
 /// nothing is allocated per step, and per evaluation only if a program is
 /// longer than any before it.
@@ -232,7 +228,7 @@ impl Evaluator {
     pub fn new(creature: &Creature) -> Self {
         let idle = Playback::new(creature, &Program::new(Vec::new(), true));
         Self {
-            lanes: vec![idle; LANES],
+            lanes: vec![idle; LANE_WIDTH],
             buffers: LaneBuffers::new(),
             physics_hz: creature.simulation().physics_hz,
         }
@@ -251,7 +247,7 @@ impl Evaluator {
     }
 
     /// Scores each program for `task`, appending the results to `out` in
-    /// order. Plays up to [`LANES`] programs side by side
+    /// order. Plays up to [`LANE_WIDTH`] programs side by side
     /// ([`Playback::step_together`]); each result is bit-identical to
     /// [`Evaluator::evaluate`] of that program alone.
     pub fn evaluate_batch<P: AsRef<[u32]>>(
@@ -261,7 +257,7 @@ impl Evaluator {
         out: &mut Vec<Evaluation>,
     ) {
         let steps = steps_for_seconds(task.seconds(), self.physics_hz);
-        for chunk in programs.chunks(LANES) {
+        for chunk in programs.chunks(LANE_WIDTH) {
             let lanes = &mut self.lanes[..chunk.len()];
             for (lane, program) in lanes.iter_mut().zip(chunk) {
                 lane.restart_with(program.as_ref(), task.looped());

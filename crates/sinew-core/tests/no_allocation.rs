@@ -6,7 +6,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use sinew_core::{Creature, Evaluator, Playback, Program, Walk};
+use sinew_core::{Creature, Evaluator, LaneBuffers, Playback, Program, Walk};
 
 /// Counts every allocation and reallocation, then forwards to the system allocator.
 struct Counting;
@@ -85,4 +85,23 @@ fn stepping_and_reevaluating_allocate_nothing() {
         1,
         "the counter sees the one allocation of `to_vec`"
     );
+
+    // Side by side: lanes of vectors, once the buffers have seen this creature.
+    let mut lanes = vec![Playback::new(&creature, &program); 11];
+    let mut buffers = LaneBuffers::new();
+    Playback::step_together(&mut lanes, &mut buffers);
+    let before = allocations();
+    for _ in 0..2500 {
+        Playback::step_together(&mut lanes, &mut buffers);
+    }
+    assert_eq!(allocations() - before, 0, "stepping side by side allocated");
+    assert!(lanes.iter().all(|p| !p.is_unstable()));
+
+    let programs = vec![program.opcodes.clone(); 11];
+    let mut results = Vec::with_capacity(2 * programs.len());
+    evaluator.evaluate_batch(&programs, &task, &mut results);
+    let before = allocations();
+    evaluator.evaluate_batch(&programs, &task, &mut results);
+    assert_eq!(allocations() - before, 0, "batch re-evaluation allocated");
+    assert_eq!(results.len(), 2 * programs.len());
 }

@@ -6,7 +6,7 @@
 //! simulation buffers are reused from program to program.
 
 use rayon::prelude::*;
-use sinew_core::{Creature, Evaluator, LANES, Task};
+use sinew_core::{Creature, Evaluator, LANE_WIDTH, Task};
 
 use crate::error::EvolveError;
 
@@ -27,7 +27,7 @@ pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, EvolveError> {
 
 /// The fitness of each program, in order, computed on `pool`.
 ///
-/// Work items are groups of [`LANES`] programs, which one [`Evaluator`]
+/// Work items are groups of [`LANE_WIDTH`] programs, which one [`Evaluator`]
 /// plays side by side ([`Evaluator::evaluate_batch`]).
 #[must_use]
 pub fn evaluate_population(
@@ -38,9 +38,9 @@ pub fn evaluate_population(
 ) -> Vec<f64> {
     let groups: Vec<Vec<f64>> = pool.install(|| {
         programs
-            .par_chunks(LANES)
+            .par_chunks(LANE_WIDTH)
             .map_init(
-                || (Evaluator::new(creature), Vec::with_capacity(LANES)),
+                || (Evaluator::new(creature), Vec::with_capacity(LANE_WIDTH)),
                 |(evaluator, results), group| {
                     results.clear();
                     evaluator.evaluate_batch(group, task, results);
