@@ -12,7 +12,11 @@
 //!   everything else in a step (forces, integration, friction, claws,
 //!   stability check).
 //! - `walk/quadruped_5s`: one full evaluation, `Evaluator::evaluate` of the
-//!   walking program for the 5 s walk task (2,500 steps), as evolution runs it.
+//!   walking program for the 5 s walk task (2,500 steps), one program alone.
+//! - `walk_lanes/quadruped_5s_x8`: `Evaluator::evaluate_batch` of eight
+//!   copies of it, stepped side by side as vector lanes, as evolution runs
+//!   it; Criterion's throughput is in steps, so it reads as steps per second
+//!   summed over the lanes.
 //!
 //! Run with `cargo bench -p sinew-bench` (about a minute after compiling).
 //! Measurement time is kept short (3 s per benchmark) because the figures
@@ -23,7 +27,7 @@ use std::time::Duration;
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use sinew_bench::{WALK_SECONDS, quadruped, quadruped_program, quadruped_with_iterations};
-use sinew_core::{Creature, Evaluator, Playback, Simulation, Walk, steps_for_seconds};
+use sinew_core::{Creature, Evaluator, LANE_WIDTH, Playback, Simulation, Walk, steps_for_seconds};
 
 /// Seconds of the walking program played before the step is measured.
 const WARM_UP_SECONDS: f64 = 1.0;
@@ -99,6 +103,20 @@ fn bench_walk(c: &mut Criterion) {
                     .evaluate(black_box(&program.opcodes), &task)
                     .fitness,
             )
+        });
+    });
+    group.finish();
+
+    // As evolution runs it: LANE_WIDTH programs side by side as vector lanes.
+    let batch = vec![program.opcodes.clone(); LANE_WIDTH];
+    let mut results = Vec::with_capacity(LANE_WIDTH);
+    let mut group = c.benchmark_group("walk_lanes");
+    group.throughput(Throughput::Elements(steps * LANE_WIDTH as u64));
+    group.bench_function(format!("quadruped_5s_x{LANE_WIDTH}"), |b| {
+        b.iter(|| {
+            results.clear();
+            evaluator.evaluate_batch(black_box(&batch), &task, &mut results);
+            black_box(results.len())
         });
     });
     group.finish();

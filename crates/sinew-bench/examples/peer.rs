@@ -57,8 +57,8 @@ use sinew_bench::{
     time_runs,
 };
 use sinew_core::{
-    Action, Creature, Evaluator, MuscleState, OpcodeTable, Playback, Program, Vec2, Walk,
-    creature::bend_angle, steps_for_seconds,
+    Action, Creature, Evaluator, LANE_WIDTH, MuscleState, OpcodeTable, Playback, Program, Vec2,
+    Walk, creature::bend_angle, steps_for_seconds,
 };
 
 /// Radius of the ball collider standing in for each particle, m.
@@ -694,6 +694,11 @@ fn main() {
 
     // Timing: sinew's evaluations and each rapier configuration, interleaved.
     let mut sinew_times = vec![Vec::with_capacity(repetitions); sinews.len()];
+    // And as evolution runs it: LANE_WIDTH programs side by side as vector
+    // lanes, timed per evaluation (the batch's time / LANE_WIDTH).
+    let batch = vec![program.opcodes.clone(); LANE_WIDTH];
+    let mut batch_results = Vec::with_capacity(LANE_WIDTH);
+    let mut lane_times = Vec::with_capacity(repetitions);
     let mut rapier_times = vec![Vec::with_capacity(repetitions); RAPIER_CONFIGS.len()];
     for round in 0..=repetitions {
         for (evaluator, times) in evaluators.iter_mut().zip(&mut sinew_times) {
@@ -701,6 +706,14 @@ fn main() {
             if round > 0 {
                 times.extend(t);
             }
+        }
+        let (t, _) = time_runs(1, || {
+            batch_results.clear();
+            evaluators[0].evaluate_batch(&batch, &task, &mut batch_results);
+            batch_results.len()
+        });
+        if round > 0 {
+            lane_times.extend(t.iter().map(|t| t / LANE_WIDTH as f64));
         }
         for (config, times) in RAPIER_CONFIGS.iter().zip(&mut rapier_times) {
             // Building the world is not timed: sinew's evaluator also reuses a built simulation.
@@ -741,6 +754,12 @@ fn main() {
             behaviour: sinew_behaviour(c, &program.opcodes, steps),
         });
     }
+    rows.push(Row {
+        label: format!("sinew {LANE_WIDTH} lanes, per evaluation"),
+        summary: Summary::of(&lane_times).expect("at least one repetition"),
+        // Bit-identical to the scalar evaluation (tested in sinew-core).
+        behaviour: sinew_behaviour(&creature, &program.opcodes, steps),
+    });
     let mut mappings = Vec::new();
     for (config, times) in RAPIER_CONFIGS.iter().zip(&rapier_times) {
         let (behaviour, mapping) =
