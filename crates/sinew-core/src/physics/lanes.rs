@@ -558,23 +558,29 @@ impl LaneBuffers {
         let floor_friction = LaneF64::splat(c.friction);
         let surfaces = c.surfaces.len();
         for i in 0..c.particles {
-            let free = self.particles[i].weight.ne(LaneF64::ZERO);
-            let mut y = self.particles[i].y;
+            let LaneParticle {
+                mut x,
+                mut y,
+                weight,
+            } = self.particles[i];
+            let free = weight.ne(LaneF64::ZERO);
             let below = y.lt(ground) & free;
-            if surfaces == 0 && !below.any() {
+            let mut touched = below.any();
+            if surfaces == 0 && !touched {
                 // Nothing touches this particle in any lane: nothing to write.
                 continue;
             }
-            let mut x = self.particles[i].x;
             let mut push = self.push[i];
             let (mut nx, mut ny) = (self.normal_x[i], self.normal_y[i]);
             let mut friction = self.friction[i];
 
-            push = select(below, push + (ground - y), push);
-            nx = select(below, LaneF64::ZERO, nx);
-            ny = select(below, LaneF64::splat(1.0), ny);
-            friction = select(below, floor_friction, friction);
-            y = select(below, ground, y);
+            if touched {
+                push = select(below, push + (ground - y), push);
+                nx = select(below, LaneF64::ZERO, nx);
+                ny = select(below, LaneF64::splat(1.0), ny);
+                friction = select(below, floor_friction, friction);
+                y = select(below, ground, y);
+            }
 
             for (s, surface) in c.surfaces.iter().enumerate() {
                 let rel_x = x - LaneF64::splat(surface.from.x);
@@ -588,6 +594,10 @@ impl LaneBuffers {
                     + rel_y * LaneF64::splat(surface.normal.y))
                     * side;
                 let hit = within & depth.gt(LaneF64::ZERO) & free;
+                if !hit.any() {
+                    continue;
+                }
+                touched = true;
                 let n_x = LaneF64::splat(surface.normal.x) * side;
                 let n_y = LaneF64::splat(surface.normal.y) * side;
                 x = select(hit, x + n_x * depth, x);
@@ -598,12 +608,14 @@ impl LaneBuffers {
                 friction = select(hit, LaneF64::splat(surface.friction), friction);
             }
 
-            self.particles[i].x = x;
-            self.particles[i].y = y;
-            self.push[i] = push;
-            self.normal_x[i] = nx;
-            self.normal_y[i] = ny;
-            self.friction[i] = friction;
+            if touched {
+                let p = &mut self.particles[i];
+                (p.x, p.y) = (x, y);
+                self.push[i] = push;
+                self.normal_x[i] = nx;
+                self.normal_y[i] = ny;
+                self.friction[i] = friction;
+            }
         }
     }
 }
