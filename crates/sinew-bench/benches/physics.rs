@@ -11,6 +11,10 @@
 //!   `(t₁₀ − t₁) / 9` is the cost of one pass and `t₁ − that` the cost of
 //!   everything else in a step (forces, integration, friction, claws,
 //!   stability check).
+//! - `step_lanes_iterations/{1,10}`: the same split for eight such
+//!   simulations stepped together as vector lanes
+//!   (`Simulation::step_together`); throughput is in simulation steps, so
+//!   time / 8 is the cost of one simulation's step.
 //! - `walk/quadruped_5s`: one full evaluation, `Evaluator::evaluate` of the
 //!   walking program for the 5 s walk task (2,500 steps), one program alone.
 //! - `walk_lanes/quadruped_5s_x8`: `Evaluator::evaluate_batch` of eight
@@ -27,7 +31,9 @@ use std::time::Duration;
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use sinew_bench::{WALK_SECONDS, quadruped, quadruped_program, quadruped_with_iterations};
-use sinew_core::{Creature, Evaluator, LANE_WIDTH, Playback, Simulation, Walk, steps_for_seconds};
+use sinew_core::{
+    Creature, Evaluator, LANE_WIDTH, LaneBuffers, Playback, Simulation, Walk, steps_for_seconds,
+};
 
 /// Seconds of the walking program played before the step is measured.
 const WARM_UP_SECONDS: f64 = 1.0;
@@ -86,6 +92,29 @@ fn bench_step_iterations(c: &mut Criterion) {
     group.finish();
 }
 
+fn bench_step_lanes_iterations(c: &mut Criterion) {
+    let mut group = c.benchmark_group("step_lanes_iterations");
+    group.throughput(Throughput::Elements(LANE_WIDTH as u64));
+    for iterations in [1_u32, 10] {
+        let creature =
+            quadruped_with_iterations(iterations).expect("the modified quadruped is valid");
+        // Clones share one model, as an evaluator's lanes do.
+        let lanes = vec![mid_walk(&creature); LANE_WIDTH];
+        let mut buffers = LaneBuffers::new();
+        group.bench_function(iterations.to_string(), |b| {
+            b.iter_batched_ref(
+                || lanes.clone(),
+                |sims| {
+                    Simulation::step_together(sims, |s| s, &mut buffers);
+                    black_box(sims[0].positions()[0])
+                },
+                BatchSize::SmallInput,
+            );
+        });
+    }
+    group.finish();
+}
+
 fn bench_walk(c: &mut Criterion) {
     let creature = quadruped().expect("the example quadruped is valid");
     let program = quadruped_program().expect("the example program is valid");
@@ -131,6 +160,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = physics;
     config = config();
-    targets = bench_step, bench_step_iterations, bench_walk
+    targets = bench_step, bench_step_iterations, bench_step_lanes_iterations, bench_walk
 }
 criterion_main!(physics);
