@@ -1,35 +1,41 @@
-//! Constraint relaxation of several simulations at once, as vector lanes.
+//! Stepping several simulations of one creature at once, as vector lanes.
 //!
 //! # Why
-//! Relaxation is most of a step's cost, and it is one long chain of
-//! dependent scalar arithmetic. Evolution plays many programs on one
-//! creature, and those simulations relax the same constraints in the same
-//! order with different numbers, exactly the shape SIMD wants: one vector
-//! operation does the same bone, joint check or contact for
-//! [`LANE_WIDTH`] programs.
+//! Evolution plays many programs on one creature. Those simulations do the
+//! same arithmetic in the same order on different numbers, exactly the
+//! shape SIMD wants: one vector operation does the same spring, bone, joint
+//! check or contact for [`LANE_WIDTH`] programs. Eight lanes rather than
+//! four because Gauss–Seidel relaxation is a chain of dependent updates (each
+//! bone reads what the previous one wrote): eight lanes are two or four
+//! independent vector chains, whose latencies overlap (measured in
+//! `BENCHMARKS.md`: 4 lanes about 850, 8 about 920, 16 about 880
+//! evaluations/s at the time).
 //!
 //! # Layout
-//! [`LaneBuffers`] holds the state relaxation touches as structure-of-arrays
-//! by lane: `x[particle]` is an [`LaneF64`] of the x coordinates of that particle
-//! in the four lanes, and so on for y, weights and contact bookkeeping. A
-//! step copies each lane's positions in after integration and out before
-//! friction (a few hundred moves, small next to the passes), so
-//! [`Simulation`](super::Simulation) keeps its interleaved layout and its
-//! API.
+//! [`LaneBuffers`] holds a step's state as structure-of-arrays by lane:
+//! `particles[i].x` is a [`LaneF64`] of particle `i`'s x coordinate in every
+//! lane, next to its y and weight (relaxation reads all three together), and
+//! so on for previous positions, forces and contact bookkeeping. A step
+//! copies each simulation's state in at the start and out before claws and
+//! the stability check (a few hundred moves, about a tenth of the step), so
+//! [`Simulation`] keeps its interleaved layout and its API.
 //!
 //! # Bit-identical to the scalar step
-//! Each lane does exactly the IEEE-754 operations of the scalar code in the
-//! same order (no fused multiply-add: Rust never contracts `a * b + c`), so
-//! every lane's result is bit-identical to stepping that simulation alone.
-//! Where the scalar code branches, the lanes compute both outcomes and
-//! choose per lane with a bitwise [`select`], which keeps the untouched
-//! value's exact bits (including `-0.0` and NaN payloads) instead of adding
-//! a zero. The rare expensive branch, a joint outside its limits, is done
-//! per lane with the scalar code itself ([`joint_correction`]).
+//! Each lane does exactly the IEEE-754 operations of the scalar code in
+//! `simulation.rs`, in the same order (no fused multiply-add: Rust never
+//! contracts `a * b + c`), so every lane's result is bit-identical to
+//! stepping that simulation alone. Where the scalar code branches, the lanes
+//! compute both outcomes and choose per lane with a bitwise [`select`],
+//! which keeps the kept value's exact bits (including `-0.0` and NaN
+//! payloads) instead of, say, adding a zero. The expensive rare branches, a
+//! joint outside its limits and torsion springs (both need `atan2`), run the
+//! scalar code itself lane by lane ([`joint_correction`],
+//! [`torsion_forces`]).
 //!
-//! The vector type is a plain `[f64; 4]` with element-wise operators that
-//! the compiler turns into SSE2/AVX/NEON instructions as the target allows;
-//! no `unsafe`, no target-specific code, the same results everywhere.
+//! The vector type is a plain `[f64; LANE_WIDTH]` with element-wise
+//! operators that the compiler turns into SSE2, AVX or NEON instructions as
+//! the target allows: no `unsafe`, no target-specific code, the same
+//! results everywhere.
 
 use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
@@ -40,13 +46,14 @@ use super::simulation::{
 use crate::opcode::MuscleState;
 use crate::vec2::Vec2;
 
-/// How many simulations [`Simulation::step_together`](super::Simulation::step_together)
-/// relaxes as one vector: the lanes of [`LaneBuffers`].
+/// How many simulations [`Simulation::step_together`] steps as one vector:
+/// the lanes of [`LaneBuffers`], and the programs an
+/// [`Evaluator`](crate::Evaluator) plays side by side. 8.
 pub const LANE_WIDTH: usize = 8;
 
-/// Four `f64`s operated on element-wise: one value per lane.
+/// One `f64` per lane, operated on element-wise.
 ///
-/// Aligned to 32 bytes so one value is one aligned 256-bit (or two 128-bit) load.
+/// Aligned to 32 bytes so its loads and stores are aligned for 256-bit (and 128-bit) vectors.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C, align(32))]
 struct LaneF64([f64; LANE_WIDTH]);

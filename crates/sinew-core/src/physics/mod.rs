@@ -1,6 +1,8 @@
 //! The physics: position Verlet with iterative constraint relaxation, after Jakobsen (2001).
 //!
-//! See [`Simulation`] for the step, and `docs/physics.md` for the model and its choices.
+//! See [`Simulation`] for the step, [`Simulation::step_together`] and
+//! [`LaneBuffers`] for stepping many programs at once as vector lanes, and
+//! `docs/physics.md` for the model and its choices.
 
 mod hash;
 mod lanes;

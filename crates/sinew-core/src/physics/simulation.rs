@@ -7,9 +7,12 @@
 //! as arrays of [`Vec2`] (interleaved x, y) rather than separate x and y
 //! arrays: creatures are small (tens of particles), every constraint touches
 //! both coordinates of a particle at once, and a pair in one cache line beats
-//! two streams. Model store particle indices and precomputed constants
-//! only; per-step quantities (effective inverse mass, contact push) have their
-//! own arrays so they can be cleared with one `fill`.
+//! two streams. Constraints store particle indices and precomputed constants
+//! only, and everything fixed for a run lives in one shared `Model`;
+//! per-step quantities (effective inverse mass, contact push) have their own
+//! arrays so they can be cleared with one `fill`. Evolution steps many
+//! simulations at once through [`Simulation::step_together`], which runs the
+//! same step as vector lanes (`lanes.rs`), bit-identical to this scalar one.
 //!
 //! # The step
 //! 1. Forces: gravity, springs (Hooke plus axial damping), torsion springs
