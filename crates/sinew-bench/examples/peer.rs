@@ -7,7 +7,10 @@
 //! 1/500 s) with the same op-code schedule (the program's op-codes at 200 Hz,
 //! issued before the same steps as sinew's playback). The repetitions of the
 //! engines are interleaved, so that noise from other work on the machine falls
-//! on all of them alike; the table gives medians.
+//! on all of them alike; the table gives medians. sinew is timed twice: one
+//! `Evaluator::evaluate` (one program, the like-for-like row) and
+//! `Evaluator::evaluate_batch` of eight programs as vector lanes divided by
+//! eight (how evolution runs it; the peers have no counterpart).
 //!
 //! # How the rapier creature matches sinew's
 //! Two models, both built from the validated [`Creature`], not by hand:
