@@ -280,3 +280,79 @@ fn simulations_stepped_together_match_alone_every_step_whatever_their_mix() {
         assert_eq!(s.state_hash(), r.state_hash());
     }
 }
+
+#[test]
+fn lanes_match_alone_when_both_ends_of_a_bone_are_anchored() {
+    use sinew_core::LaneBuffers;
+    // Two clawed feet joined by a bone, under a body: when both claws grip,
+    // that bone has no movable end, the case the lanes guard with a select.
+    let creature = Creature::from_toml(
+        r#"
+name = "stapler"
+[world]
+friction = 0.7
+[[particle]]
+name = "left"
+position = [0.0, 0.0]
+[[particle]]
+name = "right"
+position = [0.3, 0.0]
+[[particle]]
+name = "top"
+position = [0.15, 0.2]
+[[bone]]
+between = ["left", "right"]
+[[bone]]
+between = ["left", "top"]
+[[joint]]
+particles = ["right", "left", "top"]
+min_angle = -170.0
+max_angle = -10.0
+[[spring]]
+between = ["top", "right"]
+stiffness = 500.0
+damping = 5.0
+contracted = 0.5
+stretched = 1.5
+[[torsion_spring]]
+particles = ["right", "left", "top"]
+stiffness = 20.0
+[[claw]]
+particle = "left"
+[[claw]]
+particle = "right"
+"#,
+    )
+    .expect("valid");
+    let n = u64::from(creature.opcode_count());
+    let mut rng = SinewRng::from_seed(11);
+    let mut together: Vec<Playback> = (0..8)
+        .map(|_| {
+            let opcodes: Vec<u32> = (0..30).map(|_| rng.below(n) as u32).collect();
+            Playback::new(&creature, &Program::new(opcodes, true))
+        })
+        .collect();
+    let mut alone = together.clone();
+    let mut buffers = LaneBuffers::new();
+    let mut both_anchored_steps = 0;
+    for step in 0..2000 {
+        Playback::step_together(&mut together, &mut buffers);
+        for a in alone.iter_mut() {
+            a.step();
+        }
+        for (lane, (t, a)) in together.iter().zip(&alone).enumerate() {
+            assert_eq!(
+                t.simulation().state_hash(),
+                a.simulation().state_hash(),
+                "lane {lane} differs after step {step}"
+            );
+            if t.simulation().claw_anchors().iter().all(Option::is_some) {
+                both_anchored_steps += 1;
+            }
+        }
+    }
+    assert!(
+        both_anchored_steps > 100,
+        "the case was exercised only {both_anchored_steps} times"
+    );
+}
