@@ -353,7 +353,50 @@ impl LaneBuffers {
     /// `model.iterations` passes of bones, joints and contacts, then
     /// friction; `live` marks the lanes that hold a real simulation and
     /// `torsion_states` gives the torsion-spring states of those lanes.
+    ///
+    /// On x86 CPUs with AVX the same code runs compiled for AVX (256-bit
+    /// vectors, three-operand instructions), chosen at run time, so one
+    /// binary is fast on new CPUs and still runs on any x86-64. AVX's
+    /// add, subtract, multiply, divide, square root, compare and bitwise
+    /// operations are the same IEEE-754 operations as SSE2's, and fused
+    /// multiply-add is neither enabled nor ever formed by the compiler, so
+    /// both give the same bits (a test runs both and compares them).
     pub(super) fn step(
+        &mut self,
+        model: &Model,
+        live: [bool; LANE_WIDTH],
+        torsion_states: &[Option<&[MuscleState]>; LANE_WIDTH],
+    ) {
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+        if std::arch::is_x86_feature_detected!("avx") {
+            #[allow(unsafe_code)]
+            // SAFETY: `step_avx`'s only requirement is a CPU with AVX, which
+            // the line above has just confirmed.
+            unsafe {
+                self.step_avx(model, live, torsion_states);
+            }
+            return;
+        }
+        self.step_portable(model, live, torsion_states);
+    }
+
+    /// [`LaneBuffers::step`] compiled for AVX.
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx")]
+    fn step_avx(
+        &mut self,
+        model: &Model,
+        live: [bool; LANE_WIDTH],
+        torsion_states: &[Option<&[MuscleState]>; LANE_WIDTH],
+    ) {
+        self.step_portable(model, live, torsion_states);
+    }
+
+    /// [`LaneBuffers::step`] for the compilation target's baseline
+    /// instructions; inlined, with everything it calls, into
+    /// [`LaneBuffers::step_avx`] so that copy is compiled for AVX.
+    #[inline(always)]
+    fn step_portable(
         &mut self,
         model: &Model,
         live: [bool; LANE_WIDTH],
@@ -385,6 +428,7 @@ impl LaneBuffers {
     /// The lane form of `Simulation::accumulate_forces`: gravity, then
     /// springs as vectors, then torsion springs lane by lane (they need
     /// `atan2`), adding to each particle in the scalar order.
+    #[inline(always)]
     fn accumulate_forces(
         &mut self,
         model: &Model,
@@ -442,6 +486,7 @@ impl LaneBuffers {
     }
 
     /// The lane form of `Simulation::integrate`, and the push reset.
+    #[inline(always)]
     fn integrate(&mut self, model: &Model) {
         let keep = LaneF64::splat(model.velocity_keep);
         for (i, inv_mass) in model.inv_mass.iter().enumerate() {
@@ -459,6 +504,7 @@ impl LaneBuffers {
     }
 
     /// The lane form of `Simulation::apply_friction`.
+    #[inline(always)]
     fn apply_friction(&mut self, model: &Model) {
         for i in 0..model.particles {
             let push = self.push[i];
@@ -629,7 +675,7 @@ impl LaneBuffers {
 
 #[cfg(test)]
 mod tests {
-    use super::{LANE_WIDTH, LaneF64, LaneMask, select};
+    use super::{LANE_WIDTH, LaneBuffers, LaneF64, LaneMask, select};
 
     /// A lane vector repeating `values` across all lanes.
     fn lanes<T: Copy, const N: usize>(values: [T; N]) -> [T; LANE_WIDTH] {
@@ -683,5 +729,93 @@ mod tests {
         check(a / b, &|x, y| x / y);
         check(-a, &|x, _| -x);
         check(a.sqrt(), &|x, _| x.sqrt());
+    }
+
+    /// Every number the lanes hold after a step, as bits.
+    fn state_bits(b: &LaneBuffers, particles: usize) -> Vec<u64> {
+        let lanes = |v: &[LaneF64]| -> Vec<u64> {
+            v[..particles]
+                .iter()
+                .flat_map(|l| l.0.map(f64::to_bits))
+                .collect()
+        };
+        let positions: Vec<LaneF64> = b.particles.iter().flat_map(|p| [p.x, p.y]).collect();
+        [
+            lanes(&positions[..2 * particles]),
+            lanes(&b.prev_x),
+            lanes(&b.prev_y),
+            lanes(&b.force_x),
+            lanes(&b.force_y),
+            lanes(&b.push),
+        ]
+        .concat()
+    }
+
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    #[test]
+    fn the_avx_step_gives_the_portable_steps_bits() {
+        use super::super::simulation::Simulation;
+        use super::MuscleState;
+        use crate::{Creature, OpcodeTable};
+
+        if !std::arch::is_x86_feature_detected!("avx") {
+            eprintln!("this CPU has no AVX, so only the portable step runs here");
+            return;
+        }
+        for name in [
+            "quadruped",
+            "wall_climber",
+            "torsion_crawler",
+            "caterpillar",
+            "biped",
+        ] {
+            let path = format!(
+                "{}/../../examples/creatures/{name}.toml",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            let text = std::fs::read_to_string(&path).expect("example exists");
+            let creature = Creature::from_toml(&text).expect("valid example");
+            let table = OpcodeTable::new(&creature);
+            let mut sims = vec![Simulation::new(&creature); LANE_WIDTH];
+            let model = std::sync::Arc::clone(&sims[0].model);
+            let (mut portable, mut avx) = (LaneBuffers::new(), LaneBuffers::new());
+            let live = [true; LANE_WIDTH];
+            let mut opcode = 0u32;
+            for step in 0..1500 {
+                if step % 10 == 0 {
+                    for sim in &mut sims {
+                        opcode = (opcode * 7 + 3) % (table.len() + 2);
+                        if let Some(action) = table.decode(opcode) {
+                            sim.apply(action);
+                        }
+                    }
+                }
+                portable.prepare(&model);
+                avx.prepare(&model);
+                for (lane, sim) in sims.iter().enumerate() {
+                    portable.load(lane, sim, &model);
+                    avx.load(lane, sim, &model);
+                }
+                {
+                    let states: [Option<&[MuscleState]>; LANE_WIDTH] =
+                        core::array::from_fn(|lane| Some(&sims[lane].torsion_state[..]));
+                    portable.step_portable(&model, live, &states);
+                    #[allow(unsafe_code)]
+                    // SAFETY: the CPU has AVX (checked at the top of the test).
+                    unsafe {
+                        avx.step_avx(&model, live, &states);
+                    }
+                }
+                assert_eq!(
+                    state_bits(&portable, model.particles),
+                    state_bits(&avx, model.particles),
+                    "{name}: the AVX step differs from the portable one at step {step}"
+                );
+                for (lane, sim) in sims.iter_mut().enumerate() {
+                    portable.store(lane, sim);
+                    sim.finish_step();
+                }
+            }
+        }
     }
 }

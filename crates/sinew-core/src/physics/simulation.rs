@@ -166,7 +166,7 @@ pub(super) struct Model {
 }
 
 impl Model {
-    fn new(creature: &Creature) -> Self {
+    pub(super) fn new(creature: &Creature) -> Self {
         let settings = creature.simulation();
         let world = creature.world();
         let dt = 1.0 / f64::from(settings.physics_hz);
@@ -252,7 +252,7 @@ impl Model {
 #[derive(Clone, Debug)]
 pub struct Simulation {
     /// The creature and world; shared by clones.
-    model: Arc<Model>,
+    pub(super) model: Arc<Model>,
 
     // Particles.
     pub(super) pos: Vec<Vec2>,
