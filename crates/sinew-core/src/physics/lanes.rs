@@ -33,9 +33,11 @@
 //! [`torsion_forces`]).
 //!
 //! The vector type is a plain `[f64; LANE_WIDTH]` with element-wise
-//! operators that the compiler turns into SSE2, AVX or NEON instructions as
-//! the target allows: no `unsafe`, no target-specific code, the same
-//! results everywhere.
+//! operators that the compiler turns into SSE2 or NEON instructions, the
+//! same results everywhere. The one piece of target-specific code is the
+//! choice, at run time, of a copy of the step compiled for AVX on x86 CPUs
+//! that have it ([`LaneBuffers::step`]); its one `unsafe` call is guarded by
+//! the feature check.
 
 use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
