@@ -235,7 +235,7 @@ impl LaneBuffers {
 
     /// Makes room for `model`, clears the per-step flags and sets every lane's push to 0 for the new step.
     pub(super) fn prepare(&mut self, model: &Model) {
-        let particles = model.particles;
+        let particles = model.particle_count();
         if self.particles.len() < particles {
             self.particles.resize(particles, LaneParticle::default());
         }
@@ -267,11 +267,11 @@ impl LaneBuffers {
 
     /// Copies one simulation's state into `lane`.
     pub(super) fn load(&mut self, lane: usize, sim: &Simulation, model: &Model) {
-        let n = model.particles;
+        let n = model.particle_count();
         let (pos, prev, weight) = (&sim.pos[..n], &sim.prev[..n], &sim.weight[..n]);
         let lanes = &mut self.particles[..n];
         let (prev_x, prev_y) = (&mut self.prev_x[..n], &mut self.prev_y[..n]);
-        let lane = lane.min(LANE_WIDTH - 1);
+        assert!(lane < LANE_WIDTH, "lane {lane} of {LANE_WIDTH}");
         for i in 0..n {
             lanes[i].x.0[lane] = pos[i].x;
             lanes[i].y.0[lane] = pos[i].y;
@@ -303,7 +303,7 @@ impl LaneBuffers {
     /// lanes compute harmless numbers (never NaN from stale data) and never
     /// trigger a lane's slow path.
     pub(super) fn fill_idle(&mut self, from: usize, live: [bool; LANE_WIDTH], model: &Model) {
-        let particles = model.particles;
+        let particles = model.particle_count();
         let sides = particles * model.surfaces.len();
         let springs = model.springs.len();
         for lane in (0..LANE_WIDTH).filter(|&l| !live[l]) {
@@ -333,7 +333,7 @@ impl LaneBuffers {
         let (prev_x, prev_y) = (&self.prev_x[..n], &self.prev_y[..n]);
         let push = &self.push[..n];
         let (pos, prev, sim_push) = (&mut sim.pos[..n], &mut sim.prev[..n], &mut sim.push[..n]);
-        let lane = lane.min(LANE_WIDTH - 1);
+        assert!(lane < LANE_WIDTH, "lane {lane} of {LANE_WIDTH}");
         for i in 0..n {
             pos[i] = Vec2::new(lanes[i].x.0[lane], lanes[i].y.0[lane]);
             prev[i] = Vec2::new(prev_x[i].0[lane], prev_y[i].0[lane]);
@@ -508,7 +508,7 @@ impl LaneBuffers {
     /// The lane form of `Simulation::apply_friction`.
     #[inline(always)]
     fn apply_friction(&mut self, model: &Model) {
-        for i in 0..model.particles {
+        for i in 0..model.particle_count() {
             let push = self.push[i];
             let applies = !push.le(LaneF64::ZERO) & self.particles[i].weight.ne(LaneF64::ZERO);
             if !applies.any() {
@@ -612,7 +612,7 @@ impl LaneBuffers {
         let ground = LaneF64::splat(c.ground);
         let floor_friction = LaneF64::splat(c.friction);
         let surfaces = c.surfaces.len();
-        for i in 0..c.particles {
+        for i in 0..c.particle_count() {
             let LaneParticle {
                 mut x,
                 mut y,
@@ -809,8 +809,8 @@ mod tests {
                     }
                 }
                 assert_eq!(
-                    state_bits(&portable, model.particles),
-                    state_bits(&avx, model.particles),
+                    state_bits(&portable, model.particle_count()),
+                    state_bits(&avx, model.particle_count()),
                     "{name}: the AVX step differs from the portable one at step {step}"
                 );
                 for (lane, sim) in sims.iter_mut().enumerate() {

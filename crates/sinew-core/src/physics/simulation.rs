@@ -140,7 +140,6 @@ pub(super) struct Surface {
 /// its lanes simulate the same creature and may share one copy of it.
 #[derive(Debug, PartialEq)]
 pub(super) struct Model {
-    pub(super) particles: usize,
     pub(super) iterations: u32,
     /// Step length, s.
     pub(super) dt: f64,
@@ -173,7 +172,6 @@ impl Model {
         let particles = creature.particles();
         let mass: Vec<f64> = particles.iter().map(|p| p.mass).collect();
         Self {
-            particles: particles.len(),
             iterations: settings.iterations,
             dt,
             dt2: dt * dt,
@@ -246,6 +244,11 @@ impl Model {
                 .collect(),
         }
     }
+
+    /// Number of particles.
+    pub(super) fn particle_count(&self) -> usize {
+        self.initial.len()
+    }
 }
 
 /// The full dynamic state of one creature in its world.
@@ -285,7 +288,7 @@ impl Simulation {
     #[must_use]
     pub fn new(creature: &Creature) -> Self {
         let model = Model::new(creature);
-        let n = model.particles;
+        let n = model.particle_count();
         let mut sim = Self {
             pos: model.initial.clone(),
             prev: model.initial.clone(),
@@ -498,14 +501,13 @@ impl Simulation {
     }
 
     /// Advances several simulations of the same creature by one step each,
-    /// relaxing their constraints side by side as vector lanes.
+    /// stepping them side by side as vector lanes.
     ///
-    /// Gauss–Seidel relaxation is one long chain of dependent arithmetic
-    /// (each bone reads the positions the previous one wrote), so a single
-    /// simulation leaves most of a modern core idle. Up to [`LANE_WIDTH`]
-    /// simulations at a time are copied into `buffers` as structure-of-arrays
-    /// (`x[particle][lane]`), and each bone, joint check and contact is then
-    /// one vector operation across the lanes (see [`LaneBuffers`]). Each lane
+    /// Up to [`LANE_WIDTH`] simulations at a time are copied into `buffers`
+    /// as structure-of-arrays (for each particle, its coordinates in every
+    /// lane), and each spring, integration, bone, joint check, contact and
+    /// friction update is then one vector operation across the lanes (see
+    /// [`LaneBuffers`]). Each lane
     /// still performs exactly the operations of [`Simulation::step`] in
     /// exactly the same order, so the result is bit-identical to stepping
     /// each simulation alone (tests check this bit for bit).
