@@ -32,7 +32,8 @@ use std::time::Duration;
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use sinew_bench::{WALK_SECONDS, quadruped, quadruped_program, quadruped_with_iterations};
 use sinew_core::{
-    Creature, Evaluator, LANE_WIDTH, LaneBuffers, Playback, Simulation, Walk, steps_for_seconds,
+    Creature, Evaluator, LANE_WIDTH, LaneBuffers, Playback, Scoring, Simulation, Walk,
+    steps_for_seconds,
 };
 
 /// Seconds of the walking program played before the step is measured.
@@ -120,6 +121,7 @@ fn bench_walk(c: &mut Criterion) {
     let program = quadruped_program().expect("the example program is valid");
     let task = Walk {
         seconds: WALK_SECONDS,
+        scoring: Scoring::PAPER,
     };
     let steps = steps_for_seconds(WALK_SECONDS, creature.simulation().physics_hz);
     let mut evaluator = Evaluator::new(&creature);

@@ -60,8 +60,8 @@ use sinew_bench::{
     time_runs,
 };
 use sinew_core::{
-    Action, Creature, Evaluator, LANE_WIDTH, MuscleState, OpcodeTable, Playback, Program, Vec2,
-    Walk, creature::bend_angle, steps_for_seconds,
+    Action, Creature, Evaluator, LANE_WIDTH, MuscleState, OpcodeTable, Playback, Program, Scoring,
+    Vec2, Walk, creature::bend_angle, steps_for_seconds,
 };
 
 /// Radius of the ball collider standing in for each particle, m.
@@ -675,6 +675,7 @@ fn main() {
     let steps = steps_for_seconds(WALK_SECONDS, creature.simulation().physics_hz);
     let task = Walk {
         seconds: WALK_SECONDS,
+        scoring: Scoring::PAPER,
     };
 
     println!(

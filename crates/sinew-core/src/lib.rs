@@ -16,6 +16,7 @@
 #![warn(missing_docs)]
 
 pub mod creature;
+mod motion;
 mod opcode;
 pub mod physics;
 mod playback;
@@ -24,12 +25,13 @@ mod task;
 mod vec2;
 
 pub use creature::{Creature, CreatureError, Problem, ProblemKind, line_column};
+pub use motion::Motion;
 pub use opcode::{Action, ClawCommand, MuscleState, OpcodeTable};
 pub use physics::{LANE_WIDTH, LaneBuffers, Simulation};
 pub use playback::{GameTick, Playback, RunReport, play, steps_for_seconds};
 pub use program::{Program, ProgramError};
 pub use task::{
-    Climb, Evaluation, Evaluator, Jump, Task, TaskKind, UNSTABLE_FITNESS, UnknownTask, Walk,
-    evaluate,
+    BadTiltGate, Climb, DEFAULT_EFFORT, DEFAULT_MAX_TILT_DEG, Evaluation, Evaluator, Jump, Scoring,
+    Task, TaskKind, TiltGate, UNSTABLE_FITNESS, UnknownTask, Walk, evaluate,
 };
 pub use vec2::{Vec2, signed_angle, wrap_angle};

@@ -18,6 +18,7 @@
 use core::time::Duration;
 
 use crate::creature::Creature;
+use crate::motion::{Motion, MotionTracker};
 use crate::opcode::OpcodeTable;
 use crate::physics::{LaneBuffers, Simulation};
 use crate::program::Program;
@@ -42,6 +43,11 @@ pub struct RunReport {
     pub unstable: bool,
     /// Simulated time at which it became unstable, s.
     pub unstable_at: Option<f64>,
+    /// Simulated time at which the body tilted past the playback's tilt gate
+    /// ([`Playback::set_tilt_gate`]) and the run stopped, s; `None` if it never did.
+    pub tilted_at: Option<f64>,
+    /// How the body moved: tilt, turns, airborne share, speed, effort ([`Motion`]).
+    pub motion: Motion,
     /// Hash of the full final state ([`Simulation::state_hash`]).
     pub state_hash: u64,
     /// The centre of mass at the end (of the last stable step), m.
@@ -78,6 +84,10 @@ pub struct Playback {
     last_com: Vec2,
     max_height: f64,
     unstable_at: Option<u64>,
+    motion: MotionTracker,
+    /// Largest tilt allowed, radians; `None`: no gate.
+    tilt_gate: Option<f64>,
+    tilted_at: Option<u64>,
 }
 
 impl Playback {
@@ -88,7 +98,6 @@ impl Playback {
         let com = sim.center_of_mass();
         let settings = creature.simulation();
         Self {
-            sim,
             table: OpcodeTable::new(creature),
             opcodes: program.opcodes.clone(),
             looped: program.looped,
@@ -101,7 +110,17 @@ impl Playback {
             last_com: com,
             max_height: 0.0,
             unstable_at: None,
+            motion: MotionTracker::new(creature, &sim),
+            tilt_gate: None,
+            tilted_at: None,
+            sim,
         }
+    }
+
+    /// Ends the run the moment the body's tilt (see [`Motion::max_tilt_deg`])
+    /// exceeds `degrees` (`None`: never, the default). Holds across restarts.
+    pub fn set_tilt_gate(&mut self, degrees: Option<f64>) {
+        self.tilt_gate = degrees.map(f64::to_radians);
     }
 
     /// Restarts with another program on the same creature, reusing every buffer.
@@ -122,6 +141,8 @@ impl Playback {
         self.last_com = self.start_com;
         self.max_height = 0.0;
         self.unstable_at = None;
+        self.motion.reset();
+        self.tilted_at = None;
     }
 
     /// The simulation being played.
@@ -148,15 +169,21 @@ impl Playback {
         self.unstable_at.is_some()
     }
 
+    /// `true` once the run has ended early: unstable, or tilted past the gate.
+    #[must_use]
+    pub fn is_stopped(&self) -> bool {
+        self.unstable_at.is_some() || self.tilted_at.is_some()
+    }
+
     /// Physics steps taken so far.
     #[must_use]
     pub fn steps(&self) -> u64 {
         self.sim.steps()
     }
 
-    /// Issues the op-codes due before the next step, then takes it. Does nothing once unstable.
+    /// Issues the op-codes due before the next step, then takes it. Does nothing once stopped.
     pub fn step(&mut self) {
-        if self.unstable_at.is_some() {
+        if self.is_stopped() {
             return;
         }
         self.issue_due();
@@ -170,13 +197,13 @@ impl Playback {
     /// `buffers` for every call.
     pub fn step_together(playbacks: &mut [Playback], buffers: &mut LaneBuffers) {
         for p in playbacks.iter_mut() {
-            if p.unstable_at.is_none() {
+            if !p.is_stopped() {
                 p.issue_due();
             }
         }
         Simulation::step_together(playbacks, simulation_of, buffers);
         for p in playbacks.iter_mut() {
-            if p.unstable_at.is_none() {
+            if !p.is_stopped() {
                 p.after_step();
             }
         }
@@ -202,6 +229,14 @@ impl Playback {
         let com = self.sim.center_of_mass();
         self.max_height = self.max_height.max(com.y - self.start_com.y);
         self.last_com = com;
+        self.motion.after_step(&self.sim);
+        if self
+            .tilt_gate
+            .is_some_and(|gate| self.motion.max_tilt() > gate)
+        {
+            self.tilted_at = Some(self.sim.steps());
+            self.sim.stop();
+        }
     }
 
     fn issue_next(&mut self) {
@@ -224,10 +259,10 @@ impl Playback {
         }
     }
 
-    /// Takes `steps` steps (stopping early if the simulation becomes unstable).
+    /// Takes `steps` steps (stopping early if the simulation becomes unstable or tilts past the gate).
     pub fn run_steps(&mut self, steps: u64) {
         for _ in 0..steps {
-            if self.unstable_at.is_some() {
+            if self.is_stopped() {
                 break;
             }
             self.step();
@@ -237,15 +272,21 @@ impl Playback {
     /// The measures so far.
     #[must_use]
     pub fn report(&self) -> RunReport {
+        let seconds = self.sim.steps() as f64 / self.physics_hz as f64;
+        let displacement = self.last_com.x - self.start_com.x;
         RunReport {
-            seconds: self.sim.steps() as f64 / self.physics_hz as f64,
+            seconds,
             steps: self.sim.steps(),
             opcodes_issued: self.issued,
-            displacement: self.last_com.x - self.start_com.x,
+            displacement,
             max_height: self.max_height,
             height_gain: self.last_com.y - self.start_com.y,
             unstable: self.unstable_at.is_some(),
             unstable_at: self.unstable_at.map(|s| s as f64 / self.physics_hz as f64),
+            tilted_at: self.tilted_at.map(|s| s as f64 / self.physics_hz as f64),
+            motion: self
+                .motion
+                .measures(&self.sim, seconds, displacement, self.max_height),
             state_hash: self.sim.state_hash(),
             final_center_of_mass: self.last_com,
         }
@@ -296,7 +337,7 @@ impl GameTick {
         let due = self.elapsed_ns * self.physics_hz / 1_000_000_000;
         let due = u64::try_from(due).unwrap_or(u64::MAX);
         let before = self.playback.steps();
-        while self.playback.steps() < due && !self.playback.is_unstable() {
+        while self.playback.steps() < due && !self.playback.is_stopped() {
             self.playback.step();
         }
         self.playback.steps() - before

@@ -38,28 +38,165 @@ pub trait Task: Send + Sync + fmt::Debug {
     fn looped(&self) -> bool;
     /// Simulated time of one evaluation, s.
     fn seconds(&self) -> f64;
+    /// The largest tilt allowed, degrees: the run ends the moment the body
+    /// tilts past it (see [`Playback::set_tilt_gate`]). `None`: no gate.
+    fn tilt_gate(&self) -> Option<f64> {
+        None
+    }
     /// The fitness of a finished run; higher is better. Never NaN.
     fn fitness(&self, report: &RunReport) -> f64;
     /// One sentence saying exactly what the fitness measures, with its unit.
     fn fitness_description(&self) -> &'static str;
 }
 
+/// The upright gate of a task: the largest tilt a run may reach.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TiltGate {
+    /// No gate: for wheels, rollers and climbers that turn on purpose.
+    Off,
+    /// The run ends the moment the body tilts past this many degrees, `(0, 3600]`.
+    Degrees(f64),
+}
+
+impl TiltGate {
+    /// The gate in degrees, `None` when off.
+    #[must_use]
+    pub fn degrees(self) -> Option<f64> {
+        match self {
+            Self::Off => None,
+            Self::Degrees(d) => Some(d),
+        }
+    }
+}
+
+impl fmt::Display for TiltGate {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Off => f.write_str("off"),
+            Self::Degrees(d) => write!(f, "{d}"),
+        }
+    }
+}
+
+/// A tilt gate that is neither `off` nor a number of degrees.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("`{0}` is not a tilt gate; give a number of degrees (e.g. 60) or `off`")]
+pub struct BadTiltGate(pub String);
+
+impl FromStr for TiltGate {
+    type Err = BadTiltGate;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let word = s.trim();
+        if word.eq_ignore_ascii_case("off") {
+            return Ok(Self::Off);
+        }
+        word.parse::<f64>()
+            .map(Self::Degrees)
+            .map_err(|_| BadTiltGate(s.to_owned()))
+    }
+}
+
+impl Serialize for TiltGate {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Self::Off => serializer.serialize_str("off"),
+            Self::Degrees(d) => serializer.serialize_f64(*d),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for TiltGate {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = TiltGate;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a number of degrees or \"off\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<TiltGate, E> {
+                Ok(TiltGate::Degrees(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<TiltGate, E> {
+                Ok(TiltGate::Degrees(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<TiltGate, E> {
+                Ok(TiltGate::Degrees(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<TiltGate, E> {
+                v.parse().map_err(|e: BadTiltGate| E::custom(e))
+            }
+        }
+        deserializer.deserialize_any(Visitor)
+    }
+}
+
+/// How a task judges a run beyond its raw distance or height: the upright
+/// gate, the effort term and the speed target. See `docs/evolution.md`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scoring {
+    /// The upright gate. Default: [`DEFAULT_MAX_TILT_DEG`] for walk and jump, off for climb.
+    pub max_tilt: TiltGate,
+    /// Metres of fitness lost per metre of `muscle_work_per_weight` (the
+    /// muscles' positive work over the body's weight), `>= 0`. Default [`DEFAULT_EFFORT`].
+    pub effort: f64,
+    /// Walk and climb: progress beyond this speed times the time played
+    /// earns nothing, m/s, `> 0`. Default `None` (no target).
+    pub target_speed: Option<f64>,
+}
+
+/// The default upright gate of walk and jump, degrees.
+pub const DEFAULT_MAX_TILT_DEG: f64 = 60.0;
+/// The default effort weight: no effort term.
+pub const DEFAULT_EFFORT: f64 = 0.0;
+
+impl Scoring {
+    /// The paper's scoring: no gate, no effort term, no speed target.
+    pub const PAPER: Self = Self {
+        max_tilt: TiltGate::Off,
+        effort: 0.0,
+        target_speed: None,
+    };
+
+    /// `progress` (m), capped by the speed target for `seconds` played,
+    /// less the effort term: walk's and climb's fitness.
+    fn progress(&self, report: &RunReport, progress: f64) -> f64 {
+        let capped = match self.target_speed {
+            Some(v) => progress.min(v * report.seconds),
+            None => progress,
+        };
+        capped - self.effort_cost(report)
+    }
+
+    /// `effort × muscle work per weight`, m (0 without weight).
+    fn effort_cost(&self, report: &RunReport) -> f64 {
+        if self.effort == 0.0 {
+            return 0.0;
+        }
+        self.effort * report.motion.muscle_work_per_weight.unwrap_or(0.0)
+    }
+}
+
 /// The paper's walking cycle: the program loops; fitness is the horizontal
 /// displacement of the centre of mass after the evaluation time, in metres
-/// (positive to the right).
+/// (positive to the right), judged by [`Scoring`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Walk {
     /// Evaluation time, s. Default 5.
     pub seconds: f64,
+    /// Gate, effort and speed target.
+    pub scoring: Scoring,
 }
 
 /// The paper's jumping animation: the program plays once; fitness is the peak
 /// height gain of the centre of mass over its starting height during the
-/// evaluation time, in metres.
+/// evaluation time, in metres, judged by [`Scoring`] (a jump that tilts past
+/// the gate scores 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Jump {
     /// Evaluation time, s. Default 3.
     pub seconds: f64,
+    /// Gate and effort (a jump has no speed target).
+    pub scoring: Scoring,
 }
 
 /// Climbing: the program loops; fitness is the height gain of the centre of
@@ -69,6 +206,8 @@ pub struct Jump {
 pub struct Climb {
     /// Evaluation time, s. Default 5.
     pub seconds: f64,
+    /// Gate, effort and speed target (upwards).
+    pub scoring: Scoring,
 }
 
 impl Task for Climb {
@@ -81,8 +220,11 @@ impl Task for Climb {
     fn seconds(&self) -> f64 {
         self.seconds
     }
+    fn tilt_gate(&self) -> Option<f64> {
+        self.scoring.max_tilt.degrees()
+    }
     fn fitness(&self, report: &RunReport) -> f64 {
-        unless_unstable(report, report.height_gain)
+        unless_unstable(report, self.scoring.progress(report, report.height_gain))
     }
     fn fitness_description(&self) -> &'static str {
         "height gain of the centre of mass at the end of the evaluation time, m (program looped)"
@@ -99,11 +241,14 @@ impl Task for Walk {
     fn seconds(&self) -> f64 {
         self.seconds
     }
+    fn tilt_gate(&self) -> Option<f64> {
+        self.scoring.max_tilt.degrees()
+    }
     fn fitness(&self, report: &RunReport) -> f64 {
-        unless_unstable(report, report.displacement)
+        unless_unstable(report, self.scoring.progress(report, report.displacement))
     }
     fn fitness_description(&self) -> &'static str {
-        "horizontal displacement of the centre of mass after the evaluation time, m (program looped)"
+        "horizontal displacement of the centre of mass after the evaluation time (or when the body tilted past the gate), m (program looped)"
     }
 }
 
@@ -117,15 +262,23 @@ impl Task for Jump {
     fn seconds(&self) -> f64 {
         self.seconds
     }
+    fn tilt_gate(&self) -> Option<f64> {
+        self.scoring.max_tilt.degrees()
+    }
     fn fitness(&self, report: &RunReport) -> f64 {
-        unless_unstable(report, report.max_height)
+        let peak = if report.tilted_at.is_some() {
+            0.0
+        } else {
+            report.max_height
+        };
+        unless_unstable(report, peak - self.scoring.effort_cost(report))
     }
     fn fitness_description(&self) -> &'static str {
-        "peak height gain of the centre of mass during the evaluation time, m (program played once)"
+        "peak height gain of the centre of mass during the evaluation time, m, or 0 if the body tilted past the gate (program played once)"
     }
 }
 
-/// The built-in tasks, by name; serializes as `"walk"` or `"jump"`.
+/// The built-in tasks, by name; serializes as `"walk"`, `"jump"` or `"climb"`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TaskKind {
@@ -150,14 +303,35 @@ impl TaskKind {
         }
     }
 
-    /// The task with the given evaluation time (`None`: the default).
+    /// The default scoring of this task: a [`DEFAULT_MAX_TILT_DEG`] gate for
+    /// walk and jump (none for climb, whose climbers turn to face a wall),
+    /// [`DEFAULT_EFFORT`], no speed target.
+    #[must_use]
+    pub fn default_scoring(self) -> Scoring {
+        Scoring {
+            max_tilt: match self {
+                Self::Walk | Self::Jump => TiltGate::Degrees(DEFAULT_MAX_TILT_DEG),
+                Self::Climb => TiltGate::Off,
+            },
+            effort: DEFAULT_EFFORT,
+            target_speed: None,
+        }
+    }
+
+    /// The task with the given evaluation time (`None`: the default) and its default scoring.
     #[must_use]
     pub fn build(self, seconds: Option<f64>) -> Box<dyn Task> {
+        self.build_with(seconds, self.default_scoring())
+    }
+
+    /// The task with the given evaluation time (`None`: the default) and scoring.
+    #[must_use]
+    pub fn build_with(self, seconds: Option<f64>, scoring: Scoring) -> Box<dyn Task> {
         let seconds = seconds.unwrap_or_else(|| self.default_seconds());
         match self {
-            Self::Walk => Box::new(Walk { seconds }),
-            Self::Jump => Box::new(Jump { seconds }),
-            Self::Climb => Box::new(Climb { seconds }),
+            Self::Walk => Box::new(Walk { seconds, scoring }),
+            Self::Jump => Box::new(Jump { seconds, scoring }),
+            Self::Climb => Box::new(Climb { seconds, scoring }),
         }
     }
 
@@ -237,6 +411,7 @@ impl Evaluator {
     /// Scores `opcodes` for `task`. Bit-identical to [`evaluate`] with the same arguments.
     pub fn evaluate(&mut self, opcodes: &[u32], task: &dyn Task) -> Evaluation {
         let lane = &mut self.lanes[0];
+        lane.set_tilt_gate(task.tilt_gate());
         lane.restart_with(opcodes, task.looped());
         lane.run_steps(steps_for_seconds(task.seconds(), self.physics_hz));
         let report = lane.report();
@@ -260,10 +435,11 @@ impl Evaluator {
         for chunk in programs.chunks(LANE_WIDTH) {
             let lanes = &mut self.lanes[..chunk.len()];
             for (lane, program) in lanes.iter_mut().zip(chunk) {
+                lane.set_tilt_gate(task.tilt_gate());
                 lane.restart_with(program.as_ref(), task.looped());
             }
             for _ in 0..steps {
-                if lanes.iter().all(Playback::is_unstable) {
+                if lanes.iter().all(Playback::is_stopped) {
                     break;
                 }
                 Playback::step_together(lanes, &mut self.buffers);

@@ -58,6 +58,23 @@ fn critter() -> Creature {
     Creature::from_toml(CRITTER).expect("valid test creature")
 }
 
+/// The critter with `[world]` keys added (placed right after `[world]`).
+fn critter_with(world_keys: &str) -> Creature {
+    let text = CRITTER.replacen("[world]\n", &format!("[world]\n{world_keys}\n"), 1);
+    assert_ne!(text, CRITTER);
+    Creature::from_toml(&text).expect("valid test creature")
+}
+
+/// The critter with the paper's muscles: instant switches, no force cap.
+fn paper_critter() -> Creature {
+    critter_with("contraction_time = 0.0")
+}
+
+/// The critter with slow muscles whose force caps bind often.
+fn capped_critter() -> Creature {
+    critter_with("contraction_time = 0.05\nmuscle_strength = 0.3")
+}
+
 fn program() -> Program {
     // 10 valid op-codes; the paper's rule draws uniformly below ⌈1.5 × 10⌉ = 15.
     assert_eq!(critter().opcode_count(), 10);
@@ -65,11 +82,16 @@ fn program() -> Program {
     Program::new((0..40).map(|_| rng.below(15) as u32).collect(), true)
 }
 
-/// The pinned final state hash of `CRITTER` playing `program()` for 5 s.
+/// The pinned final state hash of `CRITTER` with the paper's muscles
+/// (`contraction_time = 0`, no caps) playing `program()` for 5 s: the hash
+/// of sinew before muscles had dynamics, unchanged since.
 ///
 /// If a deliberate physics change moves it, update it in the same commit and
 /// say why in the commit message; an accidental change is a determinism bug.
-const GOLDEN_HASH: u64 = 0x56f8_c05b_ce0c_319e;
+const GOLDEN_HASH_PAPER: u64 = 0x56f8_c05b_ce0c_319e;
+
+/// The same with today's default muscles (`CRITTER` as written).
+const GOLDEN_HASH: u64 = 0x8113_6b89_47b9_7c44;
 
 #[test]
 fn repeated_runs_are_bit_identical() {
@@ -90,6 +112,21 @@ fn golden_hash_is_pinned() {
         "state hash {:016x} differs from the pinned golden hash",
         report.state_hash
     );
+}
+
+#[test]
+fn the_papers_muscles_reproduce_the_hash_of_sinew_before_muscle_dynamics() {
+    let report = play(&paper_critter(), &program(), 5.0);
+    assert_eq!(
+        report.state_hash, GOLDEN_HASH_PAPER,
+        "state hash {:016x} differs from the pinned paper-exact hash",
+        report.state_hash
+    );
+    // And the muscle settings matter: each one moves the state.
+    let capped = play(&capped_critter(), &program(), 5.0);
+    let default = play(&critter(), &program(), 5.0);
+    assert_ne!(capped.state_hash, default.state_hash);
+    assert_ne!(default.state_hash, report.state_hash);
 }
 
 #[test]
@@ -190,6 +227,8 @@ fn playing_programs_side_by_side_is_bit_identical_to_playing_them_alone() {
     let mut rng = SinewRng::from_seed(5);
     let mut creatures = examples();
     creatures.push(critter());
+    creatures.push(paper_critter());
+    creatures.push(capped_critter());
     creatures.push(bomb());
     for creature in creatures {
         let n = u64::from(creature.opcode_count()) * 3 / 2 + 1;

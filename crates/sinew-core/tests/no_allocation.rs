@@ -6,7 +6,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use sinew_core::{Creature, Evaluator, LaneBuffers, Playback, Program, Walk};
+use sinew_core::{Creature, Evaluator, LaneBuffers, Playback, Program, TaskKind, Walk};
 
 /// Counts every allocation and reallocation, then forwards to the system allocator.
 struct Counting;
@@ -70,7 +70,10 @@ fn stepping_and_reevaluating_allocate_nothing() {
     assert!(!report.unstable);
 
     // An evaluator reused for programs no longer than its longest so far allocates nothing either.
-    let task = Walk { seconds: 5.0 };
+    let task = Walk {
+        seconds: 5.0,
+        scoring: TaskKind::Walk.default_scoring(),
+    };
     let mut evaluator = Evaluator::new(&creature);
     let _ = evaluator.evaluate(&program.opcodes, &task);
     let before = allocations();

@@ -1,8 +1,8 @@
 //! Tasks score runs exactly as documented, and evaluation is a pure, reusable function.
 
 use sinew_core::{
-    Climb, Creature, Evaluator, Jump, Program, Task, TaskKind, UNSTABLE_FITNESS, Walk, evaluate,
-    play,
+    Climb, Creature, Evaluator, Jump, Program, Scoring, Task, TaskKind, UNSTABLE_FITNESS, Walk,
+    evaluate, play,
 };
 
 const HOPPER: &str = r#"
@@ -30,9 +30,30 @@ fn each_task_scores_its_documented_measure() {
     let mut ops = vec![2];
     ops.extend(std::iter::repeat_n(99, 20));
     ops.push(1);
-    let walk = evaluate(&c, &ops, &Walk { seconds: 2.0 });
-    let jump = evaluate(&c, &ops, &Jump { seconds: 2.0 });
-    let climb = evaluate(&c, &ops, &Climb { seconds: 2.0 });
+    let walk = evaluate(
+        &c,
+        &ops,
+        &Walk {
+            seconds: 2.0,
+            scoring: Scoring::PAPER,
+        },
+    );
+    let jump = evaluate(
+        &c,
+        &ops,
+        &Jump {
+            seconds: 2.0,
+            scoring: Scoring::PAPER,
+        },
+    );
+    let climb = evaluate(
+        &c,
+        &ops,
+        &Climb {
+            seconds: 2.0,
+            scoring: Scoring::PAPER,
+        },
+    );
     let looped = play(&c, &Program::new(ops.clone(), true), 2.0);
     let once = play(&c, &Program::new(ops.clone(), false), 2.0);
     assert_eq!(walk.fitness, looped.displacement);
@@ -43,8 +64,25 @@ fn each_task_scores_its_documented_measure() {
         "the push-off lifts the centre of mass, got {}",
         jump.fitness
     );
-    assert!(Walk { seconds: 1.0 }.looped() && Climb { seconds: 1.0 }.looped());
-    assert!(!Jump { seconds: 1.0 }.looped());
+    assert!(
+        Walk {
+            seconds: 1.0,
+            scoring: Scoring::PAPER
+        }
+        .looped()
+            && Climb {
+                seconds: 1.0,
+                scoring: Scoring::PAPER
+            }
+            .looped()
+    );
+    assert!(
+        !Jump {
+            seconds: 1.0,
+            scoring: Scoring::PAPER
+        }
+        .looped()
+    );
 }
 
 #[test]

@@ -7,7 +7,7 @@
 
 use std::time::{Duration, Instant};
 
-use sinew_core::{Creature, Evaluator, Walk};
+use sinew_core::{Creature, Evaluator, Scoring, Walk};
 
 use crate::error::EvolveError;
 use crate::evaluate::{evaluate_population, thread_pool};
@@ -60,8 +60,10 @@ pub fn bench(
     repeats: usize,
     sample: Duration,
 ) -> Result<BenchReport, EvolveError> {
+    // No gate: every evaluation plays its full time, whatever the program does.
     let task = Walk {
         seconds: BENCH_SECONDS,
+        scoring: Scoring::PAPER,
     };
     let repeats = repeats.max(1);
     let pool = thread_pool(threads)?;

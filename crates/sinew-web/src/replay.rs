@@ -5,7 +5,7 @@
 //! (the same bits `sinew run` computes). The browser only draws them.
 
 use serde::Serialize;
-use sinew_core::{Creature, MuscleState, Playback, Program, Task, steps_for_seconds};
+use sinew_core::{Creature, Motion, MuscleState, Playback, Program, Task, steps_for_seconds};
 
 /// Frames per second when `?fps=` is not given: 30.
 pub const DEFAULT_FPS: u32 = 30;
@@ -88,6 +88,10 @@ pub struct ReplaySummary {
     pub unstable: bool,
     /// When it became unstable, s.
     pub unstable_at: Option<f64>,
+    /// When the body tilted past the task's gate and the run stopped, s; frames stop there.
+    pub tilted_at: Option<f64>,
+    /// How the body moved: tilt, turns, airborne share, speed, effort.
+    pub motion: Motion,
     /// The final state's hash as 16 hex digits, as `sinew run --json` prints it.
     pub state_hash: String,
 }
@@ -152,6 +156,7 @@ pub fn replay(
         return Err(ReplayLimitError::Steps { steps: total });
     }
     let mut playback = Playback::new(creature, program);
+    playback.set_tilt_gate(task.tilt_gate());
     let hz = u64::from(physics_hz);
     let per_second = u64::from(fps);
     let mut frames = Vec::new();
@@ -162,7 +167,7 @@ pub fn replay(
             break;
         }
         playback.run_steps(target - playback.steps());
-        if playback.is_unstable() {
+        if playback.is_stopped() {
             break;
         }
         frames.push(frame(&playback, physics_hz));
@@ -185,6 +190,8 @@ pub fn replay(
             fitness: fitness.is_finite().then_some(fitness),
             unstable: report.unstable,
             unstable_at: report.unstable_at,
+            tilted_at: report.tilted_at,
+            motion: report.motion,
             state_hash: format!("{:016x}", report.state_hash),
         },
     })
@@ -230,7 +237,10 @@ mod tests {
     fn frames_are_evenly_spaced_and_end_where_offline_playback_ends() {
         let creature = worm();
         let program = Program::new(vec![5, 4, 0, 7, 7, 7, 3, 6, 2, 7, 7, 7], true);
-        let task = Walk { seconds: 2.0 };
+        let task = Walk {
+            seconds: 2.0,
+            scoring: sinew_core::Scoring::PAPER,
+        };
         let r = replay(&creature, &program, &task, 30, 2.0).expect("in range");
         assert_eq!(r.frames.len(), 61);
         assert_eq!(r.frames[0].t, 0.0);
@@ -262,7 +272,10 @@ mod tests {
     fn limits_are_refused() {
         let creature = worm();
         let program = Program::new(vec![], true);
-        let task = Walk { seconds: 1.0 };
+        let task = Walk {
+            seconds: 1.0,
+            scoring: sinew_core::Scoring::PAPER,
+        };
         assert_eq!(
             replay(&creature, &program, &task, 0, 1.0),
             Err(ReplayLimitError::Fps(0))

@@ -42,6 +42,8 @@ pub(crate) struct WorldFile {
     pub friction: Option<Spanned<f64>>,
     pub air_damping: Option<Spanned<f64>>,
     pub grip_distance: Option<Spanned<f64>>,
+    pub contraction_time: Option<Spanned<f64>>,
+    pub muscle_strength: Option<Spanned<f64>>,
     #[serde(default, rename = "segment")]
     pub segments: Vec<Spanned<SegmentFile>>,
 }
@@ -93,6 +95,8 @@ pub(crate) struct SpringFile {
     pub damping: Option<Spanned<f64>>,
     pub contracted: Option<Spanned<f64>>,
     pub stretched: Option<Spanned<f64>>,
+    pub contraction_time: Option<Spanned<f64>>,
+    pub max_force: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -104,6 +108,8 @@ pub(crate) struct TorsionSpringFile {
     pub damping: Option<Spanned<f64>>,
     pub contracted_angle: Option<Spanned<f64>>,
     pub stretched_angle: Option<Spanned<f64>>,
+    pub contraction_time: Option<Spanned<f64>>,
+    pub max_torque: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]

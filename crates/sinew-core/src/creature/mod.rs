@@ -9,8 +9,9 @@ mod parse;
 
 pub use error::{CreatureError, Problem, ProblemKind, line_column};
 pub use model::{
-    Bone, Claw, Creature, DEFAULT_CONTRACTED_RATIO, DEFAULT_FRICTION, DEFAULT_GRAVITY,
-    DEFAULT_GRIP_DISTANCE, DEFAULT_ITERATIONS, DEFAULT_OPCODE_HZ, DEFAULT_PHYSICS_HZ,
-    DEFAULT_STRETCHED_RATIO, DEFAULT_TORSION_SWING_DEGREES, Joint, Particle, Segment,
-    SimulationSettings, Spring, TorsionSpring, World, bend_angle,
+    Bone, Claw, Creature, DEFAULT_CONTRACTED_RATIO, DEFAULT_CONTRACTION_TIME, DEFAULT_FRICTION,
+    DEFAULT_GRAVITY, DEFAULT_GRIP_DISTANCE, DEFAULT_ITERATIONS, DEFAULT_OPCODE_HZ,
+    DEFAULT_PHYSICS_HZ, DEFAULT_STRETCHED_RATIO, DEFAULT_TORSION_SWING_DEGREES, Joint,
+    MAX_CONTRACTION_TIME, Particle, Segment, SimulationSettings, Spring, TorsionSpring, World,
+    bend_angle,
 };

@@ -22,6 +22,11 @@ pub const DEFAULT_CONTRACTED_RATIO: f64 = 0.5;
 pub const DEFAULT_STRETCHED_RATIO: f64 = 2.0;
 /// How far (degrees) a torsion spring's contracted and stretched natural angles lie from its rest angle by default.
 pub const DEFAULT_TORSION_SWING_DEGREES: f64 = 45.0;
+/// Seconds a muscle takes for a full relaxed-to-contracted change when
+/// `[world] contraction_time` is absent. `0` is the paper's instant switch.
+pub const DEFAULT_CONTRACTION_TIME: f64 = 0.1;
+/// Longest `contraction_time` a file may ask for, s.
+pub const MAX_CONTRACTION_TIME: f64 = 60.0;
 
 /// The environment a creature lives in.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,6 +43,13 @@ pub struct World {
     pub grip_distance: f64,
     /// Extra static surfaces: walls, steps, ledges.
     pub segments: Vec<Segment>,
+    /// Default `contraction_time` of every spring and torsion spring, s,
+    /// `0..=60`. Default [`DEFAULT_CONTRACTION_TIME`]; 0 is the paper's instant switch.
+    pub contraction_time: f64,
+    /// Default force cap of every muscle, as a multiple of the creature's
+    /// weight (`> 0`); `None` (the default) leaves muscles uncapped. See
+    /// [`Spring::max_force`] and [`TorsionSpring::max_torque`].
+    pub muscle_strength: Option<f64>,
 }
 
 impl Default for World {
@@ -49,6 +61,8 @@ impl Default for World {
             air_damping: 0.0,
             grip_distance: DEFAULT_GRIP_DISTANCE,
             segments: Vec::new(),
+            contraction_time: DEFAULT_CONTRACTION_TIME,
+            muscle_strength: None,
         }
     }
 }
@@ -141,6 +155,26 @@ pub struct Spring {
     pub contracted: f64,
     /// Stretched natural length as a multiple of `rest_length`, `>= 1`, at most 100. Default 2.
     pub stretched: f64,
+    /// Seconds for a full relaxed-to-contracted change of the natural length,
+    /// `0..=60`; the natural length moves towards the commanded one at that
+    /// constant rate. Default `[world] contraction_time`; 0 switches at once (the paper).
+    pub contraction_time: f64,
+    /// Largest axial force, N, `> 0`: the spring's force (elastic plus
+    /// damping) is clamped to `±max_force`. Default: `[world] muscle_strength`
+    /// times the creature's weight, or `None` (uncapped).
+    pub max_force: Option<f64>,
+}
+
+impl Spring {
+    /// Natural length in each state, m: `[contracted, relaxed, stretched]`.
+    #[must_use]
+    pub fn natural_lengths(&self) -> [f64; 3] {
+        [
+            self.rest_length * self.contracted,
+            self.rest_length,
+            self.rest_length * self.stretched,
+        ]
+    }
 }
 
 /// An angular muscle at the middle particle of three.
@@ -162,6 +196,21 @@ pub struct TorsionSpring {
     pub contracted_angle: f64,
     /// Stretched natural angle, radians, `-π..=π`. Default `rest_angle + 45°` (clamped).
     pub stretched_angle: f64,
+    /// Seconds for a full relaxed-to-contracted change of the natural angle,
+    /// `0..=60`, as for [`Spring::contraction_time`]. Default `[world] contraction_time`.
+    pub contraction_time: f64,
+    /// Largest torque, N·m, `> 0`: the torque (elastic plus damping) is
+    /// clamped to `±max_torque`. Default: `[world] muscle_strength` times the
+    /// creature's weight times the mean of the two arms' rest lengths, or `None`.
+    pub max_torque: Option<f64>,
+}
+
+impl TorsionSpring {
+    /// Natural angle in each state, radians: `[contracted, relaxed, stretched]`.
+    #[must_use]
+    pub fn natural_angles(&self) -> [f64; 3] {
+        [self.contracted_angle, self.rest_angle, self.stretched_angle]
+    }
 }
 
 /// A gripping extremity on one particle.
@@ -245,6 +294,11 @@ impl Creature {
     pub fn opcode_count(&self) -> u32 {
         let n = 3 * self.springs.len() + 3 * self.torsion_springs.len() + 2 * self.claws.len();
         u32::try_from(n).unwrap_or(u32::MAX)
+    }
+    /// Weight, N: total mass times the magnitude of gravity.
+    #[must_use]
+    pub fn weight(&self) -> f64 {
+        self.total_mass() * self.world.gravity.length()
     }
     /// Width of the axis-aligned bounding box of the rest pose, m (the "body length" of a walker).
     #[must_use]

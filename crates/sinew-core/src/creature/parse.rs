@@ -8,10 +8,10 @@ use toml::Spanned;
 use super::error::{CreatureError, Problem, ProblemKind};
 use super::file::{CreatureFile, Name, Names, Numbers};
 use super::model::{
-    Bone, Claw, Creature, DEFAULT_CONTRACTED_RATIO, DEFAULT_FRICTION, DEFAULT_GRIP_DISTANCE,
-    DEFAULT_ITERATIONS, DEFAULT_OPCODE_HZ, DEFAULT_PHYSICS_HZ, DEFAULT_STRETCHED_RATIO,
-    DEFAULT_TORSION_SWING_DEGREES, Joint, Particle, Segment, SimulationSettings, Spring,
-    TorsionSpring, World, bend_angle, clamp_angle,
+    Bone, Claw, Creature, DEFAULT_CONTRACTED_RATIO, DEFAULT_CONTRACTION_TIME, DEFAULT_FRICTION,
+    DEFAULT_GRIP_DISTANCE, DEFAULT_ITERATIONS, DEFAULT_OPCODE_HZ, DEFAULT_PHYSICS_HZ,
+    DEFAULT_STRETCHED_RATIO, DEFAULT_TORSION_SWING_DEGREES, Joint, MAX_CONTRACTION_TIME, Particle,
+    Segment, SimulationSettings, Spring, TorsionSpring, World, bend_angle, clamp_angle,
 };
 use crate::vec2::Vec2;
 
@@ -302,6 +302,8 @@ struct Validator<'s> {
     positions: Vec<Vec2>,
     /// `false` for a particle whose position was refused (it stands in at the origin).
     placed: Vec<bool>,
+    /// `[world] contraction_time`: the default of every muscle's.
+    world_contraction_time: f64,
 }
 
 impl<'s> Validator<'s> {
@@ -313,6 +315,7 @@ impl<'s> Validator<'s> {
             names: Vec::new(),
             positions: Vec::new(),
             placed: Vec::new(),
+            world_contraction_time: DEFAULT_CONTRACTION_TIME,
         }
     }
 
@@ -377,6 +380,20 @@ impl<'s> Validator<'s> {
                 (&mut s.name, default)
             }),
         );
+        if let Some(strength) = world.muscle_strength {
+            let weight = particles.iter().map(|p| p.mass).sum::<f64>() * world.gravity.length();
+            for s in springs.iter_mut().filter(|s| s.max_force.is_none()) {
+                s.max_force = Some(strength * weight);
+            }
+            for t in torsion_springs
+                .iter_mut()
+                .filter(|t| t.max_torque.is_none())
+            {
+                let [a, b, c] = t.particles.map(|i| particles[i].position);
+                let arm = 0.5 * ((b - a).length() + (c - b).length());
+                t.max_torque = Some(strength * weight * arm);
+            }
+        }
         self.claw_particles_unique(&file.claws);
         self.unique_names(
             "claw",
@@ -614,6 +631,31 @@ impl<'s> Validator<'s> {
             "0 or more (metres)",
             |v| v >= 0.0,
         );
+        world.contraction_time =
+            self.contraction_time(file.contraction_time.as_ref(), DEFAULT_CONTRACTION_TIME);
+        self.world_contraction_time = world.contraction_time;
+        if let Some(strength) = &file.muscle_strength {
+            world.muscle_strength = self.ranged(
+                strength,
+                "muscle_strength",
+                "greater than 0 (a multiple of the creature's weight)",
+                |v| v > 0.0,
+            );
+            if world.muscle_strength.is_some() && world.gravity.length() == 0.0 {
+                self.push(
+                    Problem::new(
+                        ProblemKind::OutOfRange,
+                        "muscle_strength is a multiple of the creature's weight, but gravity is zero",
+                    )
+                    .at(strength.span(), "no weight to multiply")
+                    .help(
+                        "set max_force on each [[spring]] and max_torque on each \
+                         [[torsion_spring]] in newtons instead, or remove muscle_strength",
+                    ),
+                );
+                world.muscle_strength = None;
+            }
+        }
         for seg in &file.segments {
             let s = seg.get_ref();
             let from = self.point(&s.from, "segment `from`");
@@ -878,6 +920,17 @@ impl<'s> Validator<'s> {
         })
     }
 
+    /// A muscle's `contraction_time` (s), or `default` when absent.
+    fn contraction_time(&mut self, n: Option<&Spanned<f64>>, default: f64) -> f64 {
+        self.optional(
+            n,
+            default,
+            "contraction_time",
+            &format!("from 0 to {MAX_CONTRACTION_TIME} (seconds; 0 switches at once)"),
+            |v| (0.0..=MAX_CONTRACTION_TIME).contains(&v),
+        )
+    }
+
     fn stiffness_damping(
         &mut self,
         k: &Spanned<f64>,
@@ -912,6 +965,12 @@ impl<'s> Validator<'s> {
             "from 1 to 100 (a multiple of the rest length)",
             |v| (1.0..=MAX_STRETCHED).contains(&v),
         );
+        let contraction_time =
+            self.contraction_time(f.contraction_time.as_ref(), self.world_contraction_time);
+        let max_force = f
+            .max_force
+            .as_ref()
+            .map(|m| self.ranged(m, "max_force", "greater than 0 (newtons)", |v| v > 0.0));
         let [a, b] = ends?;
         let rest_length = self.length(a, b, &f.between, "spring")?;
         Some(Spring {
@@ -923,6 +982,11 @@ impl<'s> Validator<'s> {
             rest_length,
             contracted,
             stretched,
+            contraction_time,
+            max_force: match max_force {
+                Some(cap) => Some(cap?),
+                None => None,
+            },
         })
     }
 
@@ -944,6 +1008,13 @@ impl<'s> Validator<'s> {
             .stretched_angle
             .as_ref()
             .map(|a| self.ranged(a, "stretched_angle", range, in_range));
+        let contraction_time =
+            self.contraction_time(f.contraction_time.as_ref(), self.world_contraction_time);
+        let max_torque = f.max_torque.as_ref().map(|m| {
+            self.ranged(m, "max_torque", "greater than 0 (newton metres)", |v| {
+                v > 0.0
+            })
+        });
         let p = p?;
         self.three_arms(p, &f.particles, "torsion spring")?;
         let rest = bend_angle(
@@ -968,6 +1039,11 @@ impl<'s> Validator<'s> {
             rest_angle: rest,
             contracted_angle: contracted,
             stretched_angle: stretched,
+            contraction_time,
+            max_torque: match max_torque {
+                Some(cap) => Some(cap?),
+                None => None,
+            },
         })
     }
 

@@ -45,7 +45,6 @@ use super::simulation::{
     BoneConstraint, EPSILON_LENGTH, JointConstraint, Model, Simulation, joint_correction,
     torsion_forces,
 };
-use crate::opcode::MuscleState;
 use crate::vec2::Vec2;
 
 /// How many simulations [`Simulation::step_together`] steps as one vector:
@@ -218,8 +217,16 @@ pub struct LaneBuffers {
     friction: Vec<LaneF64>,
     /// Side of each (particle, segment), as in the simulation.
     side: Vec<LaneF64>,
-    /// Natural length of each spring in its current state, m.
+    /// Natural length of each spring this step, m.
+    spring_natural: Vec<LaneF64>,
+    /// Each spring's length at the start of the step and its force (after
+    /// its cap), for the motion measures.
     spring_length: Vec<LaneF64>,
+    spring_force: Vec<LaneF64>,
+    /// Each torsion spring's bend at the start of the step and its torque
+    /// (after its cap), written lane by lane.
+    torsion_angle: Vec<LaneF64>,
+    torsion_torque: Vec<LaneF64>,
     /// Acceleration-to-displacement factor of this step (`½dt²` on a lane's first step, `dt²` after).
     accel_scale: LaneF64,
     /// Whether any loaded particle is anchored (weight 0) in any lane this step.
@@ -257,9 +264,19 @@ impl LaneBuffers {
         if self.side.len() < sides {
             self.side.resize(sides, LaneF64::ZERO);
         }
-        if self.spring_length.len() < model.springs.len() {
-            self.spring_length
-                .resize(model.springs.len(), LaneF64::ZERO);
+        for v in [
+            &mut self.spring_natural,
+            &mut self.spring_length,
+            &mut self.spring_force,
+        ] {
+            if v.len() < model.springs.len() {
+                v.resize(model.springs.len(), LaneF64::ZERO);
+            }
+        }
+        for v in [&mut self.torsion_angle, &mut self.torsion_torque] {
+            if v.len() < model.torsions.len() {
+                v.resize(model.torsions.len(), LaneF64::ZERO);
+            }
         }
         self.push[..particles].fill(LaneF64::ZERO);
         self.anchored = false;
@@ -283,13 +300,8 @@ impl LaneBuffers {
         for (dst, s) in self.side.iter_mut().zip(&sim.side) {
             dst.0[lane] = *s;
         }
-        for ((dst, spring), state) in self
-            .spring_length
-            .iter_mut()
-            .zip(&model.springs)
-            .zip(&sim.spring_state)
-        {
-            dst.0[lane] = spring.lengths[state.code() as usize];
+        for (dst, natural) in self.spring_natural.iter_mut().zip(&sim.spring_natural) {
+            dst.0[lane] = *natural;
         }
         // As in `Simulation::integrate`.
         self.accel_scale.0[lane] = if sim.steps == 0 {
@@ -316,7 +328,7 @@ impl LaneBuffers {
                 &mut self.prev_x[..particles],
                 &mut self.prev_y[..particles],
                 &mut self.side[..sides],
-                &mut self.spring_length[..springs],
+                &mut self.spring_natural[..springs],
             ] {
                 for value in v {
                     value.0[lane] = value.0[from];
@@ -349,6 +361,24 @@ impl LaneBuffers {
                 sim.contact_friction[i] = self.friction[i].0[lane];
             }
         }
+        let springs = sim.spring_length.len();
+        for (dst, src) in [
+            (&mut sim.spring_length, &self.spring_length[..springs]),
+            (&mut sim.spring_force, &self.spring_force[..springs]),
+        ] {
+            for (d, s) in dst.iter_mut().zip(src) {
+                *d = s.0[lane];
+            }
+        }
+        let torsions = sim.torsion_angle.len();
+        for (dst, src) in [
+            (&mut sim.torsion_angle, &self.torsion_angle[..torsions]),
+            (&mut sim.torsion_torque, &self.torsion_torque[..torsions]),
+        ] {
+            for (d, s) in dst.iter_mut().zip(src) {
+                *d = s.0[lane];
+            }
+        }
     }
 
     /// One step up to friction for every lane: forces, integration,
@@ -367,7 +397,7 @@ impl LaneBuffers {
         &mut self,
         model: &Model,
         live: [bool; LANE_WIDTH],
-        torsion_states: &[Option<&[MuscleState]>; LANE_WIDTH],
+        torsion_naturals: &[Option<&[f64]>; LANE_WIDTH],
     ) {
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
         if std::arch::is_x86_feature_detected!("avx") {
@@ -375,11 +405,11 @@ impl LaneBuffers {
             // SAFETY: `step_avx`'s only requirement is a CPU with AVX, which
             // the line above has just confirmed.
             unsafe {
-                self.step_avx(model, live, torsion_states);
+                self.step_avx(model, live, torsion_naturals);
             }
             return;
         }
-        self.step_portable(model, live, torsion_states);
+        self.step_portable(model, live, torsion_naturals);
     }
 
     /// [`LaneBuffers::step`] compiled for AVX.
@@ -389,9 +419,9 @@ impl LaneBuffers {
         &mut self,
         model: &Model,
         live: [bool; LANE_WIDTH],
-        torsion_states: &[Option<&[MuscleState]>; LANE_WIDTH],
+        torsion_naturals: &[Option<&[f64]>; LANE_WIDTH],
     ) {
-        self.step_portable(model, live, torsion_states);
+        self.step_portable(model, live, torsion_naturals);
     }
 
     /// [`LaneBuffers::step`] for the compilation target's baseline
@@ -402,9 +432,9 @@ impl LaneBuffers {
         &mut self,
         model: &Model,
         live: [bool; LANE_WIDTH],
-        torsion_states: &[Option<&[MuscleState]>; LANE_WIDTH],
+        torsion_naturals: &[Option<&[f64]>; LANE_WIDTH],
     ) {
-        self.accumulate_forces(model, live, torsion_states);
+        self.accumulate_forces(model, live, torsion_naturals);
         self.integrate(model);
         let live = LaneMask::from_bools(live);
         for _ in 0..model.iterations {
@@ -435,7 +465,7 @@ impl LaneBuffers {
         &mut self,
         model: &Model,
         live: [bool; LANE_WIDTH],
-        torsion_states: &[Option<&[MuscleState]>; LANE_WIDTH],
+        torsion_naturals: &[Option<&[f64]>; LANE_WIDTH],
     ) {
         for (i, m) in model.mass.iter().enumerate() {
             let g = model.gravity * *m;
@@ -443,7 +473,8 @@ impl LaneBuffers {
             self.force_y[i] = LaneF64::splat(g.y);
         }
         let inv_dt = LaneF64::splat(model.inv_dt);
-        for (spring, natural) in model.springs.iter().zip(&self.spring_length) {
+        for (s, spring) in model.springs.iter().enumerate() {
+            let natural = &self.spring_natural[s];
             let (a, b) = (spring.a, spring.b);
             let dx = self.particles[b].x - self.particles[a].x;
             let dy = self.particles[b].y - self.particles[a].y;
@@ -456,8 +487,14 @@ impl LaneBuffers {
             let rel_y =
                 (self.particles[b].y - self.prev_y[b]) - (self.particles[a].y - self.prev_y[a]);
             let rel_v = (rel_x * nx + rel_y * ny) * inv_dt;
-            let magnitude = LaneF64::splat(spring.stiffness) * (*natural - len)
+            let raw = LaneF64::splat(spring.stiffness) * (*natural - len)
                 - LaneF64::splat(spring.damping) * rel_v;
+            // `simulation::cap`, lane by lane.
+            let cap = LaneF64::splat(spring.max_force);
+            let below = select(raw.lt(-cap), -cap, raw);
+            let magnitude = select(raw.gt(cap), cap, below);
+            self.spring_length[s] = len;
+            self.spring_force[s] = select(long_enough, magnitude, LaneF64::ZERO);
             let (fx, fy) = (nx * magnitude, ny * magnitude);
             self.force_x[b] = select(long_enough, self.force_x[b] + fx, self.force_x[b]);
             self.force_y[b] = select(long_enough, self.force_y[b] + fy, self.force_y[b]);
@@ -468,16 +505,19 @@ impl LaneBuffers {
             return;
         }
         for lane in (0..LANE_WIDTH).filter(|&l| live[l]) {
-            let Some(states) = torsion_states[lane] else {
+            let Some(naturals) = torsion_naturals[lane] else {
                 continue;
             };
-            for (t, state) in model.torsions.iter().zip(states) {
+            for (k, (t, natural)) in model.torsions.iter().zip(naturals).enumerate() {
                 let p =
                     |i: usize| Vec2::new(self.particles[i].x.0[lane], self.particles[i].y.0[lane]);
                 let q = |i: usize| Vec2::new(self.prev_x[i].0[lane], self.prev_y[i].0[lane]);
                 let at = [p(t.a), p(t.b), p(t.c)];
                 let before = [q(t.a), q(t.b), q(t.c)];
-                if let Some(forces) = torsion_forces(t, *state, at, before, model.inv_dt) {
+                let effect = torsion_forces(t, *natural, at, before, model.inv_dt);
+                self.torsion_angle[k].0[lane] = effect.angle;
+                self.torsion_torque[k].0[lane] = effect.torque;
+                if let Some(forces) = effect.forces {
                     for (i, f) in [t.a, t.b, t.c].into_iter().zip(forces) {
                         self.force_x[i].0[lane] += f.x;
                         self.force_y[i].0[lane] += f.y;
@@ -757,7 +797,6 @@ mod tests {
     #[test]
     fn the_avx_step_gives_the_portable_steps_bits() {
         use super::super::simulation::Simulation;
-        use super::MuscleState;
         use crate::{Creature, OpcodeTable};
 
         if !std::arch::is_x86_feature_detected!("avx") {
@@ -799,8 +838,11 @@ mod tests {
                     avx.load(lane, sim, &model);
                 }
                 {
-                    let states: [Option<&[MuscleState]>; LANE_WIDTH] =
-                        core::array::from_fn(|lane| Some(&sims[lane].torsion_state[..]));
+                    for sim in &mut sims {
+                        sim.advance_muscles();
+                    }
+                    let states: [Option<&[f64]>; LANE_WIDTH] =
+                        core::array::from_fn(|lane| Some(&sims[lane].torsion_natural[..]));
                     portable.step_portable(&model, live, &states);
                     #[allow(unsafe_code)]
                     // SAFETY: the CPU has AVX (checked at the top of the test).

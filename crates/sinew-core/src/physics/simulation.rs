@@ -108,6 +108,10 @@ pub(super) struct LinearMuscle {
     pub(super) damping: f64,
     /// Natural length per state, indexed by `MuscleState::code()`.
     pub(super) lengths: [f64; 3],
+    /// Largest change of the natural length in one step, m (`∞`: instant).
+    pub(super) rate: f64,
+    /// Force cap, N (`∞`: none).
+    pub(super) max_force: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -119,6 +123,52 @@ pub(super) struct AngularMuscle {
     pub(super) damping: f64,
     /// Natural angle per state, indexed by `MuscleState::code()`.
     pub(super) angles: [f64; 3],
+    /// Largest change of the natural angle in one step, radians (`∞`: instant).
+    pub(super) rate: f64,
+    /// Torque cap, N·m (`∞`: none).
+    pub(super) max_torque: f64,
+}
+
+/// How far a muscle's natural length or angle may move in one step of `dt`
+/// s: a full relaxed-to-contracted change (`contracted` from `relaxed`, or
+/// the relaxed-to-stretched one when those two are equal) in
+/// `contraction_time` s. Infinite for `contraction_time = 0`, the paper's
+/// instant switch.
+fn muscle_rate([contracted, relaxed, stretched]: [f64; 3], contraction_time: f64, dt: f64) -> f64 {
+    if contraction_time == 0.0 {
+        return f64::INFINITY;
+    }
+    let full = if contracted == relaxed {
+        (stretched - relaxed).abs()
+    } else {
+        (relaxed - contracted).abs()
+    };
+    full * dt / contraction_time
+}
+
+/// `value` clamped to `[-cap, cap]`, keeping its exact bits inside (and NaN as NaN).
+#[inline(always)]
+pub(super) fn cap(value: f64, cap: f64) -> f64 {
+    if value > cap {
+        cap
+    } else if value < -cap {
+        -cap
+    } else {
+        value
+    }
+}
+
+/// `value` moved towards `target` by at most `rate` (`rate >= 0`), landing
+/// on `target`'s exact bits once within reach.
+#[inline(always)]
+fn move_towards(value: f64, target: f64, rate: f64) -> f64 {
+    if value < target {
+        let up = value + rate;
+        if up < target { up } else { target }
+    } else {
+        let down = value - rate;
+        if down > target { down } else { target }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -207,11 +257,9 @@ impl Model {
                     b: s.b,
                     stiffness: s.stiffness,
                     damping: s.damping,
-                    lengths: [
-                        s.rest_length * s.contracted,
-                        s.rest_length,
-                        s.rest_length * s.stretched,
-                    ],
+                    lengths: s.natural_lengths(),
+                    rate: muscle_rate(s.natural_lengths(), s.contraction_time, dt),
+                    max_force: s.max_force.unwrap_or(f64::INFINITY),
                 })
                 .collect(),
             torsions: creature
@@ -223,7 +271,9 @@ impl Model {
                     c: t.particles[2],
                     stiffness: t.stiffness,
                     damping: t.damping,
-                    angles: [t.contracted_angle, t.rest_angle, t.stretched_angle],
+                    angles: t.natural_angles(),
+                    rate: muscle_rate(t.natural_angles(), t.contraction_time, dt),
+                    max_torque: t.max_torque.unwrap_or(f64::INFINITY),
                 })
                 .collect(),
             claw_particle: creature.claws().iter().map(|c| c.particle).collect(),
@@ -273,6 +323,20 @@ pub struct Simulation {
     // Actuator and claw states.
     pub(super) spring_state: Vec<MuscleState>,
     pub(super) torsion_state: Vec<MuscleState>,
+    /// Each spring's natural length now, m: moving towards its state's.
+    pub(super) spring_natural: Vec<f64>,
+    /// Each torsion spring's natural angle now, radians.
+    pub(super) torsion_natural: Vec<f64>,
+
+    // What each muscle did in the last step, for the motion measures.
+    /// Spring length at the start of the last step, m.
+    pub(super) spring_length: Vec<f64>,
+    /// Axial force of each spring in the last step, N (positive pushes its ends apart).
+    pub(super) spring_force: Vec<f64>,
+    /// Bend of each torsion spring at the start of the last step, radians.
+    pub(super) torsion_angle: Vec<f64>,
+    /// Torque of each torsion spring in the last step, N·m (positive opens its bend).
+    pub(super) torsion_torque: Vec<f64>,
     claw_sticky: Vec<bool>,
     claw_anchor: Vec<Option<Vec2>>,
 
@@ -281,6 +345,8 @@ pub struct Simulation {
 
     pub(super) steps: u64,
     pub(super) unstable: bool,
+    /// Set by [`Simulation::stop`]: further steps do nothing.
+    stopped: bool,
 }
 
 impl Simulation {
@@ -299,11 +365,18 @@ impl Simulation {
             contact_friction: vec![0.0; n],
             spring_state: vec![MuscleState::Relaxed; model.springs.len()],
             torsion_state: vec![MuscleState::Relaxed; model.torsions.len()],
+            spring_natural: vec![0.0; model.springs.len()],
+            torsion_natural: vec![0.0; model.torsions.len()],
+            spring_length: vec![0.0; model.springs.len()],
+            spring_force: vec![0.0; model.springs.len()],
+            torsion_angle: vec![0.0; model.torsions.len()],
+            torsion_torque: vec![0.0; model.torsions.len()],
             claw_sticky: vec![false; model.claw_particle.len()],
             claw_anchor: vec![None; model.claw_particle.len()],
             side: vec![1.0; n * model.surfaces.len()],
             steps: 0,
             unstable: false,
+            stopped: false,
             model: Arc::new(model),
         };
         sim.reset();
@@ -317,6 +390,21 @@ impl Simulation {
         self.weight.copy_from_slice(&self.model.inv_mass);
         self.spring_state.fill(MuscleState::Relaxed);
         self.torsion_state.fill(MuscleState::Relaxed);
+        let relaxed = MuscleState::Relaxed.code() as usize;
+        for (n, s) in self.spring_natural.iter_mut().zip(&self.model.springs) {
+            *n = s.lengths[relaxed];
+        }
+        for (n, t) in self.torsion_natural.iter_mut().zip(&self.model.torsions) {
+            *n = t.angles[relaxed];
+        }
+        for v in [
+            &mut self.spring_length,
+            &mut self.spring_force,
+            &mut self.torsion_angle,
+            &mut self.torsion_torque,
+        ] {
+            v.fill(0.0);
+        }
         self.claw_sticky.fill(false);
         self.claw_anchor.fill(None);
         let surfaces = self.model.surfaces.len();
@@ -329,6 +417,37 @@ impl Simulation {
         }
         self.steps = 0;
         self.unstable = false;
+        self.stopped = false;
+    }
+
+    /// Stops the simulation where it is: further steps, alone or together,
+    /// do nothing until [`Simulation::reset`]. Playback uses it to end a run
+    /// the moment the body tilts past a task's gate.
+    pub fn stop(&mut self) {
+        self.stopped = true;
+    }
+
+    /// `true` while steps advance the simulation: neither unstable nor stopped.
+    #[must_use]
+    pub fn is_running(&self) -> bool {
+        !self.unstable && !self.stopped
+    }
+
+    /// `true` when, in the last step, a surface pushed any particle out or a
+    /// claw held one: the body touches the floor or a segment.
+    #[must_use]
+    pub fn touches_a_surface(&self) -> bool {
+        self.push.iter().any(|p| *p > 0.0) || self.claw_anchor.iter().any(Option::is_some)
+    }
+
+    /// The particle indices `[a, b]` of each spring, in file order.
+    pub(crate) fn spring_ends(&self) -> impl Iterator<Item = [usize; 2]> + '_ {
+        self.model.springs.iter().map(|s| [s.a, s.b])
+    }
+
+    /// The particle indices `[a, b, c]` of each torsion spring, in file order.
+    pub(crate) fn torsion_particles(&self) -> impl Iterator<Item = [usize; 3]> + '_ {
+        self.model.torsions.iter().map(|t| [t.a, t.b, t.c])
     }
 
     /// Physics step length, s.
@@ -395,6 +514,47 @@ impl Simulation {
     #[must_use]
     pub fn torsion_states(&self) -> &[MuscleState] {
         &self.torsion_state
+    }
+
+    /// Each spring's natural length now, m, in file order: with a
+    /// `contraction_time` it moves towards its state's length at a limited
+    /// rate, so it can lie between two states' lengths.
+    #[must_use]
+    pub fn spring_natural_lengths(&self) -> &[f64] {
+        &self.spring_natural
+    }
+
+    /// Each torsion spring's natural angle now, radians, in file order (see
+    /// [`Simulation::spring_natural_lengths`]).
+    #[must_use]
+    pub fn torsion_natural_angles(&self) -> &[f64] {
+        &self.torsion_natural
+    }
+
+    /// Each spring's axial force in the last step, N, in file order: positive
+    /// pushes its ends apart; after its `max_force` cap. 0 before the first step.
+    #[must_use]
+    pub fn spring_forces(&self) -> &[f64] {
+        &self.spring_force
+    }
+
+    /// Each spring's length at the start of the last step, m (0 before the first step).
+    #[must_use]
+    pub fn spring_lengths(&self) -> &[f64] {
+        &self.spring_length
+    }
+
+    /// Each torsion spring's torque in the last step, N·m, in file order:
+    /// positive turns its bend counter-clockwise; after its `max_torque` cap.
+    #[must_use]
+    pub fn torsion_torques(&self) -> &[f64] {
+        &self.torsion_torque
+    }
+
+    /// Each torsion spring's bend at the start of the last step, radians (0 before the first step).
+    #[must_use]
+    pub fn torsion_angles(&self) -> &[f64] {
+        &self.torsion_angle
     }
 
     /// Whether each claw is sticky (told to grip), in file order.
@@ -486,11 +646,12 @@ impl Simulation {
         })
     }
 
-    /// Advances one fixed step of `dt`. Does nothing once unstable.
+    /// Advances one fixed step of `dt`. Does nothing once unstable or stopped.
     pub fn step(&mut self) {
-        if self.unstable {
+        if !self.is_running() {
             return;
         }
+        self.advance_muscles();
         self.begin_step();
         for _ in 0..self.model.iterations {
             self.relax_bones();
@@ -512,7 +673,7 @@ impl Simulation {
     /// exactly the same order, so the result is bit-identical to stepping
     /// each simulation alone (tests check this bit for bit).
     ///
-    /// Simulations that are unstable are left alone. Lanes share one copy of
+    /// Simulations that are unstable or stopped are left alone. Lanes share one copy of
     /// the constraints, so simulations of different creatures (or of equal
     /// creatures built separately with different constraints) are simply
     /// stepped alone. `buffers` grows to the largest creature it has seen and
@@ -524,6 +685,28 @@ impl Simulation {
     ) {
         for chunk in items.chunks_mut(LANE_WIDTH) {
             step_chunk(chunk, &sim, buffers);
+        }
+    }
+
+    /// Moves each muscle's natural length or angle towards the one its state
+    /// commands, by at most its rate: the first thing a step does, in the
+    /// scalar step and (per simulation) before the vector lanes alike.
+    pub(super) fn advance_muscles(&mut self) {
+        for ((n, s), state) in self
+            .spring_natural
+            .iter_mut()
+            .zip(&self.model.springs)
+            .zip(&self.spring_state)
+        {
+            *n = move_towards(*n, s.lengths[state.code() as usize], s.rate);
+        }
+        for ((n, t), state) in self
+            .torsion_natural
+            .iter_mut()
+            .zip(&self.model.torsions)
+            .zip(&self.torsion_state)
+        {
+            *n = move_towards(*n, t.angles[state.code() as usize], t.rate);
         }
     }
 
@@ -554,9 +737,11 @@ impl Simulation {
         for (f, m) in self.force.iter_mut().zip(&self.model.mass) {
             *f = self.model.gravity * *m;
         }
-        for (s, state) in self.model.springs.iter().zip(&self.spring_state) {
+        for (i, s) in self.model.springs.iter().enumerate() {
             let d = self.pos[s.b] - self.pos[s.a];
             let len = d.length();
+            self.spring_length[i] = len;
+            self.spring_force[i] = 0.0;
             if len < EPSILON_LENGTH {
                 continue;
             }
@@ -564,15 +749,22 @@ impl Simulation {
             let rel_v = ((self.pos[s.b] - self.prev[s.b]) - (self.pos[s.a] - self.prev[s.a]))
                 .dot(n)
                 * self.model.inv_dt;
-            let magnitude =
-                s.stiffness * (s.lengths[state.code() as usize] - len) - s.damping * rel_v;
+            let magnitude = cap(
+                s.stiffness * (self.spring_natural[i] - len) - s.damping * rel_v,
+                s.max_force,
+            );
+            self.spring_force[i] = magnitude;
             self.force[s.b] += n * magnitude;
             self.force[s.a] -= n * magnitude;
         }
-        for (t, state) in self.model.torsions.iter().zip(&self.torsion_state) {
+        for (i, t) in self.model.torsions.iter().enumerate() {
             let at = [self.pos[t.a], self.pos[t.b], self.pos[t.c]];
             let before = [self.prev[t.a], self.prev[t.b], self.prev[t.c]];
-            if let Some([fa, fb, fc]) = torsion_forces(t, *state, at, before, self.model.inv_dt) {
+            let natural = self.torsion_natural[i];
+            let effect = torsion_forces(t, natural, at, before, self.model.inv_dt);
+            self.torsion_angle[i] = effect.angle;
+            self.torsion_torque[i] = effect.torque;
+            if let Some([fa, fb, fc]) = effect.forces {
                 self.force[t.a] += fa;
                 self.force[t.b] += fb;
                 self.force[t.c] += fc;
@@ -714,6 +906,19 @@ impl Simulation {
         for s in self.spring_state.iter().chain(&self.torsion_state) {
             h.write_u64(s.code());
         }
+        // A natural length or angle that has reached its state's value is a
+        // function of the state, already hashed; one still on its way is
+        // state of its own. (So with instant muscles, the paper's, the hash
+        // covers exactly what it did before muscles had dynamics.)
+        let springs = self.model.springs.iter().map(|s| &s.lengths);
+        let torsions = self.model.torsions.iter().map(|t| &t.angles);
+        let states = self.spring_state.iter().chain(&self.torsion_state);
+        let naturals = self.spring_natural.iter().chain(&self.torsion_natural);
+        for ((values, state), natural) in springs.chain(torsions).zip(states).zip(naturals) {
+            if values[state.code() as usize].to_bits() != natural.to_bits() {
+                h.write_f64(*natural);
+            }
+        }
         for (sticky, anchor) in self.claw_sticky.iter().zip(&self.claw_anchor) {
             h.write_u64(u64::from(*sticky));
             match anchor {
@@ -747,13 +952,13 @@ fn step_chunk<T>(
     buffers: &mut LaneBuffers,
 ) {
     debug_assert!(chunk.len() <= LANE_WIDTH);
-    let Some(first) = chunk.iter_mut().position(|item| !sim(item).unstable) else {
+    let Some(first) = chunk.iter_mut().position(|item| sim(item).is_running()) else {
         return;
     };
     let shared = Arc::clone(&sim(&mut chunk[first]).model);
     let one_creature = chunk.iter_mut().all(|item| {
         let s = sim(item);
-        s.unstable || Arc::ptr_eq(&s.model, &shared) || *s.model == *shared
+        !s.is_running() || Arc::ptr_eq(&s.model, &shared) || *s.model == *shared
     });
     if !one_creature {
         for item in chunk.iter_mut() {
@@ -765,25 +970,26 @@ fn step_chunk<T>(
     let mut live = [false; LANE_WIDTH];
     for (lane, item) in chunk.iter_mut().enumerate() {
         let s = sim(item);
-        if !s.unstable {
+        if s.is_running() {
+            s.advance_muscles();
             buffers.load(lane, s, &shared);
             live[lane] = true;
         }
     }
     buffers.fill_idle(first, live, &shared);
     {
-        // Torsion springs are applied lane by lane and need each lane's muscle states.
-        let states: [Option<&[MuscleState]>; LANE_WIDTH] = {
-            let mut states = [None; LANE_WIDTH];
-            for (slot, item) in states.iter_mut().zip(chunk.iter_mut()) {
+        // Torsion springs are applied lane by lane and need each lane's natural angles.
+        let naturals: [Option<&[f64]>; LANE_WIDTH] = {
+            let mut naturals = [None; LANE_WIDTH];
+            for (slot, item) in naturals.iter_mut().zip(chunk.iter_mut()) {
                 let s: &Simulation = sim(item);
-                if !s.unstable {
-                    *slot = Some(&s.torsion_state[..]);
+                if s.is_running() {
+                    *slot = Some(&s.torsion_natural[..]);
                 }
             }
-            states
+            naturals
         };
-        buffers.step(&shared, live, &states);
+        buffers.step(&shared, live, &naturals);
     }
     for (lane, item) in chunk.iter_mut().enumerate() {
         if live[lane] {
@@ -831,21 +1037,43 @@ fn relax_joint(pos: &mut [Vec2], weight: &[f64], j: &JointConstraint) {
     }
 }
 
-/// The forces torsion spring `t` in `state` puts on its particles `a`, `b`
-/// and `c`, given their positions now and one step ago; `None` when an arm
-/// is degenerate. Shared by the scalar step and the vector lanes.
+/// What one torsion spring does in one step.
+pub(super) struct TorsionEffect {
+    /// The bend, radians (0 when an arm is degenerate).
+    pub(super) angle: f64,
+    /// The torque after the cap, N·m (0 when an arm is degenerate).
+    pub(super) torque: f64,
+    /// The forces on particles `a`, `b` and `c`; `None` when an arm is degenerate.
+    pub(super) forces: Option<[Vec2; 3]>,
+}
+
+/// What torsion spring `t` with natural angle `natural` does to its
+/// particles `a`, `b` and `c`, given their positions now and one step ago.
+/// Shared by the scalar step and the vector lanes.
 pub(super) fn torsion_forces(
     t: &AngularMuscle,
-    state: MuscleState,
+    natural: f64,
     [pa, pb, pc]: [Vec2; 3],
     [qa, qb, qc]: [Vec2; 3],
     inv_dt: f64,
-) -> Option<[Vec2; 3]> {
-    let (theta, ga, gb, gc) = angle_gradients(pa, pb, pc)?;
+) -> TorsionEffect {
+    let Some((theta, ga, gb, gc)) = angle_gradients(pa, pb, pc) else {
+        return TorsionEffect {
+            angle: 0.0,
+            torque: 0.0,
+            forces: None,
+        };
+    };
     let rate = (ga.dot(pa - qa) + gb.dot(pb - qb) + gc.dot(pc - qc)) * inv_dt;
-    let torque =
-        t.stiffness * wrap_angle(t.angles[state.code() as usize] - theta) - t.damping * rate;
-    Some([ga * torque, gb * torque, gc * torque])
+    let torque = cap(
+        t.stiffness * wrap_angle(natural - theta) - t.damping * rate,
+        t.max_torque,
+    );
+    TorsionEffect {
+        angle: theta,
+        torque,
+        forces: Some([ga * torque, gb * torque, gc * torque]),
+    }
 }
 
 /// The moves of particles `a`, `b` and `c` that bring a joint whose bend is

@@ -1,0 +1,294 @@
+//! Motion measures: how a body moved, not only how far.
+//!
+//! Distance alone lies: a biped that curls into a ball and rolls covers more
+//! ground than one that steps. These measures, taken after every physics
+//! step of a playback (scalar or in vector lanes alike, since they read the
+//! stepped [`Simulation`]), tell a walk from a roll, a tumble or a flight.
+//! Each is defined exactly in `docs/physics.md`, "Motion measures".
+//!
+//! # Cost
+//! They run once per step per playback, so they avoid transcendental
+//! functions on the common path: the body's rotation is tracked as the
+//! (cosine, sine) pair of its best-fit angle, its winding counted where that
+//! pair crosses the negative x axis, and `atan2` is called only when the
+//! tilt may have grown past its largest so far. Muscle work uses the force
+//! and length (or torque and angle) the step itself recorded, one step
+//! later, so it needs no square root or `atan2` of its own.
+
+use core::f64::consts::TAU;
+
+use serde::Serialize;
+
+use crate::creature::Creature;
+use crate::physics::Simulation;
+use crate::vec2::{Vec2, wrap_angle};
+
+/// The motion measures of a playback; see `docs/physics.md` for each definition.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Motion {
+    /// Largest absolute rotation of the body from its starting pose, degrees,
+    /// `>= 0` (the mass-weighted best-fit angle about the centre of mass, unwrapped).
+    pub max_tilt_deg: f64,
+    /// Final rotation of the body, in full turns (counter-clockwise positive).
+    pub turns: f64,
+    /// Share of steps in which no particle touched the floor or a segment, `0..=1`.
+    pub airborne_share: f64,
+    /// Peak rise of the centre of mass above its start, m, `>= 0`.
+    pub peak_rise: f64,
+    /// Mean horizontal speed of the centre of mass, m/s, `>= 0`: |displacement| / time played.
+    pub speed: f64,
+    /// `speed` over the body length (the width of the rest pose), 1/s; 0 for a body of no width.
+    pub body_lengths_per_second: f64,
+    /// Froude number `speed² / (g·h0)`, `h0` the starting height of the
+    /// centre of mass above the floor; `None` when `g` or `h0` is 0.
+    pub froude: Option<f64>,
+    /// Positive mechanical work of all springs and torsion springs, J, `>= 0`.
+    pub muscle_work: f64,
+    /// `muscle_work / (m·g)`: the height the muscles' work would lift the
+    /// body, m, `>= 0`; `None` without weight. The effort term of a task.
+    pub muscle_work_per_weight: Option<f64>,
+    /// `muscle_work / (m·g·|displacement|)`, dimensionless; `None` without weight or displacement.
+    pub cost_of_transport: Option<f64>,
+    /// Largest muscle force as a multiple of body weight, `>= 0`; `None` without weight.
+    /// A torsion spring counts as the force at the end of its shorter rest arm.
+    pub peak_muscle_force: Option<f64>,
+}
+
+/// Running state of the motion measures, allocated once per playback.
+#[derive(Clone, Debug)]
+pub(crate) struct MotionTracker {
+    /// `mᵢ·(xᵢ − c₀)` of the starting pose: the weights of the best-fit rotation.
+    arms: Vec<Vec2>,
+    /// Creature weight `m·|g|`, N, and `|g|`, m/s².
+    weight: f64,
+    gravity: f64,
+    /// Starting height of the centre of mass above the floor, m.
+    start_height: f64,
+    body_length: f64,
+    /// `1 / shorter rest arm` of each torsion spring, 1/m.
+    torsion_inv_arm: Vec<f64>,
+
+    /// The best-fit rotation after the last step as an unnormalised
+    /// (cosine, sine) pair, and how many times it wound past ±180°.
+    cos_sum: f64,
+    sin_sum: f64,
+    winding: i64,
+    /// Largest absolute unwrapped rotation so far, radians, and its cosine
+    /// (`−∞` once it is past 180°, when no unwound angle can exceed it).
+    max_tilt: f64,
+    cos_max_tilt: f64,
+
+    steps: u64,
+    airborne_steps: u64,
+    muscle_work: f64,
+    peak_force: f64,
+    /// Force and length of each spring, torque and angle of each torsion
+    /// spring, in the step before the last: their work is known one step later.
+    last_force: Vec<f64>,
+    last_length: Vec<f64>,
+    last_torque: Vec<f64>,
+    last_angle: Vec<f64>,
+}
+
+impl MotionTracker {
+    pub(crate) fn new(creature: &Creature, sim: &Simulation) -> Self {
+        let start = sim.center_of_mass();
+        let weight = creature.weight();
+        let particles = creature.particles();
+        let springs = creature.springs().len();
+        let torsions = creature.torsion_springs().len();
+        Self {
+            arms: particles
+                .iter()
+                .map(|p| (p.position - start) * p.mass)
+                .collect(),
+            weight,
+            gravity: creature.world().gravity.length(),
+            start_height: start.y - creature.world().ground,
+            body_length: creature.body_length(),
+            torsion_inv_arm: creature
+                .torsion_springs()
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = t.particles.map(|i| particles[i].position);
+                    1.0 / (b - a).length().min((c - b).length())
+                })
+                .collect(),
+            cos_sum: 0.0,
+            sin_sum: 0.0,
+            winding: 0,
+            max_tilt: 0.0,
+            cos_max_tilt: 1.0,
+            steps: 0,
+            airborne_steps: 0,
+            muscle_work: 0.0,
+            peak_force: 0.0,
+            last_force: vec![0.0; springs],
+            last_length: vec![0.0; springs],
+            last_torque: vec![0.0; torsions],
+            last_angle: vec![0.0; torsions],
+        }
+    }
+
+    /// Back to the start, without allocating.
+    pub(crate) fn reset(&mut self) {
+        self.cos_sum = 0.0;
+        self.sin_sum = 0.0;
+        self.winding = 0;
+        self.max_tilt = 0.0;
+        self.cos_max_tilt = 1.0;
+        self.steps = 0;
+        self.airborne_steps = 0;
+        self.muscle_work = 0.0;
+        self.peak_force = 0.0;
+    }
+
+    /// Largest absolute rotation so far, radians.
+    pub(crate) fn max_tilt(&self) -> f64 {
+        self.max_tilt
+    }
+
+    /// Takes the measures of the step `sim` has just taken.
+    pub(crate) fn after_step(&mut self, sim: &Simulation) {
+        self.track_rotation(sim.positions());
+        if !sim.touches_a_surface() {
+            self.airborne_steps += 1;
+        }
+        self.track_muscles(sim);
+        self.steps += 1;
+    }
+
+    fn track_rotation(&mut self, positions: &[Vec2]) {
+        // Σ mᵢ rᵢ⁰·xᵢ and Σ mᵢ rᵢ⁰×xᵢ: since Σ mᵢ rᵢ⁰ = 0 these equal the
+        // sums over positions relative to the current centre of mass.
+        let (mut c, mut s) = (0.0, 0.0);
+        for (arm, p) in self.arms.iter().zip(positions) {
+            c += arm.dot(*p);
+            s += arm.cross(*p);
+        }
+        if c < 0.0 && (s < 0.0) != (self.sin_sum < 0.0) {
+            // Crossed the negative x axis: past +180° (counter-clockwise) or −180°.
+            self.winding += if s < 0.0 { 1 } else { -1 };
+        }
+        self.cos_sum = c;
+        self.sin_sum = s;
+        if self.winding == 0 {
+            let r = (c * c + s * s).sqrt();
+            // |θ| > max exactly when cos θ < cos(max); no atan2 otherwise.
+            if r > 0.0 && c < self.cos_max_tilt * r {
+                self.max_tilt = libm::atan2(s, c).abs();
+                self.cos_max_tilt = c / r;
+            }
+        } else {
+            let tilt = self.rotation().abs();
+            if tilt > self.max_tilt {
+                self.max_tilt = tilt;
+                self.cos_max_tilt = f64::NEG_INFINITY;
+            }
+        }
+    }
+
+    /// The body's unwrapped rotation now, radians.
+    fn rotation(&self) -> f64 {
+        libm::atan2(self.sin_sum, self.cos_sum) + TAU * self.winding as f64
+    }
+
+    fn track_muscles(&mut self, sim: &Simulation) {
+        let first = self.steps == 0;
+        let (forces, lengths) = (sim.spring_forces(), sim.spring_lengths());
+        for i in 0..forces.len() {
+            if !first {
+                let work = self.last_force[i] * (lengths[i] - self.last_length[i]);
+                if work > 0.0 {
+                    self.muscle_work += work;
+                }
+            }
+            self.peak_force = self.peak_force.max(forces[i].abs());
+            self.last_force[i] = forces[i];
+            self.last_length[i] = lengths[i];
+        }
+        let (torques, angles) = (sim.torsion_torques(), sim.torsion_angles());
+        for i in 0..torques.len() {
+            if !first {
+                let work = self.last_torque[i] * wrap_angle(angles[i] - self.last_angle[i]);
+                if work > 0.0 {
+                    self.muscle_work += work;
+                }
+            }
+            self.peak_force = self
+                .peak_force
+                .max(torques[i].abs() * self.torsion_inv_arm[i]);
+            self.last_torque[i] = torques[i];
+            self.last_angle[i] = angles[i];
+        }
+    }
+
+    /// The work of the last step, whose end is the current pose: the one
+    /// piece [`MotionTracker::after_step`] has not counted yet.
+    fn last_step_work(&self, sim: &Simulation) -> f64 {
+        if self.steps == 0 {
+            return 0.0;
+        }
+        let pos = sim.positions();
+        let mut work = 0.0;
+        for (i, s) in sim.spring_ends().enumerate() {
+            let length = (pos[s[1]] - pos[s[0]]).length();
+            work += (self.last_force[i] * (length - self.last_length[i])).max(0.0);
+        }
+        for (i, p) in sim.torsion_particles().enumerate() {
+            let angle = sim.bend(p);
+            work += (self.last_torque[i] * wrap_angle(angle - self.last_angle[i])).max(0.0);
+        }
+        work
+    }
+
+    /// The measures of a playback that has played `seconds` with the given
+    /// centre-of-mass `displacement` (m) and `peak_rise` (m), its last pose in `sim`.
+    pub(crate) fn measures(
+        &self,
+        sim: &Simulation,
+        seconds: f64,
+        displacement: f64,
+        peak_rise: f64,
+    ) -> Motion {
+        let speed = if seconds > 0.0 {
+            displacement.abs() / seconds
+        } else {
+            0.0
+        };
+        // An unstable simulation's pose is the exploded one: its last step did no measurable work.
+        let muscle_work = if sim.is_unstable() {
+            self.muscle_work
+        } else {
+            self.muscle_work + self.last_step_work(sim)
+        };
+        let distance = displacement.abs();
+        Motion {
+            max_tilt_deg: self.max_tilt.to_degrees(),
+            turns: if self.steps == 0 {
+                0.0
+            } else {
+                self.rotation() / TAU
+            },
+            airborne_share: if self.steps == 0 {
+                0.0
+            } else {
+                self.airborne_steps as f64 / self.steps as f64
+            },
+            peak_rise,
+            speed,
+            body_lengths_per_second: if self.body_length > 0.0 {
+                speed / self.body_length
+            } else {
+                0.0
+            },
+            froude: (self.gravity > 0.0 && self.start_height > 0.0)
+                .then(|| speed * speed / (self.gravity * self.start_height)),
+            muscle_work,
+            muscle_work_per_weight: (self.weight > 0.0).then(|| muscle_work / self.weight),
+            cost_of_transport: (self.weight > 0.0 && distance > 0.0)
+                .then(|| muscle_work / (self.weight * distance)),
+            peak_muscle_force: (self.weight > 0.0).then(|| self.peak_force / self.weight),
+        }
+    }
+}
