@@ -137,7 +137,7 @@ where
 mod tests {
     use super::*;
     use crate::config::{SelectionKind, Termination};
-    use crate::mutation::MutationRates;
+    use crate::mutation::{MutationRates, MutationScope};
     use crate::sampler::OpcodeSampler;
 
     fn small_config() -> GaConfig {
@@ -217,6 +217,7 @@ mod tests {
         let config = GaConfig {
             crossover_rate: 0.0,
             mutation: MutationRates {
+                per: MutationScope::Child,
                 insert: 0.0,
                 remove: 0.0,
                 replace: 0.0,
@@ -246,6 +247,7 @@ mod tests {
         let config = GaConfig {
             crossover_rate: 1.0,
             mutation: MutationRates {
+                per: MutationScope::Child,
                 insert: 0.0,
                 remove: 0.0,
                 replace: 0.0,
@@ -281,6 +283,7 @@ mod tests {
             population_size: 40,
             crossover_rate: 1.0,
             mutation: MutationRates {
+                per: MutationScope::Child,
                 insert: 1.0,
                 remove: 0.0,
                 replace: 0.5,
@@ -311,6 +314,7 @@ mod tests {
             population_size: 30,
             crossover_rate: 1.0,
             mutation: MutationRates {
+                per: MutationScope::Child,
                 insert: 0.0,
                 remove: 1.0,
                 replace: 0.0,

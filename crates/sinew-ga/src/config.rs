@@ -17,10 +17,11 @@ use crate::selection::{RankSelection, RouletteWheelSelection, Selection, Tournam
 )]
 #[serde(rename_all = "lowercase")]
 pub enum SelectionKind {
-    /// `"roulette"`: fitness-proportional, as in the paper, with `scaling` (default).
-    #[default]
+    /// `"roulette"`: fitness-proportional, as in the paper, with `scaling`.
     Roulette,
-    /// `"tournament"`: best of `tournament_size` uniform draws.
+    /// `"tournament"`: best of `tournament_size` uniform draws (default; see
+    /// `docs/evolution.md`, "Choosing the GA's defaults").
+    #[default]
     Tournament,
     /// `"rank"`: linear ranking, probability proportional to rank.
     Rank,
@@ -175,7 +176,8 @@ pub struct GaConfig {
     /// Best individuals copied unchanged into the next generation,
     /// `0..population_size`; default 2.
     pub elitism: usize,
-    /// Parent selection: `"roulette"`, `"tournament"` or `"rank"`; default `"roulette"`.
+    /// Parent selection: `"roulette"`, `"tournament"` or `"rank"`; default
+    /// `"tournament"` (measured to beat the paper's roulette; see `docs/evolution.md`).
     pub selection: SelectionKind,
     /// Fitness scaling for roulette selection: `"linear"` or `"none"`;
     /// default `"linear"`. Ignored by tournament and rank selection.
@@ -183,7 +185,7 @@ pub struct GaConfig {
     /// Linear scaling multiplier (best weight over mean weight), finite and
     /// `> 1`; default 1.2 (GALib's default).
     pub linear_scaling_multiplier: f64,
-    /// Contestants per tournament, `>= 1`; default 2. Used by tournament selection only.
+    /// Contestants per tournament, `>= 1`; default 3. Used by tournament selection only.
     pub tournament_size: usize,
     /// Probability that a selected pair is crossed, `0..=1`; default 0.9 (the
     /// paper: "usually 80% or more"). Uncrossed pairs are copied.
@@ -216,10 +218,10 @@ impl Default for GaConfig {
         Self {
             population_size: 60,
             elitism: 2,
-            selection: SelectionKind::Roulette,
+            selection: SelectionKind::Tournament,
             scaling: ScalingKind::Linear,
             linear_scaling_multiplier: 1.2,
-            tournament_size: 2,
+            tournament_size: 3,
             crossover_rate: 0.9,
             mutation: MutationRates::default(),
             min_length: 1,
@@ -342,8 +344,8 @@ mod tests {
         assert_eq!(c.validate(), Ok(()));
         assert_eq!(c.population_size, 60);
         assert_eq!(c.elitism, 2);
-        assert_eq!(c.selection, SelectionKind::Roulette);
-        assert_eq!(c.tournament_size, 2);
+        assert_eq!(c.selection, SelectionKind::Tournament);
+        assert_eq!(c.tournament_size, 3);
         assert_eq!(c.crossover_rate, 0.9);
         assert!(c.crossover_rate >= 0.8);
         assert_eq!(c.linear_scaling_multiplier, 1.2);

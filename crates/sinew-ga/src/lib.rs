@@ -105,7 +105,8 @@ pub use evolution::{Checkpoint, Evolution};
 pub use fitness::{compare_fitness, rank_order};
 pub use genome::{Genome, OpcodeGenome};
 pub use mutation::{
-    InsertMutation, MutationRates, Mutator, RemoveMutation, ReplaceMutation, SwapMutation,
+    InsertMutation, MutationRates, MutationScope, Mutator, RemoveMutation, ReplaceMutation,
+    SwapMutation,
 };
 pub use population::Population;
 pub use sampler::{GeneSampler, OpcodeSampler};

@@ -35,12 +35,29 @@ pub trait Mutator<G: Genome> {
         S: GeneSampler<G::Gene> + ?Sized;
 }
 
-/// Per-child probabilities of the four mutators, each in `0..=1`.
+/// What a mutation rate is a probability *per*: each child, or each op-code of a child.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MutationScope {
+    /// Each mutator fires at most once per child, with its rate (sinew's default).
+    #[default]
+    Child,
+    /// Each mutator gets one chance per op-code of the child (GALib's
+    /// per-gene rate): a child of `n` op-codes is hit `Binomial(n, rate)`
+    /// times by it, each time at a random point.
+    Opcode,
+}
+
+/// The probabilities of the four mutators, each in `0..=1`, per child or per op-code ([`MutationScope`]).
 ///
-/// The paper advises that mutation "rarely exceed 10%"; the defaults follow.
+/// The paper advises that mutation "rarely exceed 10%"; see
+/// `docs/evolution.md`, "What a mutation rate means", for what the defaults
+/// mean and how they were chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MutationRates {
+    /// What each rate is a probability per. Default [`MutationScope::Child`].
+    pub per: MutationScope,
     /// Probability of the constructive mutator (insert one random gene), `0..=1`, default 0.05.
     pub insert: f64,
     /// Probability of the destructive mutator (remove one gene), `0..=1`, default 0.05.
@@ -54,6 +71,7 @@ pub struct MutationRates {
 impl Default for MutationRates {
     fn default() -> Self {
         Self {
+            per: MutationScope::Child,
             insert: 0.05,
             remove: 0.05,
             replace: 0.1,
@@ -82,8 +100,10 @@ impl MutationRates {
     }
 
     /// Applies the mutators to one child in the fixed order insert, remove,
-    /// replace, swap. Each draws `rng.chance(rate)`, then (if it fires) the
-    /// mutator's own draws. Returns how many mutators applied (`0..=4`).
+    /// replace, swap. Per child, each draws `rng.chance(rate)` once, then (if
+    /// it fires) the mutator's own draws; per op-code, each draws
+    /// `rng.chance(rate)` once for every op-code the child has when that
+    /// mutator's turn comes. Returns how many mutations applied.
     pub fn apply<G, S>(
         &self,
         genome: &mut G,
@@ -96,17 +116,37 @@ impl MutationRates {
         S: GeneSampler<G::Gene> + ?Sized,
     {
         let mut applied = 0;
-        if rng.chance(self.insert) && InsertMutation.mutate(genome, bounds, sampler, rng) {
-            applied += 1;
-        }
-        if rng.chance(self.remove) && RemoveMutation.mutate(genome, bounds, sampler, rng) {
-            applied += 1;
-        }
-        if rng.chance(self.replace) && ReplaceMutation.mutate(genome, bounds, sampler, rng) {
-            applied += 1;
-        }
-        if rng.chance(self.swap) && SwapMutation.mutate(genome, bounds, sampler, rng) {
-            applied += 1;
+        applied += self.chances(self.insert, &InsertMutation, genome, bounds, sampler, rng);
+        applied += self.chances(self.remove, &RemoveMutation, genome, bounds, sampler, rng);
+        applied += self.chances(self.replace, &ReplaceMutation, genome, bounds, sampler, rng);
+        applied += self.chances(self.swap, &SwapMutation, genome, bounds, sampler, rng);
+        applied
+    }
+
+    /// One mutator's chances on one child: once per child, or once per op-code.
+    fn chances<G, S, M>(
+        &self,
+        rate: f64,
+        mutator: &M,
+        genome: &mut G,
+        bounds: LengthBounds,
+        sampler: &S,
+        rng: &mut SinewRng,
+    ) -> u32
+    where
+        G: Genome,
+        S: GeneSampler<G::Gene> + ?Sized,
+        M: Mutator<G>,
+    {
+        let tries = match self.per {
+            MutationScope::Child => 1,
+            MutationScope::Opcode => genome.len(),
+        };
+        let mut applied = 0;
+        for _ in 0..tries {
+            if rng.chance(rate) && mutator.mutate(genome, bounds, sampler, rng) {
+                applied += 1;
+            }
         }
         applied
     }
@@ -132,6 +172,7 @@ mod tests {
     #[test]
     fn certain_rates_apply_in_order() {
         let rates = MutationRates {
+            per: MutationScope::Child,
             insert: 1.0,
             remove: 1.0,
             replace: 1.0,
@@ -156,6 +197,7 @@ mod tests {
     #[test]
     fn zero_rates_change_nothing_and_draw_nothing() {
         let rates = MutationRates {
+            per: MutationScope::Child,
             insert: 0.0,
             remove: 0.0,
             replace: 0.0,
@@ -175,6 +217,7 @@ mod tests {
     #[test]
     fn rates_fire_at_their_frequency() {
         let rates = MutationRates {
+            per: MutationScope::Child,
             insert: 0.0,
             remove: 0.0,
             replace: 0.1,
@@ -212,5 +255,41 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    #[test]
+    fn per_opcode_rates_give_each_opcode_a_chance() {
+        // A replace rate of 1 per op-code replaces as many times as there are op-codes;
+        // per child it replaces once.
+        let per_opcode = MutationRates {
+            per: MutationScope::Opcode,
+            insert: 0.0,
+            remove: 0.0,
+            replace: 1.0,
+            swap: 0.0,
+        };
+        let per_child = MutationRates {
+            per: MutationScope::Child,
+            ..per_opcode
+        };
+        let bounds = LengthBounds::default();
+        let mut rng = SinewRng::from_seed(3);
+        let mut g: Vec<u32> = (0..40).collect();
+        assert_eq!(per_opcode.apply(&mut g, bounds, &gene, &mut rng), 40);
+        assert_eq!(per_child.apply(&mut g, bounds, &gene, &mut rng), 1);
+        // A small per-op-code rate hits a long child about rate × length times.
+        let rare = MutationRates {
+            replace: 0.01,
+            ..per_opcode
+        };
+        let mut total = 0;
+        for _ in 0..1000 {
+            let mut g: Vec<u32> = (0..50).collect();
+            total += rare.apply(&mut g, bounds, &gene, &mut rng);
+        }
+        assert!(
+            (400..600).contains(&total),
+            "expected about 500, got {total}"
+        );
     }
 }
