@@ -211,6 +211,12 @@ test("sinew serve in a real browser", { timeout: 180000 }, async (t) => {
       await scrubTo(0);
       assert.match(await page.locator("#time").innerText(), /^0\.00 \//);
       assert.match(await page.locator("#distance").innerText(), /^-?0\.000 m$/);
+      // The motion measures of the whole replay.
+      const motion = await page.locator("#motion").innerText();
+      for (const label of ["max tilt", "turns", "airborne", "Froude", "cost of transport"]) {
+        assert.ok(motion.includes(label), `the motion readout shows ${label}: ${motion}`);
+      }
+      assert.match(motion, /\d+\.\d°/);
       // Another generation.
       await page.locator("#generation").selectOption("0");
       await page.waitForFunction(() => document.getElementById("dl-program").href.includes("/generations/0/"));

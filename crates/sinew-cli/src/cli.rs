@@ -58,6 +58,13 @@ pub enum Command {
             allow_negative_numbers = true
         )]
         seconds: f64,
+        /// Score the run as this task would (walk, jump or climb): applies the
+        /// task's upright gate and prints its fitness.
+        #[arg(long, value_parser = ["walk", "jump", "climb"])]
+        task: Option<String>,
+        /// The task's scoring (with --task).
+        #[command(flatten)]
+        scoring: ScoringArgs,
         /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
@@ -187,7 +194,8 @@ pub struct EvolveArgs {
     /// Continue a stored run from its last checkpoint, with its stored settings.
     #[arg(long, value_name = "RUN_ID", conflicts_with_all = [
         "creature", "task", "population", "generations", "target", "seconds", "seed",
-        "crossover", "mutation", "selection", "elitism", "config",
+        "crossover", "mutation", "selection", "elitism", "config", "max_tilt", "max_froude",
+        "effort", "target_speed",
     ])]
     pub resume: Option<String>,
     /// What to evolve for: walk (looped, fitness = distance, m), jump (played once, fitness = peak height gain, m) or climb (looped, fitness = final height gain, m).
@@ -202,9 +210,12 @@ pub struct EvolveArgs {
     /// Stop early once the best fitness reaches this value (m).
     #[arg(long, allow_negative_numbers = true)]
     pub target: Option<f64>,
-    /// Simulated seconds per evaluation. Default 5 for walk, 3 for jump.
+    /// Simulated seconds per evaluation. Default 5 for walk and climb, 3 for jump.
     #[arg(long, short = 's', allow_negative_numbers = true)]
     pub seconds: Option<f64>,
+    /// The upright gate, effort term and speed target.
+    #[command(flatten)]
+    pub scoring: ScoringArgs,
     /// Seed of the run's random generator; the same seed gives the same run. Default 1.
     #[arg(long)]
     pub seed: Option<u64>,
@@ -217,7 +228,7 @@ pub struct EvolveArgs {
     /// Probability of each of the four mutators per child, 0..=1 (sets all four). Defaults 0.05 to 0.1.
     #[arg(long, allow_negative_numbers = true)]
     pub mutation: Option<f64>,
-    /// Parent selection: roulette (fitness-proportional, the paper's), tournament or rank.
+    /// Parent selection: tournament (best of 3, the default), roulette (fitness-proportional, the paper's) or rank.
     #[arg(long, value_parser = ["roulette", "tournament", "rank"])]
     pub selection: Option<String>,
     /// Best programs copied unchanged into the next generation. Default 2.
@@ -238,6 +249,30 @@ pub struct EvolveArgs {
     /// No progress output.
     #[arg(long, short = 'q')]
     pub quiet: bool,
+}
+
+/// How a task judges a run beyond distance or height (see docs/evolution.md, "Believable gaits").
+#[derive(Debug, Default, clap::Args)]
+pub struct ScoringArgs {
+    /// Upright gate: the run ends the moment the body tilts past DEG degrees
+    /// (a walk scores its distance then, a jump scores 0). `off` for wheels,
+    /// rollers and climbers. Default 60 for walk and jump, off for climb.
+    #[arg(long, value_name = "DEG|off", allow_negative_numbers = true)]
+    pub max_tilt: Option<String>,
+    /// Froude limit F (walk): a walk faster than Froude number F (speed² /
+    /// (g × starting height of the centre of mass)) earns only the distance
+    /// it would cover at F. `off` for runners. Default 0.5.
+    #[arg(long, value_name = "F|off", allow_negative_numbers = true)]
+    pub max_froude: Option<String>,
+    /// Effort weight W >= 0: fitness minus W × (muscle work / body weight, m),
+    /// so that of two equal gaits the economical one wins. Default 0.1 for
+    /// walk (a gait with a cost of transport of 10 scores nothing), 0 otherwise.
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    pub effort: Option<f64>,
+    /// Speed target V (m/s, walk and climb): progress beyond V × time earns
+    /// nothing, for a stroll or a trot instead of a sprint. Default none.
+    #[arg(long, value_name = "V", allow_negative_numbers = true)]
+    pub target_speed: Option<f64>,
 }
 
 /// `sinew bench ...`

@@ -214,11 +214,15 @@ fn the_best_program_plays_back_to_the_reported_fitness_and_exports() {
             .arg(inchworm())
             .arg("--program")
             .arg(&best)
-            .args(["--seconds", "0.5", "--json"]),
+            .args(["--seconds", "0.5", "--task", "walk", "--json"]),
     ));
     assert_eq!(
-        played["displacement"], result["best_fitness"],
-        "sinew run reproduces the fitness exactly"
+        played["fitness"], result["best_fitness"],
+        "sinew run --task reproduces the fitness exactly"
+    );
+    assert_eq!(
+        played["motion"], result["best_motion"],
+        "and the motion measures"
     );
 
     // runs list / show / export.
@@ -319,6 +323,13 @@ fn bad_settings_are_refused_before_any_work() {
     expect_refusal(&["--selection", "lottery"], "lottery");
     expect_refusal(&["--elitism", "60"], "elitism");
     expect_refusal(&["--seconds", "0"], "seconds");
+    expect_refusal(&["--max-tilt", "sideways"], "--max-tilt");
+    expect_refusal(&["--max-tilt", "-5"], "max_tilt");
+    expect_refusal(&["--max-froude", "0"], "max_froude");
+    expect_refusal(&["--effort", "-1"], "effort");
+    expect_refusal(&["--target-speed", "0"], "target_speed");
+    expect_refusal(&["--task", "jump", "--target-speed", "1"], "not to jump");
+    expect_refusal(&["--task", "climb", "--max-froude", "1"], "walk only");
     expect_refusal(
         &["--config", "/nonexistent/run.toml"],
         "could not read config file",

@@ -31,7 +31,7 @@ pub use physics::{LANE_WIDTH, LaneBuffers, Simulation};
 pub use playback::{GameTick, Playback, RunReport, play, steps_for_seconds};
 pub use program::{Program, ProgramError};
 pub use task::{
-    BadTiltGate, Climb, DEFAULT_EFFORT, DEFAULT_MAX_TILT_DEG, Evaluation, Evaluator, Jump, Scoring,
-    Task, TaskKind, TiltGate, UNSTABLE_FITNESS, UnknownTask, Walk, evaluate,
+    BadLimit, Climb, DEFAULT_EFFORT, DEFAULT_MAX_FROUDE, DEFAULT_MAX_TILT_DEG, Evaluation,
+    Evaluator, Jump, Limit, Scoring, Task, TaskKind, UNSTABLE_FITNESS, UnknownTask, Walk, evaluate,
 };
 pub use vec2::{Vec2, signed_angle, wrap_angle};

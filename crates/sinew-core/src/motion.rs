@@ -12,8 +12,10 @@
 //! (cosine, sine) pair of its best-fit angle, its winding counted where that
 //! pair crosses the negative x axis, and `atan2` is called only when the
 //! tilt may have grown past its largest so far. Muscle work uses the force
-//! and length (or torque and angle) the step itself recorded, one step
-//! later, so it needs no square root or `atan2` of its own.
+//! and length (or torque and angle) the steps themselves recorded at their
+//! start: the work of a step is known at the start of the next one (the
+//! trapezoid rule between the two), so it needs no square root or `atan2`
+//! of its own.
 
 use core::f64::consts::TAU;
 
@@ -198,7 +200,9 @@ impl MotionTracker {
         let (forces, lengths) = (sim.spring_forces(), sim.spring_lengths());
         for i in 0..forces.len() {
             if !first {
-                let work = self.last_force[i] * (lengths[i] - self.last_length[i]);
+                // The trapezoid rule over the last step, whose two ends this and the previous step saw.
+                let force = 0.5 * (self.last_force[i] + forces[i]);
+                let work = force * (lengths[i] - self.last_length[i]);
                 if work > 0.0 {
                     self.muscle_work += work;
                 }
@@ -210,7 +214,8 @@ impl MotionTracker {
         let (torques, angles) = (sim.torsion_torques(), sim.torsion_angles());
         for i in 0..torques.len() {
             if !first {
-                let work = self.last_torque[i] * wrap_angle(angles[i] - self.last_angle[i]);
+                let torque = 0.5 * (self.last_torque[i] + torques[i]);
+                let work = torque * wrap_angle(angles[i] - self.last_angle[i]);
                 if work > 0.0 {
                     self.muscle_work += work;
                 }
@@ -224,7 +229,8 @@ impl MotionTracker {
     }
 
     /// The work of the last step, whose end is the current pose: the one
-    /// piece [`MotionTracker::after_step`] has not counted yet.
+    /// piece [`MotionTracker::after_step`] has not counted yet (with the
+    /// force at its start only, since the force at its end is never computed).
     fn last_step_work(&self, sim: &Simulation) -> f64 {
         if self.steps == 0 {
             return 0.0;
@@ -290,5 +296,87 @@ impl MotionTracker {
                 .then(|| muscle_work / (self.weight * distance)),
             peak_muscle_force: (self.weight > 0.0).then(|| self.peak_force / self.weight),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use core::f64::consts::PI;
+
+    use super::MotionTracker;
+    use crate::creature::Creature;
+    use crate::physics::Simulation;
+    use crate::vec2::Vec2;
+
+    /// An L-shaped body of unequal masses (its best-fit angle is well defined).
+    fn body() -> Creature {
+        Creature::from_toml(
+            "name = \"ell\"\n\
+             [[particle]]\nname = \"a\"\nposition = [0.0, 0.5]\nmass = 1.0\n\
+             [[particle]]\nname = \"b\"\nposition = [0.4, 0.5]\nmass = 2.0\n\
+             [[particle]]\nname = \"c\"\nposition = [0.4, 0.9]\nmass = 0.5\n",
+        )
+        .expect("valid")
+    }
+
+    /// The body's rest pose turned by `angle` about its centre of mass and moved by `shift`.
+    fn turned(creature: &Creature, angle: f64, shift: Vec2) -> Vec<Vec2> {
+        let sim = Simulation::new(creature);
+        let c = sim.center_of_mass();
+        let (cos, sin) = (angle.cos(), angle.sin());
+        creature
+            .particles()
+            .iter()
+            .map(|p| {
+                let r = p.position - c;
+                c + shift + Vec2::new(cos * r.x - sin * r.y, sin * r.x + cos * r.y)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_rigid_turn_by_a_known_angle_is_measured_exactly() {
+        let creature = body();
+        let sim = Simulation::new(&creature);
+        for degrees in [-170.0, -30.0, 0.0, 12.5, 90.0, 179.0] {
+            let mut tracker = MotionTracker::new(&creature, &sim);
+            // Turn there in 50 small steps while drifting sideways and up.
+            for k in 1..=50 {
+                let f = f64::from(k) / 50.0;
+                let angle = f64::to_radians(degrees) * f;
+                tracker.track_rotation(&turned(&creature, angle, Vec2::new(3.0 * f, 0.2 * f)));
+            }
+            assert!(
+                (tracker.rotation().to_degrees() - degrees).abs() < 1e-9,
+                "{degrees}: {}",
+                tracker.rotation().to_degrees()
+            );
+            assert!((tracker.max_tilt().to_degrees() - f64::abs(degrees)).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_cartwheel_is_one_turn_and_back_again_is_none() {
+        let creature = body();
+        let sim = Simulation::new(&creature);
+        let mut tracker = MotionTracker::new(&creature, &sim);
+        // One full clockwise turn (a cartwheel to the right) in 200 steps...
+        for k in 1..=200 {
+            let angle = -2.0 * PI * f64::from(k) / 200.0;
+            tracker.track_rotation(&turned(
+                &creature,
+                angle,
+                Vec2::new(0.01 * f64::from(k), 0.0),
+            ));
+        }
+        assert!((tracker.rotation() / (2.0 * PI) + 1.0).abs() < 1e-12);
+        assert!((tracker.max_tilt().to_degrees() - 360.0).abs() < 1e-9);
+        // ... then one and a quarter turns back: the largest tilt stays 360°.
+        for k in 1..=250 {
+            let angle = -2.0 * PI + 2.0 * PI * f64::from(k) / 200.0;
+            tracker.track_rotation(&turned(&creature, angle, Vec2::ZERO));
+        }
+        assert!((tracker.rotation().to_degrees() - 90.0).abs() < 1e-9);
+        assert!((tracker.max_tilt().to_degrees() - 360.0).abs() < 1e-9);
     }
 }

@@ -49,81 +49,81 @@ pub trait Task: Send + Sync + fmt::Debug {
     fn fitness_description(&self) -> &'static str;
 }
 
-/// The upright gate of a task: the largest tilt a run may reach.
+/// A limit of a task's scoring (the upright gate, the Froude limit): a number, or off.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum TiltGate {
-    /// No gate: for wheels, rollers and climbers that turn on purpose.
+pub enum Limit {
+    /// No limit: for wheels, rollers and climbers that turn on purpose, or runners.
     Off,
-    /// The run ends the moment the body tilts past this many degrees, `(0, 3600]`.
-    Degrees(f64),
+    /// The limit, in the unit of the setting (degrees for the gate, none for Froude).
+    At(f64),
 }
 
-impl TiltGate {
-    /// The gate in degrees, `None` when off.
+impl Limit {
+    /// The limit's value, `None` when off.
     #[must_use]
-    pub fn degrees(self) -> Option<f64> {
+    pub fn value(self) -> Option<f64> {
         match self {
             Self::Off => None,
-            Self::Degrees(d) => Some(d),
+            Self::At(v) => Some(v),
         }
     }
 }
 
-impl fmt::Display for TiltGate {
+impl fmt::Display for Limit {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Off => f.write_str("off"),
-            Self::Degrees(d) => write!(f, "{d}"),
+            Self::At(d) => write!(f, "{d}"),
         }
     }
 }
 
-/// A tilt gate that is neither `off` nor a number of degrees.
+/// A limit that is neither `off` nor a number.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("`{0}` is not a tilt gate; give a number of degrees (e.g. 60) or `off`")]
-pub struct BadTiltGate(pub String);
+#[error("`{0}` is neither a number nor `off`")]
+pub struct BadLimit(pub String);
 
-impl FromStr for TiltGate {
-    type Err = BadTiltGate;
+impl FromStr for Limit {
+    type Err = BadLimit;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let word = s.trim();
         if word.eq_ignore_ascii_case("off") {
             return Ok(Self::Off);
         }
         word.parse::<f64>()
-            .map(Self::Degrees)
-            .map_err(|_| BadTiltGate(s.to_owned()))
+            .map(Self::At)
+            .map_err(|_| BadLimit(s.to_owned()))
     }
 }
 
-impl Serialize for TiltGate {
+impl Serialize for Limit {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         match self {
             Self::Off => serializer.serialize_str("off"),
-            Self::Degrees(d) => serializer.serialize_f64(*d),
+            Self::At(d) => serializer.serialize_f64(*d),
         }
     }
 }
 
-impl<'de> Deserialize<'de> for TiltGate {
+impl<'de> Deserialize<'de> for Limit {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         struct Visitor;
         impl serde::de::Visitor<'_> for Visitor {
-            type Value = TiltGate;
+            type Value = Limit;
             fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                f.write_str("a number of degrees or \"off\"")
+                f.write_str("a number or \"off\"")
             }
-            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<TiltGate, E> {
-                Ok(TiltGate::Degrees(v))
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Limit, E> {
+                Ok(Limit::At(v))
             }
-            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<TiltGate, E> {
-                Ok(TiltGate::Degrees(v as f64))
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Limit, E> {
+                Ok(Limit::At(v as f64))
             }
-            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<TiltGate, E> {
-                Ok(TiltGate::Degrees(v as f64))
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Limit, E> {
+                Ok(Limit::At(v as f64))
             }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<TiltGate, E> {
-                v.parse().map_err(|e: BadTiltGate| E::custom(e))
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Limit, E> {
+                v.parse().map_err(|e: BadLimit| E::custom(e))
             }
         }
         deserializer.deserialize_any(Visitor)
@@ -134,10 +134,16 @@ impl<'de> Deserialize<'de> for TiltGate {
 /// gate, the effort term and the speed target. See `docs/evolution.md`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Scoring {
-    /// The upright gate. Default: [`DEFAULT_MAX_TILT_DEG`] for walk and jump, off for climb.
-    pub max_tilt: TiltGate,
+    /// The upright gate, degrees: the run ends the moment the body tilts
+    /// past it. Default: [`DEFAULT_MAX_TILT_DEG`] for walk and jump, off for climb.
+    pub max_tilt: Limit,
+    /// Walk: the largest Froude number that earns distance, `> 0`: a walk
+    /// faster than the Froude number `F` scores the distance it would have
+    /// covered at `F`. Default [`DEFAULT_MAX_FROUDE`] for walk, off otherwise.
+    pub max_froude: Limit,
     /// Metres of fitness lost per metre of `muscle_work_per_weight` (the
-    /// muscles' positive work over the body's weight), `>= 0`. Default [`DEFAULT_EFFORT`].
+    /// muscles' positive work over the body's weight), `>= 0`. Default
+    /// [`DEFAULT_EFFORT`] for walk, 0 otherwise.
     pub effort: f64,
     /// Walk and climb: progress beyond this speed times the time played
     /// earns nothing, m/s, `> 0`. Default `None` (no target).
@@ -146,13 +152,16 @@ pub struct Scoring {
 
 /// The default upright gate of walk and jump, degrees.
 pub const DEFAULT_MAX_TILT_DEG: f64 = 60.0;
-/// The default effort weight: no effort term.
-pub const DEFAULT_EFFORT: f64 = 0.0;
+/// The default effort weight of walk: a gait whose cost of transport is 10 scores nothing.
+pub const DEFAULT_EFFORT: f64 = 0.1;
+/// The default Froude limit of walk: animals change from walking to running near 0.5.
+pub const DEFAULT_MAX_FROUDE: f64 = 0.5;
 
 impl Scoring {
     /// The paper's scoring: no gate, no effort term, no speed target.
     pub const PAPER: Self = Self {
-        max_tilt: TiltGate::Off,
+        max_tilt: Limit::Off,
+        max_froude: Limit::Off,
         effort: 0.0,
         target_speed: None,
     };
@@ -165,6 +174,18 @@ impl Scoring {
             None => progress,
         };
         capped - self.effort_cost(report)
+    }
+
+    /// Walk's progress: the displacement, scaled down to the distance it
+    /// would have covered at the Froude limit when it went faster. (Distance
+    /// is proportional to speed and the Froude number to its square, so at
+    /// `F` instead of `f` it is `d·√(F/f)`.)
+    fn walked(&self, report: &RunReport) -> f64 {
+        let d = report.displacement;
+        match (self.max_froude, report.motion.froude) {
+            (Limit::At(limit), Some(froude)) if froude > limit => d * (limit / froude).sqrt(),
+            _ => d,
+        }
     }
 
     /// `effort × muscle work per weight`, m (0 without weight).
@@ -221,7 +242,7 @@ impl Task for Climb {
         self.seconds
     }
     fn tilt_gate(&self) -> Option<f64> {
-        self.scoring.max_tilt.degrees()
+        self.scoring.max_tilt.value()
     }
     fn fitness(&self, report: &RunReport) -> f64 {
         unless_unstable(report, self.scoring.progress(report, report.height_gain))
@@ -242,10 +263,11 @@ impl Task for Walk {
         self.seconds
     }
     fn tilt_gate(&self) -> Option<f64> {
-        self.scoring.max_tilt.degrees()
+        self.scoring.max_tilt.value()
     }
     fn fitness(&self, report: &RunReport) -> f64 {
-        unless_unstable(report, self.scoring.progress(report, report.displacement))
+        let walked = self.scoring.walked(report);
+        unless_unstable(report, self.scoring.progress(report, walked))
     }
     fn fitness_description(&self) -> &'static str {
         "horizontal displacement of the centre of mass after the evaluation time (or when the body tilted past the gate), m (program looped)"
@@ -263,7 +285,7 @@ impl Task for Jump {
         self.seconds
     }
     fn tilt_gate(&self) -> Option<f64> {
-        self.scoring.max_tilt.degrees()
+        self.scoring.max_tilt.value()
     }
     fn fitness(&self, report: &RunReport) -> f64 {
         let peak = if report.tilted_at.is_some() {
@@ -303,18 +325,24 @@ impl TaskKind {
         }
     }
 
-    /// The default scoring of this task: a [`DEFAULT_MAX_TILT_DEG`] gate for
-    /// walk and jump (none for climb, whose climbers turn to face a wall),
-    /// [`DEFAULT_EFFORT`], no speed target.
+    /// The default scoring of this task. Walk: a [`DEFAULT_MAX_TILT_DEG`]
+    /// gate, a [`DEFAULT_MAX_FROUDE`] Froude limit and a [`DEFAULT_EFFORT`]
+    /// effort weight. Jump: the gate only. Climb: nothing (its climbers turn
+    /// to face a wall). No task has a speed target by default.
     #[must_use]
     pub fn default_scoring(self) -> Scoring {
-        Scoring {
-            max_tilt: match self {
-                Self::Walk | Self::Jump => TiltGate::Degrees(DEFAULT_MAX_TILT_DEG),
-                Self::Climb => TiltGate::Off,
+        match self {
+            Self::Walk => Scoring {
+                max_tilt: Limit::At(DEFAULT_MAX_TILT_DEG),
+                max_froude: Limit::At(DEFAULT_MAX_FROUDE),
+                effort: DEFAULT_EFFORT,
+                target_speed: None,
             },
-            effort: DEFAULT_EFFORT,
-            target_speed: None,
+            Self::Jump => Scoring {
+                max_tilt: Limit::At(DEFAULT_MAX_TILT_DEG),
+                ..Scoring::PAPER
+            },
+            Self::Climb => Scoring::PAPER,
         }
     }
 

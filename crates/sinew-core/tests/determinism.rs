@@ -91,7 +91,7 @@ fn program() -> Program {
 const GOLDEN_HASH_PAPER: u64 = 0x56f8_c05b_ce0c_319e;
 
 /// The same with today's default muscles (`CRITTER` as written).
-const GOLDEN_HASH: u64 = 0x8113_6b89_47b9_7c44;
+const GOLDEN_HASH: u64 = 0x55ac_1e87_64d5_916c;
 
 #[test]
 fn repeated_runs_are_bit_identical() {

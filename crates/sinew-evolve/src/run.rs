@@ -153,8 +153,7 @@ pub fn start(
         .map_err(sinew_ga::GaError::from)?;
     let pool = thread_pool(settings.threads)?;
     // Store the resolved settings, so a resume never depends on today's defaults.
-    let mut resolved = settings.clone();
-    resolved.seconds = Some(settings.resolved_seconds());
+    let resolved = settings.resolved();
     let settings_json =
         serde_json::to_string(&resolved).map_err(|e| EvolveError::NotResumable {
             run_id: RunId(0),
@@ -235,7 +234,7 @@ fn drive(
     pool: &rayon::ThreadPool,
     observer: &mut dyn Observer,
 ) -> Result<Outcome, EvolveError> {
-    let task: Box<dyn Task> = settings.task.build(settings.seconds);
+    let task: Box<dyn Task> = settings.build_task();
     let last_generation = settings.ga.termination.max_generations;
     observer.started(
         run_id,

@@ -1,19 +1,25 @@
 //! Every setting of an evolution run, with defaults that work on every example creature.
 
 use serde::{Deserialize, Serialize};
-use sinew_core::TaskKind;
+use sinew_core::{Limit, Scoring, TaskKind};
 use sinew_ga::{GaConfig, GaConfigError};
 
 /// Most threads a run may ask for.
 pub const MAX_THREADS: usize = 1024;
 /// Longest evaluation time, s.
 pub const MAX_SECONDS: f64 = 3600.0;
+/// Largest tilt gate, degrees (ten full turns).
+pub const MAX_TILT_DEG: f64 = 3600.0;
 
 /// The settings of one run. As TOML (`sinew evolve --config FILE`):
 ///
 /// ```toml
-/// task = "walk"        # walk | jump
-/// seconds = 5.0        # evaluation time; default 5 for walk, 3 for jump
+/// task = "walk"        # walk | jump | climb
+/// seconds = 5.0        # evaluation time; default 5 for walk and climb, 3 for jump
+/// max_tilt = 60.0      # upright gate, degrees, or "off"; default 60 (walk, jump), off (climb)
+/// max_froude = 0.5     # walk: no distance is earned beyond this Froude number, or "off"
+/// effort = 0.1         # walk: fitness lost per metre of muscle work per body weight
+/// target_speed = 0.5   # m/s; progress beyond it earns nothing (walk, climb)
 /// seed = 1
 /// threads = 0          # 0 = one per core; never changes the result
 ///
@@ -30,6 +36,17 @@ pub struct EvolveSettings {
     pub task: TaskKind,
     /// Simulated time of one evaluation, s, `(0, 3600]`. Default: the task's (5 s walk, 3 s jump).
     pub seconds: Option<f64>,
+    /// The upright gate: degrees `(0, 3600]`, or off. Default: the task's
+    /// ([`TaskKind::default_scoring`]: 60° for walk and jump, off for climb).
+    pub max_tilt: Option<Limit>,
+    /// Walk's Froude limit: `> 0`, or off. Default: the task's (0.5 for walk, off otherwise).
+    pub max_froude: Option<Limit>,
+    /// The effort weight, `>= 0`: fitness lost per metre of muscle work per
+    /// body weight. Default: the task's (0.1 for walk, 0 otherwise).
+    pub effort: Option<f64>,
+    /// The speed target of walk and climb, m/s, `> 0`: progress beyond it
+    /// times the time played earns nothing. Default none.
+    pub target_speed: Option<f64>,
     /// Seed of the run's one random generator, any `u64`. Default 1.
     pub seed: u64,
     /// Worker threads, `0..=1024`; 0 means one per core. Default 0. The result is the same for every value.
@@ -43,6 +60,10 @@ impl Default for EvolveSettings {
         Self {
             task: TaskKind::Walk,
             seconds: None,
+            max_tilt: None,
+            max_froude: None,
+            effort: None,
+            target_speed: None,
             seed: 1,
             threads: 0,
             ga: GaConfig::default(),
@@ -59,6 +80,20 @@ pub enum SettingsError {
     /// `seconds` is out of range.
     #[error("seconds is {0}, but it must be greater than 0 and at most {MAX_SECONDS}")]
     Seconds(f64),
+    /// `max_tilt` is out of range.
+    #[error(
+        "max_tilt is {0} degrees, but it must be greater than 0 and at most {MAX_TILT_DEG}, or \"off\""
+    )]
+    MaxTilt(f64),
+    /// `max_froude` is out of range or set for a task other than walk.
+    #[error("{0}")]
+    MaxFroude(String),
+    /// `effort` is out of range.
+    #[error("effort is {0}, but it must be a finite number, 0 or more")]
+    Effort(f64),
+    /// `target_speed` is out of range or set for a task that has none.
+    #[error("{0}")]
+    TargetSpeed(String),
     /// `threads` is out of range.
     #[error("threads is {0}, but it must be from 0 (one per core) to {MAX_THREADS}")]
     Threads(usize),
@@ -90,6 +125,41 @@ impl EvolveSettings {
         self.seconds.unwrap_or_else(|| self.task.default_seconds())
     }
 
+    /// The task's scoring: each setting given, else the task's default.
+    #[must_use]
+    pub fn scoring(&self) -> Scoring {
+        let default = self.task.default_scoring();
+        Scoring {
+            max_tilt: self.max_tilt.unwrap_or(default.max_tilt),
+            max_froude: self.max_froude.unwrap_or(default.max_froude),
+            effort: self.effort.unwrap_or(default.effort),
+            target_speed: self.target_speed.or(default.target_speed),
+        }
+    }
+
+    /// These settings with every default made explicit (evaluation time,
+    /// gate, effort), as a run stores them so that a resume never depends on
+    /// a later version's defaults.
+    #[must_use]
+    pub fn resolved(&self) -> Self {
+        let scoring = self.scoring();
+        Self {
+            seconds: Some(self.resolved_seconds()),
+            max_tilt: Some(scoring.max_tilt),
+            max_froude: Some(scoring.max_froude),
+            effort: Some(scoring.effort),
+            target_speed: scoring.target_speed,
+            ..self.clone()
+        }
+    }
+
+    /// The task these settings evolve for, with its time and scoring.
+    #[must_use]
+    pub fn build_task(&self) -> Box<dyn sinew_core::Task> {
+        self.task
+            .build_with(Some(self.resolved_seconds()), self.scoring())
+    }
+
     /// Checks every setting against its range.
     ///
     /// # Errors
@@ -98,6 +168,41 @@ impl EvolveSettings {
         let s = self.resolved_seconds();
         if !(s.is_finite() && s > 0.0 && s <= MAX_SECONDS) {
             return Err(SettingsError::Seconds(s));
+        }
+        let scoring = self.scoring();
+        if let Limit::At(d) = scoring.max_tilt {
+            if !(d > 0.0 && d <= MAX_TILT_DEG) {
+                return Err(SettingsError::MaxTilt(d));
+            }
+        }
+        if let Limit::At(f) = scoring.max_froude {
+            if !(f.is_finite() && f > 0.0) {
+                return Err(SettingsError::MaxFroude(format!(
+                    "max_froude is {f}, but it must be greater than 0, or \"off\""
+                )));
+            }
+            if self.task != TaskKind::Walk {
+                return Err(SettingsError::MaxFroude(format!(
+                    "max_froude applies to walk only, not to {}; remove it",
+                    self.task
+                )));
+            }
+        }
+        if !(scoring.effort.is_finite() && scoring.effort >= 0.0) {
+            return Err(SettingsError::Effort(scoring.effort));
+        }
+        if let Some(v) = scoring.target_speed {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(SettingsError::TargetSpeed(format!(
+                    "target_speed is {v} m/s, but it must be greater than 0"
+                )));
+            }
+            if self.task == TaskKind::Jump {
+                return Err(SettingsError::TargetSpeed(
+                    "target_speed applies to walk and climb, not to jump (a jump has no speed); remove it"
+                        .to_owned(),
+                ));
+            }
         }
         if self.threads > MAX_THREADS {
             return Err(SettingsError::Threads(self.threads));
@@ -157,5 +262,80 @@ mod tests {
         let mut bad = EvolveSettings::default();
         bad.ga.population_size = 0;
         assert!(matches!(bad.validate(), Err(SettingsError::Ga(_))));
+    }
+
+    #[test]
+    fn scoring_settings_resolve_to_the_tasks_defaults_and_are_checked() {
+        let walk = EvolveSettings::default();
+        assert_eq!(walk.scoring(), TaskKind::Walk.default_scoring());
+        let resolved = walk.resolved();
+        assert_eq!(resolved.max_tilt, Some(Limit::At(60.0)));
+        assert_eq!(resolved.max_froude, Some(Limit::At(0.5)));
+        assert_eq!(resolved.effort, Some(0.1));
+        assert_eq!(resolved.scoring(), walk.scoring());
+        let climb = EvolveSettings {
+            task: TaskKind::Climb,
+            ..EvolveSettings::default()
+        };
+        assert_eq!(climb.scoring(), Scoring::PAPER);
+
+        let toml = EvolveSettings::from_toml("max_tilt = \"off\"\nmax_froude = 2\neffort = 0.5\n")
+            .expect("valid");
+        assert_eq!(toml.max_tilt, Some(Limit::Off));
+        assert_eq!(toml.max_froude, Some(Limit::At(2.0)));
+        let text = toml::to_string(&toml.resolved()).expect("serializes");
+        assert_eq!(
+            EvolveSettings::from_toml(&text).expect("reads back"),
+            toml.resolved()
+        );
+        let e = EvolveSettings::from_toml("max_tilt = \"sideways\"\n").expect_err("not a limit");
+        assert!(e.to_string().contains("sideways"), "{e}");
+
+        let with = |f: fn(&mut EvolveSettings)| {
+            let mut s = EvolveSettings::default();
+            f(&mut s);
+            s.validate()
+        };
+        assert!(matches!(
+            with(|s| s.max_tilt = Some(Limit::At(0.0))),
+            Err(SettingsError::MaxTilt(_))
+        ));
+        assert!(matches!(
+            with(|s| s.max_tilt = Some(Limit::At(f64::NAN))),
+            Err(SettingsError::MaxTilt(_))
+        ));
+        assert!(matches!(
+            with(|s| s.max_froude = Some(Limit::At(-1.0))),
+            Err(SettingsError::MaxFroude(_))
+        ));
+        assert!(matches!(
+            with(|s| s.effort = Some(-0.1)),
+            Err(SettingsError::Effort(_))
+        ));
+        assert!(matches!(
+            with(|s| s.effort = Some(f64::INFINITY)),
+            Err(SettingsError::Effort(_))
+        ));
+        assert!(matches!(
+            with(|s| s.target_speed = Some(0.0)),
+            Err(SettingsError::TargetSpeed(_))
+        ));
+        let jump = |f: fn(&mut EvolveSettings)| {
+            let mut s = EvolveSettings {
+                task: TaskKind::Jump,
+                ..EvolveSettings::default()
+            };
+            f(&mut s);
+            s.validate()
+        };
+        assert!(matches!(
+            jump(|s| s.target_speed = Some(1.0)),
+            Err(SettingsError::TargetSpeed(_))
+        ));
+        assert!(matches!(
+            jump(|s| s.max_froude = Some(Limit::At(1.0))),
+            Err(SettingsError::MaxFroude(_))
+        ));
+        assert!(jump(|s| s.max_tilt = Some(Limit::At(30.0))).is_ok());
     }
 }

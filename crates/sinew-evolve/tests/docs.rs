@@ -10,9 +10,7 @@ fn the_documented_config_is_the_default() {
     let end = start + doc[start..].find("```").expect("closed block");
     let settings =
         EvolveSettings::from_toml(&doc[start..end]).expect("the documented config parses");
-    let expected = EvolveSettings {
-        seconds: Some(5.0),
-        ..EvolveSettings::default()
-    };
-    assert_eq!(settings, expected);
+    // The block writes every default out, as a run stores its settings.
+    assert_eq!(settings, EvolveSettings::default().resolved());
+    assert_eq!(settings.seconds, Some(5.0));
 }

@@ -91,7 +91,7 @@ fn the_best_program_plays_back_to_the_reported_fitness() {
     let settings = small_settings(2);
     let o = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
     let creature = Creature::from_toml(&text).expect("valid");
-    let task = settings.task.build(settings.seconds);
+    let task = settings.build_task();
     let replay = evaluate(&creature, &o.best_program.opcodes, task.as_ref());
     assert_eq!(replay.fitness.to_bits(), o.best_fitness.to_bits());
     assert!(o.best_program.looped, "walk programs loop");
@@ -133,6 +133,53 @@ fn an_interrupted_run_resumes_to_the_identical_result() {
         resume(&mut store, partial.run_id, None, &mut Quiet),
         Err(EvolveError::NotResumable { .. })
     ));
+}
+
+#[test]
+fn runs_with_a_gate_a_froude_limit_an_effort_term_or_a_speed_target_resume_bit_identically() {
+    use sinew_core::Limit;
+    let text = example("biped");
+    /// A scoring setting to try: its name and how to set it.
+    type Variant = (&'static str, fn(&mut EvolveSettings));
+    let variants: [Variant; 5] = [
+        ("gate 20", |s| s.max_tilt = Some(Limit::At(20.0))),
+        ("gate off", |s| s.max_tilt = Some(Limit::Off)),
+        ("froude 0.05", |s| s.max_froude = Some(Limit::At(0.05))),
+        ("effort 2", |s| s.effort = Some(2.0)),
+        ("speed 0.1", |s| s.target_speed = Some(0.1)),
+    ];
+    let (_dir, mut store) = store();
+    let plain = start(&mut store, &text, &small_settings(2), &mut Quiet).expect("runs");
+    for (name, set) in variants {
+        let mut settings = small_settings(2);
+        set(&mut settings);
+        let whole = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
+        // The setting is stored with the run, resolved, and it matters.
+        let stored: EvolveSettings =
+            serde_json::from_str(&store.run(whole.run_id).expect("stored").settings_json)
+                .expect("settings JSON");
+        assert_eq!(stored.scoring(), settings.scoring(), "{name}");
+        assert_eq!(stored, settings.resolved(), "{name}");
+        assert_ne!(
+            whole.best_fitness.to_bits(),
+            plain.best_fitness.to_bits(),
+            "{name} changes the result"
+        );
+        let mut stopper = StopAfter { after: 2, seen: 0 };
+        let partial = start(&mut store, &text, &settings, &mut stopper).expect("runs");
+        assert_eq!(partial.status, RunStatus::Interrupted);
+        let resumed = resume(&mut store, partial.run_id, Some(1), &mut Quiet).expect("resumes");
+        assert_eq!(resumed.best_program, whole.best_program, "{name}");
+        assert_eq!(
+            resumed.best_fitness.to_bits(),
+            whole.best_fitness.to_bits(),
+            "{name}"
+        );
+        let bits = |o: &sinew_evolve::Outcome| -> Vec<u64> {
+            o.history.iter().map(|g| g.mean.to_bits()).collect()
+        };
+        assert_eq!(bits(&resumed), bits(&whole), "{name}");
+    }
 }
 
 #[test]
@@ -187,7 +234,7 @@ fn random_search_best(text: &str, settings: &EvolveSettings, n: usize) -> f64 {
     let creature = Creature::from_toml(text).expect("valid");
     let sampler = OpcodeSampler::new(creature.opcode_count(), settings.ga.nothing_ratio)
         .expect("valid ratio");
-    let task = settings.task.build(settings.seconds);
+    let task = settings.build_task();
     let mut rng = SinewRng::from_seed(settings.seed ^ 0x5eed);
     (0..n)
         .map(|_| {

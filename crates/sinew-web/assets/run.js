@@ -35,6 +35,7 @@ const ui = {
   listing: $("listing"),
   programMeta: $("program-meta"),
   replayError: $("replay-error"),
+  motion: $("motion"),
 };
 
 const chart = new FitnessChart($("chart"), $("tip"), (g) => {
@@ -137,6 +138,10 @@ function renderSettings() {
     ["status", detail.status],
     ["task", detail.task],
     ["evaluation", detail.seconds === null ? "–" : `${fmtValue(detail.seconds)} s simulated`],
+    ["upright gate", s.max_tilt === undefined ? "–" : s.max_tilt === "off" ? "off" : `${fmtValue(s.max_tilt)}°`],
+    ["Froude limit", s.max_froude === undefined ? "–" : fmtValue(s.max_froude)],
+    ["effort", s.effort === undefined ? "–" : fmtValue(s.effort)],
+    ["speed target", s.target_speed === undefined || s.target_speed === null ? "none" : `${fmtValue(s.target_speed)} m/s`],
     ["seed", detail.seed],
     ["generations", `${detail.generations_done}${detail.generations_planned ? ` of ${detail.generations_planned}` : ""}`],
     ["best fitness", detail.best_fitness === null ? "–" : `${num(detail.best_fitness, 4)} m`],
@@ -209,10 +214,33 @@ function setReplay() {
   player.peak = replay.frames.map((f) => (peak = Math.max(peak, f.com[1] - y0)));
   ui.scrub.max = String(Math.max(0, replay.frames.length - 1));
   renderListing();
+  renderMotion(replay.summary);
   const loop = replay.program.loop ? "looped" : "played once";
   ui.programMeta.textContent = `${replay.program.opcodes.length} op-codes · ${loop}`;
   pause();
   seek(0);
+}
+
+// The motion measures of the whole replay (docs/physics.md, "Motion measures").
+function renderMotion(summary) {
+  const m = summary.motion;
+  const opt = (v, digits) => (v === null ? "–" : num(v, digits));
+  const stats = [
+    ["max tilt", `${num(m.max_tilt_deg, 1)}°`],
+    ["turns", num(m.turns, 2)],
+    ["airborne", `${num(100 * m.airborne_share, 0)} %`],
+    ["speed", `${num(m.speed, 3)} m/s`],
+    ["body lengths/s", num(m.body_lengths_per_second, 2)],
+    ["Froude", opt(m.froude, 2)],
+    ["cost of transport", opt(m.cost_of_transport, 2)],
+    ["peak muscle force", m.peak_muscle_force === null ? "–" : `${num(m.peak_muscle_force, 1)} × weight`],
+  ];
+  if (summary.tilted_at !== null) stats.push(["tilted past the gate at", `${num(summary.tilted_at, 2)} s`]);
+  ui.motion.replaceChildren(
+    ...stats.map(([label, value]) =>
+      el("div", { class: "stat" }, el("span", { class: "label" }, label), el("span", { class: "value small" }, value)),
+    ),
+  );
 }
 
 function renderListing() {

@@ -495,10 +495,10 @@ fn program_of(detail: &RunDetail, record: &GenerationRecord) -> Result<Program, 
     })
 }
 
-/// The run's task with its evaluation time, from its recorded settings (or its task name).
+/// The run's task with its evaluation time and scoring, from its recorded settings (or its task name).
 fn task_of(detail: &RunDetail) -> Result<Box<dyn Task>, ApiError> {
     if let Some(settings) = settings_of(detail) {
-        return Ok(settings.task.build(Some(settings.resolved_seconds())));
+        return Ok(settings.build_task());
     }
     detail
         .summary

@@ -194,6 +194,13 @@ fn replay_frames_are_the_deterministic_playback() {
         format!("{:016x}", offline.state_hash)
     );
     assert_eq!(r["summary"]["displacement"], offline.displacement);
+    // The motion measures of the whole replay, as `sinew run` computes them.
+    let motion = &r["summary"]["motion"];
+    assert_eq!(motion["max_tilt_deg"], offline.motion.max_tilt_deg);
+    assert_eq!(motion["turns"], offline.motion.turns);
+    assert_eq!(motion["airborne_share"], offline.motion.airborne_share);
+    assert_eq!(motion["muscle_work"], offline.motion.muscle_work);
+    assert_eq!(r["summary"]["tilted_at"], serde_json::Value::Null);
     let last = frames.last().expect("a last frame");
     assert_eq!(last["com"][0], offline.final_center_of_mass.x);
 

@@ -16,7 +16,7 @@ use sinew_ga::SelectionKind;
 use sinew_store::{RunId, RunStatus};
 
 use super::runs::{open_store, parse_run_id, store_error};
-use super::{json_line, print_out};
+use super::{json_line, print_out, scoring};
 use crate::cli::EvolveArgs;
 use crate::error::{CliError, CliResult};
 use crate::input::{load_creature, read_bytes};
@@ -55,6 +55,13 @@ pub fn run(args: &EvolveArgs) -> CliResult {
     let detail = store.run(outcome.run_id).map_err(store_error)?;
     let settings: EvolveSettings = serde_json::from_str(&detail.settings_json)
         .map_err(|e| CliError::failure(format!("stored settings cannot be read: {e}")))?;
+    let creature = sinew_core::Creature::from_toml(&detail.creature_text)
+        .map_err(|e| CliError::failure(format!("stored creature cannot be read: {e}")))?;
+    let best = sinew_core::evaluate(
+        &creature,
+        &outcome.best_program.opcodes,
+        settings.build_task().as_ref(),
+    );
     if let Some(out) = &args.out {
         std::fs::write(out, outcome.best_program.to_json() + "\n")
             .map_err(|e| CliError::failure(format!("could not write `{}`: {e}", out.display())))?;
@@ -64,10 +71,16 @@ pub fn run(args: &EvolveArgs) -> CliResult {
             &outcome,
             &detail.summary.creature_name,
             &settings,
+            best.report.motion,
         ))?)?;
     }
     if !args.quiet {
         tell_how_to_watch(&outcome, &settings, args);
+        eprint!(
+            "  scored with {}\n  the best program's motion:\n{}",
+            scoring::describe(&settings),
+            scoring::motion_text(&best.report.motion)
+        );
     }
     if outcome.status == RunStatus::Interrupted {
         return Err(CliError::Exit(EXIT_INTERRUPTED));
@@ -117,6 +130,7 @@ fn settings_from_args(args: &EvolveArgs) -> CliResult<EvolveSettings> {
     if let Some(sec) = args.seconds {
         s.seconds = Some(sec);
     }
+    scoring::apply(&args.scoring, &mut s)?;
     if let Some(seed) = args.seed {
         s.seed = seed;
     }
@@ -305,7 +319,7 @@ fn tell_how_to_watch(outcome: &Outcome, settings: &EvolveSettings, args: &Evolve
         outcome.generations,
         outcome.evaluations,
         outcome.best_fitness,
-        settings.task.build(settings.seconds).fitness_description(),
+        settings.build_task().fitness_description(),
     );
     let store = if args.store == Path::new("sinew.db") {
         String::new()
@@ -324,12 +338,13 @@ fn tell_how_to_watch(outcome: &Outcome, settings: &EvolveSettings, args: &Evolve
         .map_or_else(|| "CREATURE.toml".to_owned(), |p| p.display().to_string());
     match &args.out {
         Some(out) => eprintln!(
-            "watch it:  sinew run {creature} --program {} --seconds {seconds}",
-            out.display()
+            "watch it:  sinew run {creature} --program {} --seconds {seconds} --task {}",
+            out.display(),
+            settings.task
         ),
         None => eprintln!(
-            "watch it:  sinew runs export {}{store} --best -o best.json && sinew run {creature} --program best.json --seconds {seconds}",
-            outcome.run_id
+            "watch it:  sinew runs export {}{store} --best -o best.json && sinew run {creature} --program best.json --seconds {seconds} --task {}",
+            outcome.run_id, settings.task
         ),
     }
 }
@@ -342,27 +357,44 @@ struct ResultJson<'a> {
     creature: &'a str,
     task: &'a str,
     seconds: f64,
+    max_tilt: sinew_core::Limit,
+    max_froude: sinew_core::Limit,
+    effort: f64,
+    target_speed: Option<f64>,
     seed: u64,
     generations: u32,
     evaluations: u64,
     best_fitness: f64,
     best_program: &'a sinew_core::Program,
+    /// The motion measures of the best program, played as the task plays it.
+    best_motion: sinew_core::Motion,
     history: Vec<HistoryEntry>,
 }
 
 impl<'a> ResultJson<'a> {
-    fn new(o: &'a Outcome, creature: &'a str, settings: &'a EvolveSettings) -> Self {
+    fn new(
+        o: &'a Outcome,
+        creature: &'a str,
+        settings: &'a EvolveSettings,
+        best_motion: sinew_core::Motion,
+    ) -> Self {
+        let scoring = settings.scoring();
         Self {
             run_id: o.run_id.0,
             status: o.status.to_string(),
             creature,
             task: settings.task.name(),
             seconds: settings.resolved_seconds(),
+            max_tilt: scoring.max_tilt,
+            max_froude: scoring.max_froude,
+            effort: scoring.effort,
+            target_speed: scoring.target_speed,
             seed: settings.seed,
             generations: o.generations,
             evaluations: o.evaluations,
             best_fitness: o.best_fitness,
             best_program: &o.best_program,
+            best_motion,
             history: o.history.iter().map(HistoryEntry::from).collect(),
         }
     }

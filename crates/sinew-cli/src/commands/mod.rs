@@ -8,6 +8,7 @@ mod program;
 mod render;
 mod run;
 mod runs;
+mod scoring;
 mod serve;
 mod trace;
 
@@ -36,8 +37,17 @@ pub fn run() -> CliResult {
             creature,
             program,
             seconds,
+            task,
+            scoring,
             json,
-        } => run::run(&creature, &program, seconds, json),
+        } => run::run(
+            &creature,
+            &program,
+            seconds,
+            task.as_deref(),
+            &scoring,
+            json,
+        ),
         Command::Trace {
             creature,
             program,

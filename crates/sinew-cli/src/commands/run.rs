@@ -3,10 +3,12 @@
 use std::path::Path;
 
 use serde::Serialize;
-use sinew_core::{RunReport, play};
+use sinew_core::{Motion, Playback, RunReport, TaskKind, steps_for_seconds};
+use sinew_evolve::EvolveSettings;
 
-use super::{json_line, print_out};
-use crate::error::CliResult;
+use super::{json_line, print_out, scoring};
+use crate::cli::ScoringArgs;
+use crate::error::{CliError, CliResult};
 use crate::input::{check_seconds, load_creature, load_program};
 
 /// The JSON form of a run report (the state hash as a 16-digit hex string).
@@ -20,6 +22,8 @@ pub struct ReportJson {
     pub height_gain: f64,
     pub unstable: bool,
     pub unstable_at: Option<f64>,
+    pub tilted_at: Option<f64>,
+    pub motion: Motion,
     pub state_hash: String,
     pub final_center_of_mass: [f64; 2],
 }
@@ -35,22 +39,75 @@ impl From<&RunReport> for ReportJson {
             height_gain: r.height_gain,
             unstable: r.unstable,
             unstable_at: r.unstable_at,
+            tilted_at: r.tilted_at,
+            motion: r.motion,
             state_hash: format!("{:016x}", r.state_hash),
             final_center_of_mass: [r.final_center_of_mass.x, r.final_center_of_mass.y],
         }
     }
 }
 
-pub fn run(creature: &Path, program: &Path, seconds: f64, json: bool) -> CliResult {
+/// `sinew run --json`: the report, and with `--task` the task and its fitness.
+#[derive(Serialize)]
+struct RunJson<'a> {
+    #[serde(flatten)]
+    report: ReportJson,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    task: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fitness: Option<f64>,
+}
+
+pub fn run(
+    creature: &Path,
+    program: &Path,
+    seconds: f64,
+    task: Option<&str>,
+    scoring_args: &ScoringArgs,
+    json: bool,
+) -> CliResult {
     let seconds = check_seconds(seconds)?;
+    let task = match task {
+        Some(name) => {
+            let mut settings = EvolveSettings {
+                task: name
+                    .parse::<TaskKind>()
+                    .map_err(|e| CliError::input(e.to_string(), None))?,
+                ..EvolveSettings::default()
+            };
+            scoring::apply(scoring_args, &mut settings)?;
+            settings
+                .validate()
+                .map_err(|e| CliError::input(format!("invalid setting: {e}"), None))?;
+            Some((
+                settings.task.build_with(Some(seconds), settings.scoring()),
+                settings,
+            ))
+        }
+        None if scoring::any(scoring_args) => {
+            return Err(CliError::input(
+                "--max-tilt, --effort and --target-speed score a run as a task does, so they need --task",
+                Some("for example: --task walk --max-tilt 60".to_owned()),
+            ));
+        }
+        None => None,
+    };
     let (creature, _) = load_creature(creature)?;
     let program = load_program(program)?;
-    let report = play(&creature, &program, seconds);
+    let mut playback = Playback::new(&creature, &program);
+    playback.set_tilt_gate(task.as_ref().and_then(|(t, _)| t.tilt_gate()));
+    playback.run_steps(steps_for_seconds(seconds, creature.simulation().physics_hz));
+    let report = playback.report();
+    let fitness = task.as_ref().map(|(t, _)| t.fitness(&report));
     if json {
-        return print_out(&json_line(&ReportJson::from(&report))?);
+        return print_out(&json_line(&RunJson {
+            report: ReportJson::from(&report),
+            task: task.as_ref().map(|(t, _)| t.name()),
+            fitness: fitness.filter(|f| f.is_finite()),
+        })?);
     }
     let mut out = format!(
-        "{}: {} s, {} steps, {} op-codes ({})\n  displacement {:+.4} m\n  peak height gain {:.4} m\n  state hash {:016x}\n",
+        "{}: {} s, {} steps, {} op-codes ({})\n  displacement {:+.4} m\n  peak height gain {:.4} m\n{}  state hash {:016x}\n",
         creature.name(),
         report.seconds,
         report.steps,
@@ -58,8 +115,21 @@ pub fn run(creature: &Path, program: &Path, seconds: f64, json: bool) -> CliResu
         if program.looped { "looped" } else { "once" },
         report.displacement,
         report.max_height,
+        scoring::motion_text(&report.motion),
         report.state_hash,
     );
+    if let (Some((t, settings)), Some(f)) = (&task, fitness) {
+        out.push_str(&format!(
+            "  {} fitness {f:.4} ({})\n",
+            t.name(),
+            scoring::describe(settings)
+        ));
+    }
+    if let Some(t) = report.tilted_at {
+        out.push_str(&format!(
+            "  TILTED past the upright gate at t = {t} s: the run stopped there\n"
+        ));
+    }
     if let Some(t) = report.unstable_at {
         out.push_str(&format!(
             "  UNSTABLE: the simulation blew up at t = {t} s; the measures above are from the last stable step\n  hint: lower spring stiffness, raise masses, or add [simulation] iterations\n"

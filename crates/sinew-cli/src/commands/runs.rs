@@ -129,7 +129,26 @@ struct ShowJson<'a> {
     creature_hash: &'a str,
     sinew_version: &'a str,
     settings: serde_json::Value,
+    /// The motion measures of the run's best program, played as its task plays it.
+    best_motion: Option<sinew_core::Motion>,
     history: &'a [sinew_store::GenerationRecord],
+}
+
+/// The run's scoring in words and its best program's evaluation, when its
+/// settings, creature and best program can be read (a run from an older
+/// or newer sinew may not have them).
+fn best_evaluation(
+    detail: &sinew_store::RunDetail,
+    history: &[sinew_store::GenerationRecord],
+) -> Option<(String, sinew_core::Evaluation)> {
+    let settings: sinew_evolve::EvolveSettings =
+        serde_json::from_str(&detail.settings_json).ok()?;
+    let creature = sinew_core::Creature::from_toml(&detail.creature_text).ok()?;
+    let best = sinew_evolve::best_generation(history)?;
+    let program = sinew_core::Program::from_json(&best.best_program_json).ok()?;
+    let evaluation =
+        sinew_core::evaluate(&creature, &program.opcodes, settings.build_task().as_ref());
+    Some((super::scoring::describe(&settings), evaluation))
 }
 
 fn show(run_id: &RunId, path: &Path, json: bool) -> CliResult {
@@ -138,12 +157,14 @@ fn show(run_id: &RunId, path: &Path, json: bool) -> CliResult {
     let history = store.history(*run_id).map_err(store_error)?;
     let settings: serde_json::Value = serde_json::from_str(&detail.settings_json)
         .map_err(|e| CliError::failure(format!("stored settings are not JSON: {e}")))?;
+    let best = best_evaluation(&detail, &history);
     if json {
         return print_out(&json_line(&ShowJson {
             run: run_json(&detail.summary),
             creature_hash: &detail.creature_hash,
             sinew_version: &detail.sinew_version,
             settings,
+            best_motion: best.as_ref().map(|(_, e)| e.report.motion),
             history: &history,
         })?);
     }
@@ -180,6 +201,13 @@ fn show(run_id: &RunId, path: &Path, json: bool) -> CliResult {
             g.mean_length,
             g.diversity,
             g.evaluations
+        ));
+    }
+    if let Some((scoring, evaluation)) = &best {
+        out.push_str(&format!(
+            "\nscored with {scoring}\nthe best program (fitness {:.4}) moves like this:\n{}",
+            evaluation.fitness,
+            super::scoring::motion_text(&evaluation.report.motion)
         ));
     }
     print_out(&out)

@@ -24,7 +24,7 @@ pub const DEFAULT_STRETCHED_RATIO: f64 = 2.0;
 pub const DEFAULT_TORSION_SWING_DEGREES: f64 = 45.0;
 /// Seconds a muscle takes for a full relaxed-to-contracted change when
 /// `[world] contraction_time` is absent. `0` is the paper's instant switch.
-pub const DEFAULT_CONTRACTION_TIME: f64 = 0.1;
+pub const DEFAULT_CONTRACTION_TIME: f64 = 0.15;
 /// Longest `contraction_time` a file may ask for, s.
 pub const MAX_CONTRACTION_TIME: f64 = 60.0;
 

@@ -1,0 +1,85 @@
+//! The upright gate, Froude limit, effort and speed target flags, and the motion measures as text: shared by `evolve`, `run` and `runs show`.
+
+use sinew_core::{Limit, Motion};
+use sinew_evolve::EvolveSettings;
+
+use crate::cli::ScoringArgs;
+use crate::error::{CliError, CliResult};
+
+/// Puts the scoring flags given into `settings` (range checks come with `settings.validate()`).
+pub fn apply(args: &ScoringArgs, settings: &mut EvolveSettings) -> CliResult {
+    if let Some(gate) = &args.max_tilt {
+        settings.max_tilt = Some(limit(
+            gate,
+            "--max-tilt",
+            "for example --max-tilt 60, or --max-tilt off for wheels and rollers",
+        )?);
+    }
+    if let Some(froude) = &args.max_froude {
+        settings.max_froude = Some(limit(
+            froude,
+            "--max-froude",
+            "for example --max-froude 0.5, or --max-froude off for runners",
+        )?);
+    }
+    if let Some(w) = args.effort {
+        settings.effort = Some(w);
+    }
+    if let Some(v) = args.target_speed {
+        settings.target_speed = Some(v);
+    }
+    Ok(())
+}
+
+fn limit(text: &str, flag: &str, example: &str) -> CliResult<Limit> {
+    text.parse().map_err(|e: sinew_core::BadLimit| {
+        CliError::input(format!("{flag}: {e}"), Some(example.to_owned()))
+    })
+}
+
+/// `true` when any scoring flag was given.
+pub fn any(args: &ScoringArgs) -> bool {
+    args.max_tilt.is_some()
+        || args.max_froude.is_some()
+        || args.effort.is_some()
+        || args.target_speed.is_some()
+}
+
+/// One line saying how a task scores: `upright gate 60°, effort 0, no speed target`.
+pub fn describe(settings: &EvolveSettings) -> String {
+    let s = settings.scoring();
+    let gate = match s.max_tilt {
+        Limit::Off => "no upright gate".to_owned(),
+        Limit::At(d) => format!("upright gate {d}°"),
+    };
+    let froude = match s.max_froude {
+        Limit::Off => String::new(),
+        Limit::At(f) => format!(", Froude limit {f}"),
+    };
+    let speed = match s.target_speed {
+        Some(v) => format!("speed target {v} m/s"),
+        None => "no speed target".to_owned(),
+    };
+    format!("{gate}{froude}, effort {}, {speed}", s.effort)
+}
+
+/// The motion measures as indented lines of text.
+pub fn motion_text(m: &Motion) -> String {
+    let optional = |v: Option<f64>, digits: usize| match v {
+        Some(v) => format!("{v:.digits$}"),
+        None => "-".to_owned(),
+    };
+    format!(
+        "  max tilt {:.1}°, turns {:+.3}, airborne {:.0} %, peak rise {:.4} m\n  speed {:.4} m/s = {:.3} body lengths/s, Froude {}\n  muscle work {:.3} J, cost of transport {}, peak muscle force {} × body weight\n",
+        m.max_tilt_deg,
+        m.turns,
+        100.0 * m.airborne_share,
+        m.peak_rise,
+        m.speed,
+        m.body_lengths_per_second,
+        optional(m.froude, 3),
+        m.muscle_work,
+        optional(m.cost_of_transport, 3),
+        optional(m.peak_muscle_force, 2),
+    )
+}

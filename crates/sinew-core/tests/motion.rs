@@ -1,0 +1,277 @@
+//! Motion measures against hand-computed cases, and the tasks' gate, effort and speed target.
+
+use core::f64::consts::PI;
+
+use sinew_core::{Creature, Jump, Limit, Program, Scoring, TaskKind, Walk, evaluate, play};
+
+/// One particle and gravity pointing up at 1 m/s²: it rises `½·t²` and never touches the floor.
+#[test]
+fn a_lifted_body_rises_as_computed_and_is_airborne_throughout() {
+    let c = Creature::from_toml(
+        "name = \"balloon\"\n[world]\ngravity = [0.0, 1.0]\n\
+         [[particle]]\nname = \"p\"\nposition = [0.0, 0.5]\n",
+    )
+    .expect("valid");
+    let r = play(&c, &Program::new(vec![], true), 2.0);
+    let m = r.motion;
+    assert!((m.peak_rise - 2.0).abs() < 1e-9, "{}", m.peak_rise);
+    assert_eq!(m.peak_rise, r.max_height);
+    assert_eq!(m.airborne_share, 1.0);
+    assert_eq!(m.max_tilt_deg, 0.0);
+    assert_eq!(m.turns, 0.0);
+    assert_eq!(m.speed, 0.0);
+    assert_eq!(m.muscle_work, 0.0);
+    assert_eq!(m.cost_of_transport, None, "no displacement");
+    // h0 = 0.5 m and g = 1 m/s², so with no speed the Froude number is 0.
+    assert_eq!(m.froude, Some(0.0));
+}
+
+/// A body resting on the floor touches it in every step.
+#[test]
+fn a_resting_body_is_never_airborne() {
+    let c = Creature::from_toml(
+        "name = \"brick\"\n[[particle]]\nname = \"a\"\nposition = [0.0, 0.0]\n\
+         [[particle]]\nname = \"b\"\nposition = [0.3, 0.0]\n[[bone]]\nbetween = [\"a\", \"b\"]\n",
+    )
+    .expect("valid");
+    let m = play(&c, &Program::new(vec![], true), 1.0).motion;
+    assert_eq!(m.airborne_share, 0.0);
+    assert_eq!(
+        m.froude, None,
+        "the centre of mass starts on the floor (h0 = 0)"
+    );
+}
+
+/// Two 1 kg particles in zero gravity joined by a spring (k = 200 N/m)
+/// contracted at once to 0.75 of its 1 m rest length: it oscillates with
+/// amplitude A = 0.25 m at ω = √(k/μ) = 20 rad/s (μ = 0.5 kg). In each half
+/// period it does `½kA²` = 6.25 J of positive work (moving towards its
+/// natural length) and as much negative work (away from it), so over `n`
+/// full periods its positive work is `2n · 6.25` J.
+#[test]
+fn a_spring_does_its_known_work() {
+    let c = Creature::from_toml(
+        "name = \"pair\"\n[world]\ngravity = [0.0, 0.0]\ncontraction_time = 0.0\n\
+         [[particle]]\nname = \"a\"\nposition = [0.0, 1.0]\n\
+         [[particle]]\nname = \"b\"\nposition = [1.0, 1.0]\n\
+         [[spring]]\nbetween = [\"a\", \"b\"]\nstiffness = 200.0\ncontracted = 0.75\n",
+    )
+    .expect("valid");
+    let period = 2.0 * PI / 20.0;
+    let periods = 5.0;
+    let m = play(&c, &Program::new(vec![0], false), periods * period).motion;
+    let expected = 2.0 * periods * 0.5 * 200.0 * 0.25 * 0.25;
+    assert!(
+        (m.muscle_work - expected).abs() < 0.01 * expected,
+        "muscle work {} J, expected {expected} J",
+        m.muscle_work
+    );
+    // The largest force is k·A = 50 N; with no gravity there is no weight to compare it with.
+    assert_eq!(m.peak_muscle_force, None);
+    assert_eq!(m.muscle_work_per_weight, None);
+}
+
+/// A spring whose force is capped never reports more than its cap, and does less work.
+#[test]
+fn a_capped_spring_stays_under_its_cap() {
+    let text = "name = \"pair\"\n[world]\ncontraction_time = 0.0\n\
+         [[particle]]\nname = \"a\"\nposition = [0.0, 0.0]\nmass = 0.5\n\
+         [[particle]]\nname = \"b\"\nposition = [0.0, 0.4]\nmass = 0.5\n\
+         [[spring]]\nbetween = [\"a\", \"b\"]\nstiffness = 800.0\n";
+    let free = Creature::from_toml(text).expect("valid");
+    let capped = Creature::from_toml(
+        &text.replace("stiffness = 800.0", "stiffness = 800.0\nmax_force = 4.905"),
+    )
+    .expect("valid");
+    let program = Program::new(vec![2, 99, 99, 99, 99, 99, 99, 99, 99, 0], true);
+    let a = play(&free, &program, 2.0).motion;
+    let b = play(&capped, &program, 2.0).motion;
+    // 4.905 N is exactly the body's weight (1 kg · 9.81 m/s² / 2).
+    let weight = 9.81;
+    assert!(a.peak_muscle_force.expect("weight") > 4.0, "{a:?}");
+    assert!(
+        b.peak_muscle_force.expect("weight") <= 4.905 / weight + 1e-12,
+        "{b:?}"
+    );
+    assert!(b.muscle_work < a.muscle_work);
+    assert!((b.muscle_work_per_weight.expect("weight") - b.muscle_work / weight).abs() < 1e-12);
+}
+
+/// A tall stick standing on one end falls over: with a gate the run stops
+/// the moment the tilt passes it, and a walk scores its displacement there.
+#[test]
+fn the_upright_gate_stops_a_falling_body_where_it_tilts_past() {
+    let c = Creature::from_toml(
+        "name = \"stick\"\n[[particle]]\nname = \"foot\"\nposition = [0.0, 0.0]\n\
+         [[particle]]\nname = \"head\"\nposition = [0.05, 1.0]\n\
+         [[bone]]\nbetween = [\"foot\", \"head\"]\n",
+    )
+    .expect("valid");
+    let gated = |degrees: f64| Walk {
+        seconds: 3.0,
+        scoring: Scoring {
+            max_tilt: Limit::At(degrees),
+            ..Scoring::PAPER
+        },
+    };
+    let free = evaluate(
+        &c,
+        &[],
+        &Walk {
+            seconds: 3.0,
+            scoring: Scoring::PAPER,
+        },
+    );
+    assert!(
+        free.report.motion.max_tilt_deg > 80.0,
+        "it falls flat: {:?}",
+        free.report.motion
+    );
+    assert_eq!(free.report.tilted_at, None);
+    for gate in [10.0, 30.0, 60.0] {
+        let e = evaluate(&c, &[], &gated(gate));
+        let at = e.report.tilted_at.expect("the stick tilts past the gate");
+        let m = e.report.motion;
+        assert!(
+            m.max_tilt_deg > gate && m.max_tilt_deg < gate + 2.0,
+            "{gate}: {m:?}"
+        );
+        assert_eq!(e.report.seconds, at, "the run stops at the moment it tilts");
+        assert!(at < free.report.seconds);
+        assert_eq!(e.fitness, e.report.displacement);
+    }
+    // A jump that tilts past the gate scores 0, however high it got.
+    let jump = Jump {
+        seconds: 3.0,
+        scoring: Scoring {
+            max_tilt: Limit::At(30.0),
+            ..Scoring::PAPER
+        },
+    };
+    let e = evaluate(&c, &[], &jump);
+    assert!(e.report.tilted_at.is_some());
+    assert_eq!(e.fitness, 0.0);
+}
+
+/// The effort term and the speed target change a walk's fitness exactly as documented.
+#[test]
+fn effort_and_speed_target_score_as_documented() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/creatures/inchworm.toml"
+    ))
+    .expect("example exists");
+    let worm = Creature::from_toml(&text).expect("valid");
+    let program = Program::from_json(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../examples/programs/inchworm.json"
+        ))
+        .expect("example exists"),
+    )
+    .expect("valid");
+    let walk = |scoring: Scoring| Walk {
+        seconds: 5.0,
+        scoring,
+    };
+    let plain = evaluate(&worm, &program.opcodes, &walk(Scoring::PAPER));
+    let d = plain.report.displacement;
+    assert!(d > 0.2, "the example inchworm walks: {d}");
+    assert_eq!(plain.fitness, d);
+
+    let effort = evaluate(
+        &worm,
+        &program.opcodes,
+        &walk(Scoring {
+            effort: 0.01,
+            ..Scoring::PAPER
+        }),
+    );
+    let per_weight = plain.report.motion.muscle_work_per_weight.expect("weight");
+    assert!(per_weight > 0.0);
+    assert_eq!(effort.fitness, d - 0.01 * per_weight);
+
+    let slow = evaluate(
+        &worm,
+        &program.opcodes,
+        &walk(Scoring {
+            target_speed: Some(0.04),
+            ..Scoring::PAPER
+        }),
+    );
+    assert_eq!(slow.fitness, 0.04 * 5.0, "capped at 0.04 m/s for 5 s");
+    let fast = evaluate(
+        &worm,
+        &program.opcodes,
+        &walk(Scoring {
+            target_speed: Some(10.0),
+            ..Scoring::PAPER
+        }),
+    );
+    assert_eq!(fast.fitness, d, "below the target nothing changes");
+
+    // The default walk: the 60° gate (the inchworm stays upright), the
+    // Froude limit 0.5 (it walks slower) and the effort weight 0.1.
+    let default = evaluate(
+        &worm,
+        &program.opcodes,
+        TaskKind::Walk.build(Some(5.0)).as_ref(),
+    );
+    assert_eq!(TaskKind::Walk.build(None).tilt_gate(), Some(60.0));
+    assert_eq!(TaskKind::Climb.build(None).tilt_gate(), None);
+    assert!(default.report.motion.froude.expect("h0 > 0") < 0.5);
+    assert_eq!(default.fitness, d - 0.1 * per_weight);
+
+    // A Froude limit below the walk's Froude number scales the distance by √(F/f).
+    let froude = plain.report.motion.froude.expect("h0 > 0");
+    let limited = evaluate(
+        &worm,
+        &program.opcodes,
+        &walk(Scoring {
+            max_froude: Limit::At(froude / 4.0),
+            ..Scoring::PAPER
+        }),
+    );
+    assert!(
+        (limited.fitness - d / 2.0).abs() < 1e-12,
+        "{} vs {}",
+        limited.fitness,
+        d / 2.0
+    );
+}
+
+/// Derived measures follow their definitions from the primary ones.
+#[test]
+fn derived_measures_follow_their_definitions() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/creatures/quadruped.toml"
+    ))
+    .expect("example exists");
+    let c = Creature::from_toml(&text).expect("valid");
+    let program = Program::from_json(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../examples/programs/quadruped.json"
+        ))
+        .expect("example exists"),
+    )
+    .expect("valid");
+    let r = play(&c, &program, 5.0);
+    let m = r.motion;
+    let weight = c.total_mass() * 9.81;
+    let h0 = {
+        let total: f64 = c.particles().iter().map(|p| p.mass * p.position.y).sum();
+        total / c.total_mass()
+    };
+    assert!((m.speed - r.displacement.abs() / 5.0).abs() < 1e-12);
+    assert!((m.body_lengths_per_second - m.speed / c.body_length()).abs() < 1e-12);
+    assert!((m.froude.expect("h0 > 0") - m.speed * m.speed / (9.81 * h0)).abs() < 1e-9);
+    let cot = m.muscle_work / (weight * r.displacement.abs());
+    assert!((m.cost_of_transport.expect("moved") - cot).abs() < 1e-9);
+    assert!(m.muscle_work > 0.0 && m.peak_muscle_force.expect("weight") > 0.0);
+    assert!(
+        m.airborne_share < 0.5,
+        "the quadruped trots on the ground: {m:?}"
+    );
+}
