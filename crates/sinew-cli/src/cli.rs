@@ -105,6 +105,14 @@ pub enum Command {
   sinew evolve examples/creatures/hopper.toml --task jump --generations 30 --seed 7
   sinew evolve --config my-run.toml examples/creatures/quadruped.toml --threads 2
   sinew evolve --resume 3            # continue run 3 after a crash or Ctrl-C
+  sinew evolve examples/creatures/star.toml --max-tilt off     # a wheel may turn over
+  sinew evolve examples/creatures/biped.toml --target-speed 0.2 --max-tilt 30   # a stately stroll
+
+By default a walk must stay upright (60°), walk rather than run (Froude 0.5)
+and not waste effort (0.1); the end of the run prints how the best program
+moved (tilt, turns, airborne share, Froude number, cost of transport). Look
+at it with `sinew render --run ID -o walk.png`. See docs/evolution.md,
+section Believable gaits.
 
 Every generation is committed to the run store (./sinew.db by default) with a
 checkpoint, so Ctrl-C or a crash loses at most the generation in flight, and

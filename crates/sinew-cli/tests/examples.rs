@@ -24,14 +24,14 @@ enum Goal {
 /// so small changes in the physics do not break the test but a creature
 /// that stops working does.
 const EXPECTATIONS: &[(&str, bool, Goal)] = &[
-    ("biped", true, Goal::Forward(0.3)),       // measured +0.651 m
+    ("biped", true, Goal::Forward(0.3)),        // measured +0.651 m
     ("caterpillar", true, Goal::Forward(0.15)), // measured +0.325 m
-    ("hopper", false, Goal::Up(0.07)),         // measured 0.134 m
-    ("inchworm", true, Goal::Forward(0.4)),    // measured +0.870 m
-    ("quadruped", true, Goal::Forward(1.5)),   // measured +2.795 m
-    ("star", true, Goal::Forward(1.0)),        // measured +2.244 m
+    ("hopper", false, Goal::Up(0.07)),          // measured 0.134 m
+    ("inchworm", true, Goal::Forward(0.4)),     // measured +0.870 m
+    ("quadruped", true, Goal::Forward(1.5)),    // measured +2.795 m
+    ("star", true, Goal::Forward(1.0)),         // measured +2.244 m
     ("torsion_crawler", true, Goal::Forward(0.7)), // measured +1.499 m
-    ("wall_climber", true, Goal::Up(0.5)),     // measured 0.874 m
+    ("wall_climber", true, Goal::Up(0.5)),      // measured 0.874 m
 ];
 
 fn examples_dir() -> PathBuf {

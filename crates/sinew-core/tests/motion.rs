@@ -4,6 +4,16 @@ use core::f64::consts::PI;
 
 use sinew_core::{Creature, Jump, Limit, Program, Scoring, TaskKind, Walk, evaluate, play};
 
+/// An example creature and its program.
+fn example(name: &str) -> (Creature, Program) {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
+    let read = |path: String| std::fs::read_to_string(&path).expect("example exists");
+    let creature =
+        Creature::from_toml(&read(format!("{dir}/creatures/{name}.toml"))).expect("valid");
+    let program = Program::from_json(&read(format!("{dir}/programs/{name}.json"))).expect("valid");
+    (creature, program)
+}
+
 /// One particle and gravity pointing up at 1 m/s²: it rises `½·t²` and never touches the floor.
 #[test]
 fn a_lifted_body_rises_as_computed_and_is_airborne_throughout() {
@@ -156,20 +166,7 @@ fn the_upright_gate_stops_a_falling_body_where_it_tilts_past() {
 /// The effort term and the speed target change a walk's fitness exactly as documented.
 #[test]
 fn effort_and_speed_target_score_as_documented() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/creatures/inchworm.toml"
-    ))
-    .expect("example exists");
-    let worm = Creature::from_toml(&text).expect("valid");
-    let program = Program::from_json(
-        &std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../examples/programs/inchworm.json"
-        ))
-        .expect("example exists"),
-    )
-    .expect("valid");
+    let (worm, program) = example("inchworm");
     let walk = |scoring: Scoring| Walk {
         seconds: 5.0,
         scoring,
@@ -243,20 +240,7 @@ fn effort_and_speed_target_score_as_documented() {
 /// Derived measures follow their definitions from the primary ones.
 #[test]
 fn derived_measures_follow_their_definitions() {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/creatures/quadruped.toml"
-    ))
-    .expect("example exists");
-    let c = Creature::from_toml(&text).expect("valid");
-    let program = Program::from_json(
-        &std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../examples/programs/quadruped.json"
-        ))
-        .expect("example exists"),
-    )
-    .expect("valid");
+    let (c, program) = example("quadruped");
     let r = play(&c, &program, 5.0);
     let m = r.motion;
     let weight = c.total_mass() * 9.81;
