@@ -203,7 +203,7 @@ pub struct EvolveArgs {
     #[arg(long, value_name = "RUN_ID", conflicts_with_all = [
         "creature", "task", "population", "generations", "target", "seconds", "seed",
         "crossover", "mutation", "selection", "elitism", "config", "max_tilt", "max_froude",
-        "effort", "target_speed",
+        "count_flight", "effort", "target_speed",
     ])]
     pub resume: Option<String>,
     /// What to evolve for: walk (looped, fitness = distance, m), jump (played once, fitness = peak height gain, m) or climb (looped, fitness = final height gain, m).
@@ -272,6 +272,11 @@ pub struct ScoringArgs {
     /// it would cover at F. `off` for runners. Default 0.5.
     #[arg(long, value_name = "F|off", allow_negative_numbers = true)]
     pub max_froude: Option<String>,
+    /// Walk: count the distance covered in flight (no part touching the
+    /// floor). By default a walk progresses on the ground only, so hopping
+    /// and leaping do not pay; give this for hoppers and runners.
+    #[arg(long)]
+    pub count_flight: bool,
     /// Effort weight W >= 0: fitness minus W × (muscle work / body weight, m),
     /// so that of two equal gaits the economical one wins. Default 0.1 for
     /// walk (a gait with a cost of transport of 10 scores nothing), 0 otherwise.

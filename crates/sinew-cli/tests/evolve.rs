@@ -330,6 +330,7 @@ fn bad_settings_are_refused_before_any_work() {
     expect_refusal(&["--target-speed", "0"], "target_speed");
     expect_refusal(&["--task", "jump", "--target-speed", "1"], "not to jump");
     expect_refusal(&["--task", "climb", "--max-froude", "1"], "walk only");
+    expect_refusal(&["--task", "jump", "--count-flight"], "walk only");
     expect_refusal(
         &["--config", "/nonexistent/run.toml"],
         "could not read config file",

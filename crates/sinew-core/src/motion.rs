@@ -35,6 +35,9 @@ pub struct Motion {
     pub turns: f64,
     /// Share of steps in which no particle touched the floor or a segment, `0..=1`.
     pub airborne_share: f64,
+    /// Horizontal displacement of the centre of mass during those airborne
+    /// steps, m (positive to the right): the distance covered in flight.
+    pub flight_distance: f64,
     /// Peak rise of the centre of mass above its start, m, `>= 0`.
     pub peak_rise: f64,
     /// Mean horizontal speed of the centre of mass, m/s, `>= 0`: |displacement| / time played.
@@ -82,6 +85,7 @@ pub(crate) struct MotionTracker {
 
     steps: u64,
     airborne_steps: u64,
+    flight_distance: f64,
     muscle_work: f64,
     peak_force: f64,
     /// Force and length of each spring, torque and angle of each torsion
@@ -123,6 +127,7 @@ impl MotionTracker {
             cos_max_tilt: 1.0,
             steps: 0,
             airborne_steps: 0,
+            flight_distance: 0.0,
             muscle_work: 0.0,
             peak_force: 0.0,
             last_force: vec![0.0; springs],
@@ -141,6 +146,7 @@ impl MotionTracker {
         self.cos_max_tilt = 1.0;
         self.steps = 0;
         self.airborne_steps = 0;
+        self.flight_distance = 0.0;
         self.muscle_work = 0.0;
         self.peak_force = 0.0;
     }
@@ -150,11 +156,13 @@ impl MotionTracker {
         self.max_tilt
     }
 
-    /// Takes the measures of the step `sim` has just taken.
-    pub(crate) fn after_step(&mut self, sim: &Simulation) {
+    /// Takes the measures of the step `sim` has just taken, in which the
+    /// centre of mass moved `advance` m horizontally.
+    pub(crate) fn after_step(&mut self, sim: &Simulation, advance: f64) {
         self.track_rotation(sim.positions());
         if !sim.touches_a_surface() {
             self.airborne_steps += 1;
+            self.flight_distance += advance;
         }
         self.track_muscles(sim);
         self.steps += 1;
@@ -281,6 +289,7 @@ impl MotionTracker {
             } else {
                 self.airborne_steps as f64 / self.steps as f64
             },
+            flight_distance: self.flight_distance,
             peak_rise,
             speed,
             body_lengths_per_second: if self.body_length > 0.0 {

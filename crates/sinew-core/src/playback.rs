@@ -228,8 +228,8 @@ impl Playback {
         }
         let com = self.sim.center_of_mass();
         self.max_height = self.max_height.max(com.y - self.start_com.y);
+        self.motion.after_step(&self.sim, com.x - self.last_com.x);
         self.last_com = com;
-        self.motion.after_step(&self.sim);
         if self
             .tilt_gate
             .is_some_and(|gate| self.motion.max_tilt() > gate)

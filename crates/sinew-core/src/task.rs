@@ -141,6 +141,11 @@ pub struct Scoring {
     /// faster than the Froude number `F` scores the distance it would have
     /// covered at `F`. Default [`DEFAULT_MAX_FROUDE`] for walk, off otherwise.
     pub max_froude: Limit,
+    /// Walk: `true` if distance covered in flight (no particle touching a
+    /// surface, [`Motion::flight_distance`](crate::Motion::flight_distance))
+    /// counts. Default `false` for walk: a walk progresses on the ground, so
+    /// hopping and leaping do not pay. `true` in [`Scoring::PAPER`].
+    pub count_flight: bool,
     /// Metres of fitness lost per metre of `muscle_work_per_weight` (the
     /// muscles' positive work over the body's weight), `>= 0`. Default
     /// [`DEFAULT_EFFORT`] for walk, 0 otherwise.
@@ -162,6 +167,7 @@ impl Scoring {
     pub const PAPER: Self = Self {
         max_tilt: Limit::Off,
         max_froude: Limit::Off,
+        count_flight: true,
         effort: 0.0,
         target_speed: None,
     };
@@ -176,12 +182,17 @@ impl Scoring {
         capped - self.effort_cost(report)
     }
 
-    /// Walk's progress: the displacement, scaled down to the distance it
-    /// would have covered at the Froude limit when it went faster. (Distance
-    /// is proportional to speed and the Froude number to its square, so at
-    /// `F` instead of `f` it is `d·√(F/f)`.)
+    /// Walk's progress: the displacement (less what was covered in flight,
+    /// unless flight counts), scaled down to the distance it would have
+    /// covered at the Froude limit when it went faster. (Distance is
+    /// proportional to speed and the Froude number to its square, so at `F`
+    /// instead of `f` it is `d·√(F/f)`.)
     fn walked(&self, report: &RunReport) -> f64 {
-        let d = report.displacement;
+        let d = if self.count_flight {
+            report.displacement
+        } else {
+            report.displacement - report.motion.flight_distance
+        };
         match (self.max_froude, report.motion.froude) {
             (Limit::At(limit), Some(froude)) if froude > limit => d * (limit / froude).sqrt(),
             _ => d,
@@ -326,8 +337,8 @@ impl TaskKind {
     }
 
     /// The default scoring of this task. Walk: a [`DEFAULT_MAX_TILT_DEG`]
-    /// gate, a [`DEFAULT_MAX_FROUDE`] Froude limit and a [`DEFAULT_EFFORT`]
-    /// effort weight. Jump: the gate only. Climb: nothing (its climbers turn
+    /// gate, a [`DEFAULT_MAX_FROUDE`] Froude limit, flight not counted and a
+    /// [`DEFAULT_EFFORT`] effort weight. Jump: the gate only. Climb: nothing (its climbers turn
     /// to face a wall). No task has a speed target by default.
     #[must_use]
     pub fn default_scoring(self) -> Scoring {
@@ -335,6 +346,7 @@ impl TaskKind {
             Self::Walk => Scoring {
                 max_tilt: Limit::At(DEFAULT_MAX_TILT_DEG),
                 max_froude: Limit::At(DEFAULT_MAX_FROUDE),
+                count_flight: false,
                 effort: DEFAULT_EFFORT,
                 target_speed: None,
             },

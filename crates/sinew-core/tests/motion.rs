@@ -36,6 +36,34 @@ fn a_lifted_body_rises_as_computed_and_is_airborne_throughout() {
     assert_eq!(m.froude, Some(0.0));
 }
 
+/// A body blown sideways through the air covers all its distance in flight,
+/// which a default walk does not count.
+#[test]
+fn distance_in_flight_is_measured_and_a_walk_does_not_count_it() {
+    let c = Creature::from_toml(
+        "name = \"leaf\"\n[world]\ngravity = [0.3, 0.1]\n\
+         [[particle]]\nname = \"p\"\nposition = [0.0, 0.5]\n",
+    )
+    .expect("valid");
+    let e = evaluate(&c, &[], TaskKind::Walk.build(Some(2.0)).as_ref());
+    let m = e.report.motion;
+    assert!((e.report.displacement - 0.5 * 0.3 * 4.0).abs() < 1e-9);
+    assert!((m.flight_distance - e.report.displacement).abs() < 1e-12);
+    assert!(
+        e.fitness.abs() < 1e-12,
+        "nothing walked on the ground: {}",
+        e.fitness
+    );
+    let counted = Walk {
+        seconds: 2.0,
+        scoring: Scoring {
+            count_flight: true,
+            ..Scoring::PAPER
+        },
+    };
+    assert_eq!(evaluate(&c, &[], &counted).fitness, e.report.displacement);
+}
+
 /// A body resting on the floor touches it in every step.
 #[test]
 fn a_resting_body_is_never_airborne() {
@@ -208,7 +236,7 @@ fn effort_and_speed_target_score_as_documented() {
     assert_eq!(fast.fitness, d, "below the target nothing changes");
 
     // The default walk: the 60° gate (the inchworm stays upright), the
-    // Froude limit 0.5 (it walks slower) and the effort weight 0.1.
+    // Froude limit 0.5 (it walks slower), flight not counted and the effort weight 0.1.
     let default = evaluate(
         &worm,
         &program.opcodes,
@@ -217,7 +245,10 @@ fn effort_and_speed_target_score_as_documented() {
     assert_eq!(TaskKind::Walk.build(None).tilt_gate(), Some(60.0));
     assert_eq!(TaskKind::Climb.build(None).tilt_gate(), None);
     assert!(default.report.motion.froude.expect("h0 > 0") < 0.5);
-    assert_eq!(default.fitness, d - 0.1 * per_weight);
+    // The inchworm hardly leaves the floor, but what it covers in flight does not count.
+    let flight = default.report.motion.flight_distance;
+    assert!(flight.abs() < 0.1 * d, "{flight}");
+    assert_eq!(default.fitness, (d - flight) - 0.1 * per_weight);
 
     // A Froude limit below the walk's Froude number scales the distance by √(F/f).
     let froude = plain.report.motion.froude.expect("h0 > 0");

@@ -229,7 +229,10 @@ const LEG: &str = r#"
 
 #[test]
 fn gripping_claw_does_not_move() {
-    let c = creature(LEG);
+    // The paper's instant muscles, so each switch is a hard kick; with slow
+    // muscles the cycling below folds the leg flat on the floor, where a
+    // released foot has nothing to move it.
+    let c = creature(&LEG.replace("[world]\n", "[world]\n    contraction_time = 0.0\n"));
     let mut sim = Simulation::new(&c);
     let claw = c.claws()[0].particle;
     sim.apply(Action::Claw {

@@ -18,6 +18,7 @@ pub const MAX_TILT_DEG: f64 = 3600.0;
 /// seconds = 5.0        # evaluation time; default 5 for walk and climb, 3 for jump
 /// max_tilt = 60.0      # upright gate, degrees, or "off"; default 60 (walk, jump), off (climb)
 /// max_froude = 0.5     # walk: no distance is earned beyond this Froude number, or "off"
+/// count_flight = false # walk: distance covered in flight does not count
 /// effort = 0.1         # walk: fitness lost per metre of muscle work per body weight
 /// target_speed = 0.5   # m/s; progress beyond it earns nothing (walk, climb)
 /// seed = 1
@@ -41,6 +42,9 @@ pub struct EvolveSettings {
     pub max_tilt: Option<Limit>,
     /// Walk's Froude limit: `> 0`, or off. Default: the task's (0.5 for walk, off otherwise).
     pub max_froude: Option<Limit>,
+    /// Walk: whether distance covered in flight counts. Default: the task's
+    /// (`false` for walk: a walk progresses on the ground).
+    pub count_flight: Option<bool>,
     /// The effort weight, `>= 0`: fitness lost per metre of muscle work per
     /// body weight. Default: the task's (0.1 for walk, 0 otherwise).
     pub effort: Option<f64>,
@@ -62,6 +66,7 @@ impl Default for EvolveSettings {
             seconds: None,
             max_tilt: None,
             max_froude: None,
+            count_flight: None,
             effort: None,
             target_speed: None,
             seed: 1,
@@ -88,6 +93,9 @@ pub enum SettingsError {
     /// `max_froude` is out of range or set for a task other than walk.
     #[error("{0}")]
     MaxFroude(String),
+    /// `count_flight` is set for a task other than walk.
+    #[error("{0}")]
+    CountFlight(String),
     /// `effort` is out of range.
     #[error("effort is {0}, but it must be a finite number, 0 or more")]
     Effort(f64),
@@ -132,6 +140,7 @@ impl EvolveSettings {
         Scoring {
             max_tilt: self.max_tilt.unwrap_or(default.max_tilt),
             max_froude: self.max_froude.unwrap_or(default.max_froude),
+            count_flight: self.count_flight.unwrap_or(default.count_flight),
             effort: self.effort.unwrap_or(default.effort),
             target_speed: self.target_speed.or(default.target_speed),
         }
@@ -147,6 +156,8 @@ impl EvolveSettings {
             seconds: Some(self.resolved_seconds()),
             max_tilt: Some(scoring.max_tilt),
             max_froude: Some(scoring.max_froude),
+            // Only a walk has the rule; other tasks store none.
+            count_flight: (self.task == TaskKind::Walk).then_some(scoring.count_flight),
             effort: Some(scoring.effort),
             target_speed: scoring.target_speed,
             ..self.clone()
@@ -187,6 +198,12 @@ impl EvolveSettings {
                     self.task
                 )));
             }
+        }
+        if self.count_flight.is_some() && self.task != TaskKind::Walk {
+            return Err(SettingsError::CountFlight(format!(
+                "count_flight applies to walk only, not to {}; remove it",
+                self.task
+            )));
         }
         if !(scoring.effort.is_finite() && scoring.effort >= 0.0) {
             return Err(SettingsError::Effort(scoring.effort));
@@ -337,5 +354,11 @@ mod tests {
             Err(SettingsError::MaxFroude(_))
         ));
         assert!(jump(|s| s.max_tilt = Some(Limit::At(30.0))).is_ok());
+        assert!(matches!(
+            jump(|s| s.count_flight = Some(true)),
+            Err(SettingsError::CountFlight(_))
+        ));
+        assert_eq!(walk.resolved().count_flight, Some(false));
+        assert_eq!(climb.resolved().count_flight, None);
     }
 }

@@ -141,12 +141,13 @@ fn runs_with_a_gate_a_froude_limit_an_effort_term_or_a_speed_target_resume_bit_i
     let text = example("biped");
     /// A scoring setting to try: its name and how to set it.
     type Variant = (&'static str, fn(&mut EvolveSettings));
-    let variants: [Variant; 5] = [
+    let variants: [Variant; 6] = [
         ("gate 20", |s| s.max_tilt = Some(Limit::At(20.0))),
-        ("gate off", |s| s.max_tilt = Some(Limit::Off)),
-        ("froude 0.05", |s| s.max_froude = Some(Limit::At(0.05))),
+        ("gate 8", |s| s.max_tilt = Some(Limit::At(8.0))),
+        ("froude 0.001", |s| s.max_froude = Some(Limit::At(0.001))),
         ("effort 2", |s| s.effort = Some(2.0)),
-        ("speed 0.1", |s| s.target_speed = Some(0.1)),
+        ("flight counts", |s| s.count_flight = Some(true)),
+        ("speed 0.02", |s| s.target_speed = Some(0.02)),
     ];
     let (_dir, mut store) = store();
     let plain = start(&mut store, &text, &small_settings(2), &mut Quiet).expect("runs");

@@ -140,6 +140,7 @@ function renderSettings() {
     ["evaluation", detail.seconds === null ? "–" : `${fmtValue(detail.seconds)} s simulated`],
     ["upright gate", s.max_tilt === undefined ? "–" : s.max_tilt === "off" ? "off" : `${fmtValue(s.max_tilt)}°`],
     ["Froude limit", s.max_froude === undefined ? "–" : fmtValue(s.max_froude)],
+    ["flight counts", s.count_flight === undefined || s.count_flight === null ? "–" : s.count_flight ? "yes" : "no (walk on the ground)"],
     ["effort", s.effort === undefined ? "–" : fmtValue(s.effort)],
     ["speed target", s.target_speed === undefined || s.target_speed === null ? "none" : `${fmtValue(s.target_speed)} m/s`],
     ["seed", detail.seed],

@@ -22,6 +22,9 @@ pub fn apply(args: &ScoringArgs, settings: &mut EvolveSettings) -> CliResult {
             "for example --max-froude 0.5, or --max-froude off for runners",
         )?);
     }
+    if args.count_flight {
+        settings.count_flight = Some(true);
+    }
     if let Some(w) = args.effort {
         settings.effort = Some(w);
     }
@@ -41,6 +44,7 @@ fn limit(text: &str, flag: &str, example: &str) -> CliResult<Limit> {
 pub fn any(args: &ScoringArgs) -> bool {
     args.max_tilt.is_some()
         || args.max_froude.is_some()
+        || args.count_flight
         || args.effort.is_some()
         || args.target_speed.is_some()
 }
@@ -56,11 +60,16 @@ pub fn describe(settings: &EvolveSettings) -> String {
         Limit::Off => String::new(),
         Limit::At(f) => format!(", Froude limit {f}"),
     };
+    let flight = if settings.task == sinew_core::TaskKind::Walk && !s.count_flight {
+        ", flight not counted"
+    } else {
+        ""
+    };
     let speed = match s.target_speed {
         Some(v) => format!("speed target {v} m/s"),
         None => "no speed target".to_owned(),
     };
-    format!("{gate}{froude}, effort {}, {speed}", s.effort)
+    format!("{gate}{froude}{flight}, effort {}, {speed}", s.effort)
 }
 
 /// The motion measures as indented lines of text.
