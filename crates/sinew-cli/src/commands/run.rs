@@ -86,7 +86,7 @@ pub fn run(
         }
         None if scoring::any(scoring_args) => {
             return Err(CliError::input(
-                "--max-tilt, --effort and --target-speed score a run as a task does, so they need --task",
+                "the scoring flags (--max-tilt, --max-froude, --count-flight, --effort, --target-speed) score a run as a task does, so they need --task",
                 Some("for example: --task walk --max-tilt 60".to_owned()),
             ));
         }

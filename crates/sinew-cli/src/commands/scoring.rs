@@ -1,4 +1,4 @@
-//! The upright gate, Froude limit, effort and speed target flags, and the motion measures as text: shared by `evolve`, `run` and `runs show`.
+//! The upright gate, Froude limit, flight, effort and speed target flags, and the motion measures as text: shared by `evolve`, `run` and `runs show`.
 
 use sinew_core::{Limit, Motion};
 use sinew_evolve::EvolveSettings;
