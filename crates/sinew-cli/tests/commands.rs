@@ -172,3 +172,73 @@ fn explain_lists_each_opcode_at_its_time() {
     assert_eq!(lines[2], "t=0.015 s  claw front_foot: grip");
     assert!(lines[3].contains("plays once"));
 }
+
+#[test]
+fn run_reports_the_motion_measures_and_with_a_task_its_fitness() {
+    let (c, p) = (
+        example("creatures", "quadruped"),
+        example("programs", "quadruped"),
+    );
+    let plain: Value = serde_json::from_slice(
+        &sinew(&[
+            os("run"),
+            c.as_os_str(),
+            os("-p"),
+            p.as_os_str(),
+            os("--json"),
+        ])
+        .stdout,
+    )
+    .expect("JSON");
+    for key in [
+        "max_tilt_deg",
+        "turns",
+        "airborne_share",
+        "flight_distance",
+        "peak_rise",
+        "speed",
+        "body_lengths_per_second",
+        "froude",
+        "muscle_work",
+        "muscle_work_per_weight",
+        "cost_of_transport",
+        "peak_muscle_force",
+    ] {
+        assert!(plain["motion"][key].is_number(), "motion.{key}: {plain}");
+    }
+    assert!(plain.get("fitness").is_none(), "no task, no fitness");
+    // A gate tight enough to trip stops the run where the body tilts past it.
+    let gated: Value = serde_json::from_slice(
+        &sinew(&[
+            os("run"),
+            c.as_os_str(),
+            os("-p"),
+            p.as_os_str(),
+            os("--task"),
+            os("walk"),
+            os("--max-tilt"),
+            os("2"),
+            os("--json"),
+        ])
+        .stdout,
+    )
+    .expect("JSON");
+    assert_eq!(gated["task"], "walk");
+    let tilted_at = gated["tilted_at"].as_f64().expect("the trot tilts past 2°");
+    assert_eq!(gated["seconds"].as_f64(), Some(tilted_at));
+    assert!(gated["fitness"].is_number());
+    // Scoring flags without a task are refused.
+    let out = Command::new(env!("CARGO_BIN_EXE_sinew"))
+        .args([
+            os("run"),
+            c.as_os_str(),
+            os("-p"),
+            p.as_os_str(),
+            os("--effort"),
+            os("1"),
+        ])
+        .output()
+        .expect("runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("need --task"));
+}
