@@ -259,7 +259,7 @@ impl Task for Climb {
         unless_unstable(report, self.scoring.progress(report, report.height_gain))
     }
     fn fitness_description(&self) -> &'static str {
-        "height gain of the centre of mass at the end of the evaluation time, m (program looped)"
+        "height gain of the centre of mass at the end of the evaluation time, m (program looped), less the effort term and capped by the speed target, as set"
     }
 }
 
@@ -281,7 +281,7 @@ impl Task for Walk {
         unless_unstable(report, self.scoring.progress(report, walked))
     }
     fn fitness_description(&self) -> &'static str {
-        "horizontal displacement of the centre of mass after the evaluation time (or when the body tilted past the gate), m (program looped)"
+        "horizontal displacement of the centre of mass, m (program looped), judged by the task's scoring: ended by the upright gate, without flight, scaled to the Froude limit, less the effort term, as set"
     }
 }
 
@@ -307,7 +307,7 @@ impl Task for Jump {
         unless_unstable(report, peak - self.scoring.effort_cost(report))
     }
     fn fitness_description(&self) -> &'static str {
-        "peak height gain of the centre of mass during the evaluation time, m, or 0 if the body tilted past the gate (program played once)"
+        "peak height gain of the centre of mass during the evaluation time, m (program played once), or 0 if the body tilted past the upright gate, less the effort term, as set"
     }
 }
 
