@@ -361,19 +361,13 @@ impl LaneBuffers {
                 sim.contact_friction[i] = self.friction[i].0[lane];
             }
         }
-        let springs = sim.spring_length.len();
+        // What each muscle did, for the motion measures (`zip` stops at the
+        // simulation's own muscle counts).
         for (dst, src) in [
-            (&mut sim.spring_length, &self.spring_length[..springs]),
-            (&mut sim.spring_force, &self.spring_force[..springs]),
-        ] {
-            for (d, s) in dst.iter_mut().zip(src) {
-                *d = s.0[lane];
-            }
-        }
-        let torsions = sim.torsion_angle.len();
-        for (dst, src) in [
-            (&mut sim.torsion_angle, &self.torsion_angle[..torsions]),
-            (&mut sim.torsion_torque, &self.torsion_torque[..torsions]),
+            (&mut sim.spring_length, &self.spring_length),
+            (&mut sim.spring_force, &self.spring_force),
+            (&mut sim.torsion_angle, &self.torsion_angle),
+            (&mut sim.torsion_torque, &self.torsion_torque),
         ] {
             for (d, s) in dst.iter_mut().zip(src) {
                 *d = s.0[lane];
