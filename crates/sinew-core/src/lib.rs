@@ -3,12 +3,16 @@
 //! - [`Creature`]: a body of particles, bones, joints, springs, torsion springs
 //!   and claws, read from TOML with [`Creature::from_toml`] and validated.
 //! - [`Simulation`]: Verlet integration with iterative constraint relaxation
-//!   after Jakobsen (2001), at a fixed step.
+//!   after Jakobsen (2001), at a fixed step; muscles that move at a limited
+//!   rate and may be force-capped.
 //! - [`Program`]: the brain, a list of op-codes decoded by an [`OpcodeTable`].
 //! - [`Playback`] and [`play`]: the paper's fixed-frequency deterministic loop;
 //!   [`GameTick`] for real-time viewers.
-//! - [`Task`]: what a program is evolved for ([`Walk`], [`Jump`]) and
-//!   [`evaluate`], the pure function any worker calls to score a program.
+//! - [`Motion`]: how a playback moved (tilt, turns, airborne share, Froude
+//!   number, muscle work, cost of transport), measured after every step.
+//! - [`Task`]: what a program is evolved for ([`Walk`], [`Jump`], [`Climb`]),
+//!   judged by a [`Scoring`], and [`evaluate`], the pure function any worker
+//!   calls to score a program.
 //!
 //! This crate does no I/O, reads no clock and has no global random state: the
 //! same inputs give bit-identical results on every run and every machine.

@@ -3,7 +3,10 @@
 //! A task fixes how a program is played (looped or once, for how long) and
 //! turns the run's measures into one fitness number, higher is better. An
 //! unstable simulation always scores [`UNSTABLE_FITNESS`] (negative
-//! infinity), the worst possible: blowing up the physics never wins.
+//! infinity), the worst possible: blowing up the physics never wins. Each
+//! task carries a [`Scoring`] that judges *how* the body moved, from the
+//! run's motion measures: an upright gate that ends the run, a Froude limit,
+//! whether flight counts, an effort term and a speed target.
 //!
 //! Evaluation is a pure function of (creature, op-codes, task): [`evaluate`]
 //! or, reusing buffers across many evaluations, an [`Evaluator`].
@@ -131,7 +134,8 @@ impl<'de> Deserialize<'de> for Limit {
 }
 
 /// How a task judges a run beyond its raw distance or height: the upright
-/// gate, the effort term and the speed target. See `docs/evolution.md`.
+/// gate, the Froude limit, whether flight counts, the effort term and the
+/// speed target. See `docs/evolution.md`, "Believable gaits".
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Scoring {
     /// The upright gate, degrees: the run ends the moment the body tilts
