@@ -206,6 +206,28 @@ pub struct EvolveArgs {
         "count_flight", "effort", "target_speed",
     ])]
     pub resume: Option<String>,
+    /// Every setting of the run.
+    #[command(flatten)]
+    pub settings: SettingsArgs,
+    /// The run store (SQLite).
+    #[arg(long, default_value = "sinew.db", value_name = "PATH")]
+    pub store: PathBuf,
+    /// Write the best program to this file (plays back with `sinew run`).
+    #[arg(long, short = 'o', value_name = "BEST.json")]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object with the result and history at the end.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress output.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
+
+/// The settings of an evolution run, as flags: each overrides `--config`,
+/// which overrides the defaults. The Python package's `Evolution` keyword
+/// arguments are these, by the same names.
+#[derive(Debug, Default, Clone, clap::Args)]
+pub struct SettingsArgs {
     /// What to evolve for: walk (looped, fitness = distance, m), jump (played once, fitness = peak height gain, m) or climb (looped, fitness = final height gain, m).
     #[arg(long, value_parser = ["walk", "jump", "climb"])]
     pub task: Option<String>,
@@ -245,22 +267,10 @@ pub struct EvolveArgs {
     /// A TOML file with any of the settings (flags given here override it); see docs/evolution.md.
     #[arg(long, value_name = "FILE.toml")]
     pub config: Option<PathBuf>,
-    /// The run store (SQLite).
-    #[arg(long, default_value = "sinew.db", value_name = "PATH")]
-    pub store: PathBuf,
-    /// Write the best program to this file (plays back with `sinew run`).
-    #[arg(long, short = 'o', value_name = "BEST.json")]
-    pub out: Option<PathBuf>,
-    /// Print one JSON object with the result and history at the end.
-    #[arg(long)]
-    pub json: bool,
-    /// No progress output.
-    #[arg(long, short = 'q')]
-    pub quiet: bool,
 }
 
 /// How a task judges a run beyond distance or height (see docs/evolution.md, "Believable gaits").
-#[derive(Debug, Default, clap::Args)]
+#[derive(Debug, Default, Clone, clap::Args)]
 pub struct ScoringArgs {
     /// Upright gate: the run ends the moment the body tilts past DEG degrees
     /// (a walk scores its distance then, a jump scores 0). `off` for wheels,

@@ -37,18 +37,23 @@ impl CliError {
 
     /// Prints the diagnostics to stderr and returns the exit code.
     pub fn report_and_exit_code(self) -> ExitCode {
+        ExitCode::from(self.report_and_exit_code_u8())
+    }
+
+    /// Prints the diagnostics to stderr and returns the exit code as a number.
+    pub fn report_and_exit_code_u8(self) -> u8 {
         match self {
             Self::Input(reports) => {
                 for r in reports {
                     eprintln!("{r:?}");
                 }
-                ExitCode::from(EXIT_INPUT)
+                EXIT_INPUT
             }
             Self::Failure(r) => {
                 eprintln!("{r:?}");
-                ExitCode::from(EXIT_FAILURE)
+                EXIT_FAILURE
             }
-            Self::Exit(code) => ExitCode::from(code),
+            Self::Exit(code) => code,
         }
     }
 }

@@ -28,15 +28,20 @@ pub fn read_bytes(path: &Path, what: &str) -> CliResult<Vec<u8>> {
 /// Reads and validates a creature file; returns the creature and its source text.
 pub fn load_creature(path: &Path) -> CliResult<(Creature, String)> {
     let bytes = read_bytes(path, "creature")?;
-    let name = path.display().to_string();
-    match Creature::from_toml_bytes(&bytes) {
+    creature_from_bytes(&path.display().to_string(), &bytes)
+}
+
+/// Validates a creature file's bytes; `name` (a path) labels the messages.
+pub fn creature_from_bytes(name: &str, bytes: &[u8]) -> CliResult<(Creature, String)> {
+    let name = name.to_owned();
+    match Creature::from_toml_bytes(bytes) {
         Ok(c) => {
             // from_toml_bytes succeeded, so the bytes are UTF-8.
-            let text = String::from_utf8_lossy(&bytes).into_owned();
+            let text = String::from_utf8_lossy(bytes).into_owned();
             Ok((c, text))
         }
         Err(err) => {
-            let text = String::from_utf8_lossy(&bytes).into_owned();
+            let text = String::from_utf8_lossy(bytes).into_owned();
             let reports = err
                 .problems
                 .iter()
@@ -77,7 +82,12 @@ pub fn load_creature(path: &Path) -> CliResult<(Creature, String)> {
 /// Reads a program file.
 pub fn load_program(path: &Path) -> CliResult<Program> {
     let bytes = read_bytes(path, "program")?;
-    let name = path.display().to_string();
+    program_from_bytes(&path.display().to_string(), bytes)
+}
+
+/// Reads a program from a file's bytes; `name` (a path) labels the messages.
+pub fn program_from_bytes(name: &str, bytes: Vec<u8>) -> CliResult<Program> {
+    let name = name.to_owned();
     let text = match String::from_utf8(bytes) {
         Ok(text) => text,
         Err(e) => {

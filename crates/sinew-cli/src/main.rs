@@ -3,16 +3,8 @@
 //! Exit codes: 0 success, 1 failure (an unstable run is not a failure; I/O
 //! or internal errors are), 2 bad input (arguments, creature or program files).
 
-mod cli;
-mod commands;
-mod error;
-mod input;
-
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    match commands::run() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => e.report_and_exit_code(),
-    }
+    ExitCode::from(sinew_cli::embed::main(std::env::args_os().collect(), None))
 }

@@ -41,4 +41,22 @@ pub enum EvolveError {
         /// The generation.
         generation: u32,
     },
+    /// A generation was told a different number of fitness values than it has programs.
+    #[error(
+        "generation {generation} has {expected} programs but was told {got} fitness values; give one value per program of `ask()`, in the same order"
+    )]
+    FitnessCount {
+        /// The generation.
+        generation: u32,
+        /// Programs in the generation.
+        expected: usize,
+        /// Fitness values given.
+        got: usize,
+    },
+    /// A generation was told its fitness before it was asked for, or after the run finished.
+    #[error("{0}")]
+    OutOfTurn(&'static str),
+    /// An outside evaluator (a cluster) failed to evaluate a generation.
+    #[error("evaluation failed: {0}")]
+    Evaluator(String),
 }

@@ -10,6 +10,10 @@
 //! - [`start`] and [`resume`]: run generations, record each one (statistics,
 //!   best program, checkpoint) in one transaction, and report progress to an
 //!   [`Observer`], which can also ask the run to stop after a generation.
+//!   [`start_with`] and [`resume_with`] evaluate through another
+//!   [`PopulationEvaluator`] (a cluster) with the same result.
+//! - [`Driver`]: the same run one generation at a time, `ask` then `tell`,
+//!   for callers that evaluate programs themselves (the Python package).
 #![warn(missing_docs)]
 
 mod bench;
@@ -22,7 +26,7 @@ pub use bench::{BENCH_SECONDS, BenchReport, bench};
 pub use error::EvolveError;
 pub use evaluate::{evaluate_population, thread_pool};
 pub use run::{
-    GenerationReport, HistoryEntry, Observer, Outcome, best_generation, creature_hash, resume,
-    start,
+    Driver, GenerationReport, HistoryEntry, LocalEvaluator, Observer, Outcome, PopulationEvaluator,
+    Told, best_generation, creature_hash, resume, resume_with, start, start_with,
 };
 pub use settings::{EvolveSettings, SettingsError};

@@ -9,6 +9,7 @@
 //! exactly as the uninterrupted run would have: evaluation is a pure
 //! function and the generator state is restored bit for bit.
 
+use std::borrow::BorrowMut;
 use std::time::Instant;
 
 use sinew_core::{Creature, Program, Task, physics::StateHasher};
@@ -136,7 +137,407 @@ pub fn creature_hash(text: &str) -> String {
     format!("{:016x}", h.finish())
 }
 
-/// Starts a new run of `settings` on the creature in `creature_text`, recording it in `store`.
+/// Evaluates the programs of one generation: the local rayon pool
+/// ([`LocalEvaluator`]) or anything else, a cluster for example, that
+/// returns the same fitness for the same programs.
+///
+/// The result must be one fitness per program, in the order given; a run's
+/// result depends only on those values, never on where or in what order
+/// they were computed.
+pub trait PopulationEvaluator {
+    /// Called once before the first generation with the run's creature file
+    /// text and resolved settings, so that remote workers can build the same
+    /// creature and task. The default does nothing.
+    ///
+    /// # Errors
+    /// Whatever keeps the evaluator from starting; the run stops before its
+    /// first generation.
+    fn begin(&mut self, creature_text: &str, settings: &EvolveSettings) -> Result<(), EvolveError> {
+        let _ = (creature_text, settings);
+        Ok(())
+    }
+
+    /// The fitness of each program of `programs`, in order, for `task` on `creature`.
+    ///
+    /// # Errors
+    /// [`EvolveError::Evaluator`] (or any other) if the generation cannot be
+    /// evaluated; the run stops there, its store still consistent.
+    fn evaluate(
+        &mut self,
+        creature: &Creature,
+        task: &dyn Task,
+        programs: &[Vec<u32>],
+    ) -> Result<Vec<f64>, EvolveError>;
+}
+
+/// The default evaluator: this machine's cores, through [`evaluate_population`].
+#[derive(Debug)]
+pub struct LocalEvaluator {
+    pool: rayon::ThreadPool,
+}
+
+impl LocalEvaluator {
+    /// An evaluator with `threads` worker threads (0: one per core).
+    ///
+    /// # Errors
+    /// [`EvolveError::Threads`] if the OS refuses the threads.
+    pub fn new(threads: usize) -> Result<Self, EvolveError> {
+        Ok(Self {
+            pool: thread_pool(threads)?,
+        })
+    }
+}
+
+impl PopulationEvaluator for LocalEvaluator {
+    fn evaluate(
+        &mut self,
+        creature: &Creature,
+        task: &dyn Task,
+        programs: &[Vec<u32>],
+    ) -> Result<Vec<f64>, EvolveError> {
+        Ok(evaluate_population(&self.pool, creature, task, programs))
+    }
+}
+
+/// What [`Driver::tell`] returns: the generation just recorded.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Told {
+    /// The generation's statistics (with `wall_seconds`, from `ask` to `tell`).
+    pub stats: GenerationStats,
+    /// The generation's best program.
+    pub best_program: Vec<u32>,
+}
+
+/// A run driven one generation at a time: [`Driver::ask`] gives the
+/// programs to evaluate, [`Driver::tell`] takes their fitness, records the
+/// generation and its checkpoint in the store (one transaction) and breeds
+/// the next. `sinew evolve` drives it with a [`PopulationEvaluator`]; the
+/// Python package drives it from `ask()`/`tell()`. Both give the same run
+/// for the same fitness values.
+///
+/// `S` is the store, owned or borrowed.
+pub struct Driver<S: BorrowMut<Store>> {
+    store: S,
+    run_id: RunId,
+    creature_text: String,
+    creature: Creature,
+    settings: EvolveSettings,
+    task: Box<dyn Task>,
+    evolution: Evolution<OpcodeGenome, OpcodeSampler>,
+    asked_at: Option<Instant>,
+}
+
+impl<S: BorrowMut<Store>> std::fmt::Debug for Driver<S> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Driver")
+            .field("run_id", &self.run_id)
+            .field("generation", &self.generation())
+            .field("finished", &self.is_finished())
+            .finish_non_exhaustive()
+    }
+}
+
+impl<S: BorrowMut<Store>> Driver<S> {
+    /// Starts a new run of `settings` on the creature in `creature_text`,
+    /// recording it in `store`. The stored settings are
+    /// [`EvolveSettings::resolved`], so a resume never depends on a later
+    /// version's defaults.
+    ///
+    /// # Errors
+    /// Bad settings or creature (before anything is written), or a store failure.
+    pub fn start(
+        mut store: S,
+        creature_text: &str,
+        settings: &EvolveSettings,
+    ) -> Result<Self, EvolveError> {
+        settings.validate()?;
+        let creature = Creature::from_toml(creature_text)?;
+        let sampler = OpcodeSampler::new(creature.opcode_count(), settings.ga.nothing_ratio)
+            .map_err(sinew_ga::GaError::from)?;
+        let resolved = settings.resolved();
+        let settings_json =
+            serde_json::to_string(&resolved).map_err(|e| EvolveError::NotResumable {
+                run_id: RunId(0),
+                reason: format!("settings could not be encoded: {e}"),
+            })?;
+        let evolution = Evolution::new(
+            resolved.ga.clone(),
+            sampler,
+            SinewRng::from_seed(resolved.seed),
+        )?;
+        let run_id = store.borrow_mut().create_run(&NewRun {
+            creature_name: creature.name().to_owned(),
+            creature_text: creature_text.to_owned(),
+            creature_hash: creature_hash(creature_text),
+            task: resolved.task.name().to_owned(),
+            seed: resolved.seed,
+            sinew_version: env!("CARGO_PKG_VERSION").to_owned(),
+            settings_json,
+        })?;
+        Ok(Self::new(
+            store,
+            run_id,
+            (creature_text.to_owned(), creature),
+            resolved,
+            evolution,
+        ))
+    }
+
+    /// Continues run `run_id` of `store` from its last checkpoint, with its
+    /// stored settings. `threads` (if given) overrides the stored thread
+    /// count; it never changes the result.
+    ///
+    /// # Errors
+    /// Unknown run, a finished run, a checkpoint this version cannot read,
+    /// or a store failure.
+    pub fn resume(
+        mut store: S,
+        run_id: RunId,
+        threads: Option<usize>,
+    ) -> Result<Self, EvolveError> {
+        let detail = store.borrow_mut().run(run_id)?;
+        let not_resumable = |reason: String| EvolveError::NotResumable { run_id, reason };
+        if detail.summary.status == RunStatus::Finished {
+            return Err(not_resumable(
+                "it has already finished; start a new run with `sinew evolve`".to_owned(),
+            ));
+        }
+        let mut settings: EvolveSettings = serde_json::from_str(&detail.settings_json)
+            .map_err(|e| not_resumable(format!("its stored settings cannot be read: {e}")))?;
+        if let Some(t) = threads {
+            settings.threads = t;
+        }
+        settings.validate()?;
+        let creature = Creature::from_toml(&detail.creature_text)?;
+        let sampler = OpcodeSampler::new(creature.opcode_count(), settings.ga.nothing_ratio)
+            .map_err(sinew_ga::GaError::from)?;
+        let evolution = match store.borrow_mut().checkpoint(run_id)? {
+            Some(cp) => {
+                let checkpoint: GaCheckpoint<OpcodeGenome> = serde_json::from_slice(&cp.data)
+                    .map_err(|e| not_resumable(format!("its checkpoint cannot be read: {e}")))?;
+                Evolution::resume(settings.ga.clone(), sampler, checkpoint)?
+            }
+            // Killed before generation 0 was recorded: start over from the seed, which is exactly what it had done.
+            None => Evolution::new(
+                settings.ga.clone(),
+                sampler,
+                SinewRng::from_seed(settings.seed),
+            )?,
+        };
+        store.borrow_mut().set_status(run_id, RunStatus::Running)?;
+        Ok(Self::new(
+            store,
+            run_id,
+            (detail.creature_text, creature),
+            settings,
+            evolution,
+        ))
+    }
+
+    fn new(
+        store: S,
+        run_id: RunId,
+        (creature_text, creature): (String, Creature),
+        settings: EvolveSettings,
+        evolution: Evolution<OpcodeGenome, OpcodeSampler>,
+    ) -> Self {
+        let task = settings.build_task();
+        Self {
+            store,
+            run_id,
+            creature_text,
+            creature,
+            settings,
+            task,
+            evolution,
+            asked_at: None,
+        }
+    }
+
+    /// The run's id in the store.
+    #[must_use]
+    pub fn run_id(&self) -> RunId {
+        self.run_id
+    }
+
+    /// The run's settings, resolved (as stored).
+    #[must_use]
+    pub fn settings(&self) -> &EvolveSettings {
+        &self.settings
+    }
+
+    /// The creature file's text, as stored with the run.
+    #[must_use]
+    pub fn creature_text(&self) -> &str {
+        &self.creature_text
+    }
+
+    /// The creature being evolved.
+    #[must_use]
+    pub fn creature(&self) -> &Creature {
+        &self.creature
+    }
+
+    /// The task that scores the programs, built from the settings.
+    #[must_use]
+    pub fn task(&self) -> &dyn Task {
+        self.task.as_ref()
+    }
+
+    /// The store the run is recorded in.
+    #[must_use]
+    pub fn store(&self) -> &Store {
+        self.store.borrow()
+    }
+
+    /// The number of the generation `ask` gives (0 is the random one); after
+    /// the run finishes, the last one evaluated.
+    #[must_use]
+    pub fn generation(&self) -> u32 {
+        self.evolution.population().generation
+    }
+
+    /// Fitness evaluations so far, of this and earlier processes.
+    #[must_use]
+    pub fn evaluations(&self) -> u64 {
+        self.evolution.evaluations()
+    }
+
+    /// `true` once the last generation has been told (generation limit or target fitness).
+    #[must_use]
+    pub fn is_finished(&self) -> bool {
+        self.evolution.is_finished()
+    }
+
+    /// The programs of the current generation, to be evaluated and told in this order.
+    ///
+    /// # Errors
+    /// [`EvolveError::OutOfTurn`] after the run has finished.
+    pub fn ask(&mut self) -> Result<&[Vec<u32>], EvolveError> {
+        if self.is_finished() {
+            return Err(EvolveError::OutOfTurn(
+                "the run has finished: there is no generation left to ask for",
+            ));
+        }
+        if self.asked_at.is_none() {
+            self.asked_at = Some(Instant::now());
+        }
+        Ok(&self.evolution.population().individuals)
+    }
+
+    /// Takes the fitness of every program [`Driver::ask`] gave (in the same
+    /// order; NaN or infinite counts as unstable), records the generation
+    /// and a checkpoint of the next one in one store transaction, and breeds
+    /// the next generation unless the run is finished.
+    ///
+    /// # Errors
+    /// [`EvolveError::OutOfTurn`] if not asked first, [`EvolveError::FitnessCount`]
+    /// for a wrong number of values, [`EvolveError::AllUnstable`] if no value
+    /// is finite (the run is then marked interrupted), or a store failure.
+    pub fn tell(&mut self, fitness: &[f64]) -> Result<Told, EvolveError> {
+        let Some(asked_at) = self.asked_at else {
+            return Err(EvolveError::OutOfTurn(if self.is_finished() {
+                "the run has finished: there is no generation left to tell"
+            } else {
+                "tell() before ask(): ask for the generation's programs first"
+            }));
+        };
+        let generation = self.generation();
+        let evaluated = self.evolution.population().individuals.clone();
+        if fitness.len() != evaluated.len() {
+            return Err(EvolveError::FitnessCount {
+                generation,
+                expected: evaluated.len(),
+                got: fitness.len(),
+            });
+        }
+        let mut stats = self.evolution.step(|_| fitness.to_vec())?;
+        self.asked_at = None;
+        if stats.non_finite == evaluated.len() {
+            self.store
+                .borrow_mut()
+                .set_status(self.run_id, RunStatus::Interrupted)?;
+            return Err(EvolveError::AllUnstable {
+                generation: stats.generation,
+            });
+        }
+        stats.wall_seconds = asked_at.elapsed().as_secs_f64();
+        let best = evaluated[stats.best_index].clone();
+        let record = GenerationRecord {
+            generation: stats.generation,
+            best: stats.best,
+            mean: stats.mean,
+            median: stats.median,
+            worst: stats.worst,
+            std_dev: stats.std_dev,
+            mean_length: stats.mean_length,
+            diversity: u32::try_from(stats.diversity).unwrap_or(u32::MAX),
+            evaluations: stats.evaluations,
+            wall_seconds: stats.wall_seconds,
+            best_fitness: stats.best,
+            best_program_json: Program::new(best.clone(), self.task.looped()).to_json(),
+        };
+        let data = serde_json::to_vec(&self.evolution.checkpoint()).map_err(|e| {
+            EvolveError::NotResumable {
+                run_id: self.run_id,
+                reason: format!("checkpoint could not be encoded: {e}"),
+            }
+        })?;
+        self.store.borrow_mut().record_generation(
+            self.run_id,
+            &record,
+            &Checkpoint {
+                generation: stats.generation,
+                data,
+            },
+        )?;
+        if self.is_finished() {
+            self.store
+                .borrow_mut()
+                .set_status(self.run_id, RunStatus::Finished)?;
+        }
+        Ok(Told {
+            stats,
+            best_program: best,
+        })
+    }
+
+    /// Marks an unfinished run interrupted, so `resume` can continue it
+    /// (a finished run stays finished).
+    ///
+    /// # Errors
+    /// A store failure.
+    pub fn interrupt(&mut self) -> Result<(), EvolveError> {
+        if !self.is_finished() {
+            self.store
+                .borrow_mut()
+                .set_status(self.run_id, RunStatus::Interrupted)?;
+        }
+        Ok(())
+    }
+
+    /// The run so far, read back from the store: status, best program and
+    /// fitness, and every recorded generation.
+    ///
+    /// # Errors
+    /// A store failure, or a stored program that cannot be read.
+    pub fn outcome(&self) -> Result<Outcome, EvolveError> {
+        let status = if self.is_finished() {
+            RunStatus::Finished
+        } else {
+            self.store().run(self.run_id)?.summary.status
+        };
+        outcome(self.store(), self.run_id, status, self.task.looped())
+    }
+
+    /// Gives back the store.
+    pub fn into_store(self) -> S {
+        self.store
+    }
+}
+
+/// Starts a new run of `settings` on the creature in `creature_text`,
+/// recording it in `store` and evaluating on this machine's cores.
 ///
 /// # Errors
 /// Bad settings or creature (before anything is written), store failures,
@@ -148,34 +549,24 @@ pub fn start(
     observer: &mut dyn Observer,
 ) -> Result<Outcome, EvolveError> {
     settings.validate()?;
-    let creature = Creature::from_toml(creature_text)?;
-    let sampler = OpcodeSampler::new(creature.opcode_count(), settings.ga.nothing_ratio)
-        .map_err(sinew_ga::GaError::from)?;
-    let pool = thread_pool(settings.threads)?;
-    // Store the resolved settings, so a resume never depends on today's defaults.
-    let resolved = settings.resolved();
-    let settings_json =
-        serde_json::to_string(&resolved).map_err(|e| EvolveError::NotResumable {
-            run_id: RunId(0),
-            reason: format!("settings could not be encoded: {e}"),
-        })?;
-    let evolution = Evolution::new(
-        resolved.ga.clone(),
-        sampler,
-        SinewRng::from_seed(resolved.seed),
-    )?;
-    let run_id = store.create_run(&NewRun {
-        creature_name: creature.name().to_owned(),
-        creature_text: creature_text.to_owned(),
-        creature_hash: creature_hash(creature_text),
-        task: resolved.task.name().to_owned(),
-        seed: resolved.seed,
-        sinew_version: env!("CARGO_PKG_VERSION").to_owned(),
-        settings_json,
-    })?;
-    drive(
-        store, run_id, &creature, &resolved, evolution, &pool, observer,
-    )
+    let mut evaluator = LocalEvaluator::new(settings.threads)?;
+    start_with(store, creature_text, settings, observer, &mut evaluator)
+}
+
+/// [`start`] with another evaluator (a cluster): the same run, bit for bit,
+/// as long as the evaluator returns the same fitness values.
+///
+/// # Errors
+/// As [`start`], and the evaluator's own.
+pub fn start_with(
+    store: &mut Store,
+    creature_text: &str,
+    settings: &EvolveSettings,
+    observer: &mut dyn Observer,
+    evaluator: &mut dyn PopulationEvaluator,
+) -> Result<Outcome, EvolveError> {
+    let driver = Driver::start(store, creature_text, settings)?;
+    drive(driver, observer, evaluator)
 }
 
 /// Continues run `run_id` from its last checkpoint. `threads` (if given)
@@ -189,113 +580,61 @@ pub fn resume(
     threads: Option<usize>,
     observer: &mut dyn Observer,
 ) -> Result<Outcome, EvolveError> {
-    let detail = store.run(run_id)?;
-    let not_resumable = |reason: String| EvolveError::NotResumable { run_id, reason };
-    if detail.summary.status == RunStatus::Finished {
-        return Err(not_resumable(
-            "it has already finished; start a new run with `sinew evolve`".to_owned(),
-        ));
-    }
-    let mut settings: EvolveSettings = serde_json::from_str(&detail.settings_json)
-        .map_err(|e| not_resumable(format!("its stored settings cannot be read: {e}")))?;
-    if let Some(t) = threads {
-        settings.threads = t;
-    }
-    settings.validate()?;
-    let creature = Creature::from_toml(&detail.creature_text)?;
-    let sampler = OpcodeSampler::new(creature.opcode_count(), settings.ga.nothing_ratio)
-        .map_err(sinew_ga::GaError::from)?;
-    let pool = thread_pool(settings.threads)?;
-    let evolution = match store.checkpoint(run_id)? {
-        Some(cp) => {
-            let checkpoint: GaCheckpoint<OpcodeGenome> = serde_json::from_slice(&cp.data)
-                .map_err(|e| not_resumable(format!("its checkpoint cannot be read: {e}")))?;
-            Evolution::resume(settings.ga.clone(), sampler, checkpoint)?
-        }
-        // Killed before generation 0 was recorded: start over from the seed, which is exactly what it had done.
-        None => Evolution::new(
-            settings.ga.clone(),
-            sampler,
-            SinewRng::from_seed(settings.seed),
-        )?,
-    };
-    store.set_status(run_id, RunStatus::Running)?;
-    drive(
-        store, run_id, &creature, &settings, evolution, &pool, observer,
-    )
+    let driver = Driver::resume(store, run_id, threads)?;
+    let mut evaluator = LocalEvaluator::new(driver.settings().threads)?;
+    drive(driver, observer, &mut evaluator)
+}
+
+/// [`resume`] with another evaluator (a cluster).
+///
+/// # Errors
+/// As [`resume`], and the evaluator's own.
+pub fn resume_with(
+    store: &mut Store,
+    run_id: RunId,
+    threads: Option<usize>,
+    observer: &mut dyn Observer,
+    evaluator: &mut dyn PopulationEvaluator,
+) -> Result<Outcome, EvolveError> {
+    let driver = Driver::resume(store, run_id, threads)?;
+    drive(driver, observer, evaluator)
 }
 
 fn drive(
-    store: &mut Store,
-    run_id: RunId,
-    creature: &Creature,
-    settings: &EvolveSettings,
-    mut evolution: Evolution<OpcodeGenome, OpcodeSampler>,
-    pool: &rayon::ThreadPool,
+    mut driver: Driver<&mut Store>,
     observer: &mut dyn Observer,
+    evaluator: &mut dyn PopulationEvaluator,
 ) -> Result<Outcome, EvolveError> {
-    let task: Box<dyn Task> = settings.build_task();
-    let last_generation = settings.ga.termination.max_generations;
-    observer.started(
-        run_id,
-        evolution.population().generation,
-        evolution.evaluations(),
-    );
-    while !evolution.is_finished() {
-        let started = Instant::now();
-        let mut evaluated: Vec<OpcodeGenome> = Vec::new();
-        let mut stats = evolution.step(|programs| {
-            evaluated = programs.to_vec();
-            evaluate_population(pool, creature, task.as_ref(), programs)
-        })?;
-        if stats.non_finite == evaluated.len() {
-            store.set_status(run_id, RunStatus::Interrupted)?;
-            return Err(EvolveError::AllUnstable {
-                generation: stats.generation,
-            });
-        }
-        stats.wall_seconds = started.elapsed().as_secs_f64();
-        let best = &evaluated[stats.best_index];
-        let record = GenerationRecord {
-            generation: stats.generation,
-            best: stats.best,
-            mean: stats.mean,
-            median: stats.median,
-            worst: stats.worst,
-            std_dev: stats.std_dev,
-            mean_length: stats.mean_length,
-            diversity: u32::try_from(stats.diversity).unwrap_or(u32::MAX),
-            evaluations: stats.evaluations,
-            wall_seconds: stats.wall_seconds,
-            best_fitness: stats.best,
-            best_program_json: Program::new(best.clone(), task.looped()).to_json(),
-        };
-        let data =
-            serde_json::to_vec(&evolution.checkpoint()).map_err(|e| EvolveError::NotResumable {
-                run_id,
-                reason: format!("checkpoint could not be encoded: {e}"),
-            })?;
-        store.record_generation(
-            run_id,
-            &record,
-            &Checkpoint {
-                generation: stats.generation,
-                data,
-            },
-        )?;
-        observer.generation(&GenerationReport {
-            run_id,
-            stats: &stats,
-            best_program: best,
-            last_generation,
-        });
-        if observer.stop_requested() && !evolution.is_finished() {
-            store.set_status(run_id, RunStatus::Interrupted)?;
-            return outcome(store, run_id, RunStatus::Interrupted, task.looped());
+    let last_generation = driver.settings().ga.termination.max_generations;
+    if !driver.is_finished() {
+        if let Err(e) = evaluator.begin(driver.creature_text(), driver.settings()) {
+            driver.interrupt()?;
+            return Err(e);
         }
     }
-    store.set_status(run_id, RunStatus::Finished)?;
-    outcome(store, run_id, RunStatus::Finished, task.looped())
+    observer.started(driver.run_id(), driver.generation(), driver.evaluations());
+    while !driver.is_finished() {
+        let programs = driver.ask()?.to_vec();
+        let fitness = match evaluator.evaluate(driver.creature(), driver.task(), &programs) {
+            Ok(f) => f,
+            Err(e) => {
+                driver.interrupt()?;
+                return Err(e);
+            }
+        };
+        let told = driver.tell(&fitness)?;
+        observer.generation(&GenerationReport {
+            run_id: driver.run_id(),
+            stats: &told.stats,
+            best_program: &told.best_program,
+            last_generation,
+        });
+        if observer.stop_requested() && !driver.is_finished() {
+            driver.interrupt()?;
+            return driver.outcome();
+        }
+    }
+    driver.outcome()
 }
 
 fn outcome(

@@ -2,34 +2,37 @@
 
 use std::io::IsTerminal;
 use std::path::Path;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use sinew_core::TaskKind;
 use sinew_evolve::{
-    EvolveError, EvolveSettings, GenerationReport, HistoryEntry, Observer, Outcome, SettingsError,
+    EvolveError, EvolveSettings, GenerationReport, HistoryEntry, Observer, Outcome,
+    PopulationEvaluator, SettingsError,
 };
 use sinew_ga::SelectionKind;
 use sinew_store::{RunId, RunStatus};
 
 use super::runs::{open_store, parse_run_id, store_error};
 use super::{json_line, print_out, scoring};
-use crate::cli::EvolveArgs;
+use crate::cli::{EvolveArgs, SettingsArgs};
 use crate::error::{CliError, CliResult};
 use crate::input::{load_creature, read_bytes};
 
 /// Exit code after Ctrl-C (128 + SIGINT), as shells expect.
 const EXIT_INTERRUPTED: u8 = 130;
 
-pub fn run(args: &EvolveArgs) -> CliResult {
+/// `sinew evolve`; `evaluator`, if given, evaluates the generations instead
+/// of this machine's cores (a cluster, from the Python package).
+pub fn run(args: &EvolveArgs, evaluator: Option<&mut dyn PopulationEvaluator>) -> CliResult {
     // Everything the user gave is checked before any work or any write.
     let resume = args.resume.as_deref().map(parse_run_id).transpose()?;
     let creature_input = match (&resume, &args.creature) {
         (None, Some(path)) => {
-            let settings = settings_from_args(args)?;
+            let settings = settings_from_args(&args.settings)?;
             let (creature, text) = load_creature(path)?;
             Some((settings, creature, text, path.clone()))
         }
@@ -38,12 +41,19 @@ pub fn run(args: &EvolveArgs) -> CliResult {
     let mut store = open_store(&args.store, false)?;
     let stop = install_ctrl_c()?;
     let mut observer = Progress::new(args.quiet, Arc::clone(&stop));
-    let result = match (resume, creature_input) {
-        (Some(run_id), _) => sinew_evolve::resume(&mut store, run_id, args.threads, &mut observer),
-        (None, Some((settings, _, text, _))) => {
+    let threads = args.settings.threads;
+    let result = match (resume, creature_input, evaluator) {
+        (Some(run_id), _, None) => sinew_evolve::resume(&mut store, run_id, threads, &mut observer),
+        (Some(run_id), _, Some(evaluator)) => {
+            sinew_evolve::resume_with(&mut store, run_id, threads, &mut observer, evaluator)
+        }
+        (None, Some((settings, _, text, _)), None) => {
             sinew_evolve::start(&mut store, &text, &settings, &mut observer)
         }
-        (None, None) => {
+        (None, Some((settings, _, text, _)), Some(evaluator)) => {
+            sinew_evolve::start_with(&mut store, &text, &settings, &mut observer, evaluator)
+        }
+        (None, None, _) => {
             return Err(CliError::input(
                 "give a creature file to evolve, or --resume RUN_ID",
                 Some("for example: sinew evolve examples/creatures/inchworm.toml".to_owned()),
@@ -89,7 +99,7 @@ pub fn run(args: &EvolveArgs) -> CliResult {
 }
 
 /// Settings from `--config` (if any), then each flag on top.
-fn settings_from_args(args: &EvolveArgs) -> CliResult<EvolveSettings> {
+pub fn settings_from_args(args: &SettingsArgs) -> CliResult<EvolveSettings> {
     let mut s = match &args.config {
         Some(path) => {
             let bytes = read_bytes(path, "config")?;
@@ -200,12 +210,21 @@ fn evolve_error(e: EvolveError, store: &Path) -> CliError {
 }
 
 /// Ctrl-C once: stop after the current generation. Twice: exit at once (the store is still consistent).
+///
+/// The handler is installed once per process and its flag reset for each
+/// run, so a host (the Python package) can run `evolve` more than once.
 fn install_ctrl_c() -> CliResult<Arc<AtomicBool>> {
+    static STOP: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    static PRESSES: AtomicU32 = AtomicU32::new(0);
+    if let Some(stop) = STOP.get() {
+        stop.store(false, Ordering::SeqCst);
+        PRESSES.store(0, Ordering::SeqCst);
+        return Ok(Arc::clone(stop));
+    }
     let stop = Arc::new(AtomicBool::new(false));
-    let presses = Arc::new(AtomicU32::new(0));
     let flag = Arc::clone(&stop);
     ctrlc::set_handler(move || {
-        if presses.fetch_add(1, Ordering::SeqCst) == 0 {
+        if PRESSES.fetch_add(1, Ordering::SeqCst) == 0 {
             flag.store(true, Ordering::SeqCst);
             eprintln!("\nstopping after this generation (Ctrl-C again to quit now; the store stays consistent)");
         } else {
@@ -213,7 +232,7 @@ fn install_ctrl_c() -> CliResult<Arc<AtomicBool>> {
         }
     })
     .map_err(|e| CliError::failure(format!("could not install the Ctrl-C handler: {e}")))?;
-    Ok(stop)
+    Ok(Arc::clone(STOP.get_or_init(|| stop)))
 }
 
 /// Progress: a bar on a terminal, one line per generation otherwise, nothing with --quiet.

@@ -2,25 +2,47 @@
 
 mod bench;
 mod check;
-mod evolve;
+pub mod evolve;
 mod plot;
 mod program;
 mod render;
-mod run;
+pub mod run;
 mod runs;
 mod scoring;
 mod serve;
 mod trace;
 
-use clap::Parser;
+use std::ffi::OsString;
+
+use clap::{CommandFactory, FromArgMatches};
 
 use crate::cli::{Cli, Command, ProgramCommand};
+use crate::embed::EvolveHost;
 use crate::error::{CliError, CliResult};
 
-/// Parses the arguments and runs the chosen command.
-pub fn run() -> CliResult {
-    let cli = match Cli::try_parse() {
-        Ok(cli) => cli,
+/// Parses `argv` (program name first) and runs the chosen command. A
+/// `host` adds its own `evolve` options and may evaluate the generations.
+pub fn run(argv: Vec<OsString>, host: Option<&mut dyn EvolveHost>) -> CliResult {
+    let mut command = Cli::command();
+    if let Some(h) = host.as_deref() {
+        let name = h.program_name();
+        command = command.name(name).bin_name(name);
+        for option in h.options() {
+            command = command.mut_subcommand("evolve", |c| {
+                c.arg(
+                    clap::Arg::new(option.long)
+                        .long(option.long)
+                        .value_name(option.value_name)
+                        .help(option.help),
+                )
+            });
+        }
+    }
+    let parsed = command
+        .try_get_matches_from(argv)
+        .and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
+    let (cli, matches) = match parsed {
+        Ok(parsed) => parsed,
         Err(e) => {
             // --help and --version print and succeed; usage errors exit 2.
             let code = e.exit_code();
@@ -65,7 +87,29 @@ pub fn run() -> CliResult {
         Command::Program(ProgramCommand::Explain { creature, program }) => {
             program::explain(&creature, &program)
         }
-        Command::Evolve(args) => evolve::run(&args),
+        Command::Evolve(args) => match host {
+            Some(h) => {
+                let sub = matches.subcommand_matches("evolve");
+                let values: Vec<(String, String)> = h
+                    .options()
+                    .iter()
+                    .filter_map(|o| {
+                        let value = sub?.get_one::<String>(o.long)?;
+                        Some((o.long.to_owned(), value.clone()))
+                    })
+                    .collect();
+                let mut evaluator = h
+                    .evaluator(&values)
+                    .map_err(|message| CliError::input(message, None))?;
+                let evaluator: Option<&mut dyn sinew_evolve::PopulationEvaluator> =
+                    match &mut evaluator {
+                        Some(e) => Some(e.as_mut()),
+                        None => None,
+                    };
+                evolve::run(&args, evaluator)
+            }
+            None => evolve::run(&args, None),
+        },
         Command::Runs(command) => runs::run(&command),
         Command::Serve { store, host, port } => serve::run(&store, &host, port),
         Command::Bench(args) => bench::run(&args),

@@ -49,25 +49,64 @@ impl From<&RunReport> for ReportJson {
 
 /// `sinew run --json`: the report, and with `--task` the task and its fitness.
 #[derive(Serialize)]
-struct RunJson<'a> {
+pub struct RunJson<'a> {
     #[serde(flatten)]
-    report: ReportJson,
+    pub report: ReportJson,
     #[serde(skip_serializing_if = "Option::is_none")]
-    task: Option<&'a str>,
+    pub task: Option<&'a str>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    fitness: Option<f64>,
+    pub fitness: Option<f64>,
 }
 
-pub fn run(
-    creature: &Path,
-    program: &Path,
+/// A played run: the report, and with a task its fitness.
+pub struct Played {
+    pub report: RunReport,
+    pub task: Option<(Box<dyn sinew_core::Task>, EvolveSettings)>,
+    pub fitness: Option<f64>,
+}
+
+impl Played {
+    /// The `sinew run --json` object.
+    pub fn json(&self) -> RunJson<'_> {
+        RunJson {
+            report: ReportJson::from(&self.report),
+            task: self.task.as_ref().map(|(t, _)| t.name()),
+            fitness: self.fitness.filter(|f| f.is_finite()),
+        }
+    }
+}
+
+/// Plays `program` on `creature` for `seconds`, scored as `task` (with its
+/// scoring flags) would score it, exactly as `sinew run` does.
+pub fn play(
+    creature: &sinew_core::Creature,
+    program: &sinew_core::Program,
     seconds: f64,
     task: Option<&str>,
     scoring_args: &ScoringArgs,
-    json: bool,
-) -> CliResult {
+) -> CliResult<Played> {
     let seconds = check_seconds(seconds)?;
-    let task = match task {
+    let task = scored_task(task, scoring_args, seconds)?;
+    let mut playback = Playback::new(creature, program);
+    playback.set_tilt_gate(task.as_ref().and_then(|(t, _)| t.tilt_gate()));
+    playback.run_steps(steps_for_seconds(seconds, creature.simulation().physics_hz));
+    let report = playback.report();
+    let fitness = task.as_ref().map(|(t, _)| t.fitness(&report));
+    Ok(Played {
+        report,
+        task,
+        fitness,
+    })
+}
+
+type ScoredTask = Option<(Box<dyn sinew_core::Task>, EvolveSettings)>;
+
+fn scored_task(
+    task: Option<&str>,
+    scoring_args: &ScoringArgs,
+    seconds: f64,
+) -> CliResult<ScoredTask> {
+    Ok(match task {
         Some(name) => {
             let mut settings = EvolveSettings {
                 task: name
@@ -91,21 +130,30 @@ pub fn run(
             ));
         }
         None => None,
-    };
+    })
+}
+
+pub fn run(
+    creature: &Path,
+    program: &Path,
+    seconds: f64,
+    task: Option<&str>,
+    scoring_args: &ScoringArgs,
+    json: bool,
+) -> CliResult {
+    // Arguments first, files second: the order of the messages a user sees.
+    scored_task(task, scoring_args, check_seconds(seconds)?)?;
     let (creature, _) = load_creature(creature)?;
     let program = load_program(program)?;
-    let mut playback = Playback::new(&creature, &program);
-    playback.set_tilt_gate(task.as_ref().and_then(|(t, _)| t.tilt_gate()));
-    playback.run_steps(steps_for_seconds(seconds, creature.simulation().physics_hz));
-    let report = playback.report();
-    let fitness = task.as_ref().map(|(t, _)| t.fitness(&report));
+    let played = play(&creature, &program, seconds, task, scoring_args)?;
     if json {
-        return print_out(&json_line(&RunJson {
-            report: ReportJson::from(&report),
-            task: task.as_ref().map(|(t, _)| t.name()),
-            fitness: fitness.filter(|f| f.is_finite()),
-        })?);
+        return print_out(&json_line(&played.json())?);
     }
+    let Played {
+        report,
+        task,
+        fitness,
+    } = played;
     let mut out = format!(
         "{}: {} s, {} steps, {} op-codes ({})\n  displacement {:+.4} m\n  peak height gain {:.4} m\n{}  state hash {:016x}\n",
         creature.name(),
