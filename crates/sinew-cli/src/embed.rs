@@ -250,6 +250,23 @@ pub fn play(
         .map_err(Problems::from)
 }
 
+/// A random program of `length` op-codes (at most 1,000,000) with a share
+/// `nothing_ratio` (0 <= r < 1) of "nothing" op-codes, as `sinew program
+/// random` makes it: the same seed gives the same program.
+///
+/// # Errors
+/// A length or ratio out of range, with the message the command line prints.
+pub fn random_program(
+    creature: &Creature,
+    length: usize,
+    seed: u64,
+    nothing_ratio: f64,
+    looped: bool,
+) -> Result<Program, Problems> {
+    crate::commands::program::random_program(creature, length, seed, nothing_ratio, looped)
+        .map_err(Problems::from)
+}
+
 /// Checks a number of simulated seconds as every command does (0 < s <= 1e6).
 ///
 /// # Errors

@@ -106,6 +106,24 @@ impl Store {
         })
     }
 
+    /// A new, empty run store in memory, gone when dropped: for runs nobody
+    /// needs to keep (the Python package's `Evolution(store=None)`).
+    pub fn in_memory() -> Result<Store, StoreError> {
+        let path = Path::new(":memory:");
+        let mut conn = Connection::open_in_memory().map_err(sqlite(path, "open"))?;
+        conn.pragma_update(None, "foreign_keys", "ON")
+            .map_err(sqlite(path, "open"))?;
+        let tx = conn.transaction().map_err(sqlite(path, "open"))?;
+        schema::apply_migrations(&tx, MIGRATIONS, 0)
+            .map_err(sqlite(path, "upgrade the schema of"))?;
+        tx.commit().map_err(sqlite(path, "open"))?;
+        Ok(Store {
+            conn,
+            path: path.to_owned(),
+            read_only: false,
+        })
+    }
+
     /// Opens the existing run store at `path` for reading only; nothing is ever written to it.
     ///
     /// Reads see every generation committed by a writer in another connection or process, up

@@ -4,7 +4,7 @@ mod bench;
 mod check;
 pub mod evolve;
 mod plot;
-mod program;
+pub mod program;
 mod render;
 pub mod run;
 mod runs;

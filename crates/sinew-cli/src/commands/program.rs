@@ -20,13 +20,25 @@ pub fn random(
     nothing_ratio: f64,
     once: bool,
 ) -> CliResult {
+    let (creature, _) = load_creature(creature)?;
+    let program = random_program(&creature, length, seed, nothing_ratio, !once)?;
+    print_out(&(program.to_json() + "\n"))
+}
+
+/// A random program of `length` op-codes, as `sinew program random` makes it.
+pub fn random_program(
+    creature: &sinew_core::Creature,
+    length: usize,
+    seed: u64,
+    nothing_ratio: f64,
+    looped: bool,
+) -> CliResult<Program> {
     if length > MAX_LENGTH {
         return Err(CliError::input(
             format!("--length must be at most {MAX_LENGTH}, not {length}"),
             None,
         ));
     }
-    let (creature, _) = load_creature(creature)?;
     let sampler = OpcodeSampler::new(creature.opcode_count(), nothing_ratio).map_err(|e| {
         CliError::input(
             format!("--nothing-ratio: {e}"),
@@ -35,8 +47,7 @@ pub fn random(
     })?;
     let mut rng = SinewRng::from_seed(seed);
     let opcodes = (0..length).map(|_| sampler.sample(&mut rng)).collect();
-    let program = Program::new(opcodes, !once);
-    print_out(&(program.to_json() + "\n"))
+    Ok(Program::new(opcodes, looped))
 }
 
 pub fn explain(creature: &Path, program: &Path) -> CliResult {

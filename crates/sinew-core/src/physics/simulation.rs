@@ -440,6 +440,21 @@ impl Simulation {
         self.push.iter().any(|p| *p > 0.0) || self.claw_anchor.iter().any(Option::is_some)
     }
 
+    /// For each particle (file order), `true` when in the last step a surface
+    /// pushed it out or a claw held it there.
+    pub fn contacts(&self) -> impl Iterator<Item = bool> + '_ {
+        let mut held = vec![false; self.pos.len()];
+        for (anchor, &p) in self.claw_anchor.iter().zip(&self.model.claw_particle) {
+            if anchor.is_some() {
+                held[p] = true;
+            }
+        }
+        self.push
+            .iter()
+            .zip(held)
+            .map(|(push, held)| *push > 0.0 || held)
+    }
+
     /// The particle indices `[a, b]` of each spring, in file order.
     pub(crate) fn spring_ends(&self) -> impl Iterator<Item = [usize; 2]> + '_ {
         self.model.springs.iter().map(|s| [s.a, s.b])

@@ -1,0 +1,38 @@
+//! `sinew._sinew`, the compiled half of the Python package `sinew`: the
+//! same engine as the `sinew` binary, bit for bit, behind a Pythonic API.
+//!
+//! Every rule (reading creatures and programs, their messages, turning
+//! keyword arguments into run settings) is the command line's own, reached
+//! through `sinew_cli::embed`; this crate only converts between Python and
+//! Rust. Long calls release the GIL; no panic crosses into Python (PyO3
+//! turns one into `pyo3_runtime.PanicException`, and the code below returns
+//! typed errors instead of panicking on anything a user supplied).
+
+mod cli;
+mod creature;
+mod errors;
+mod evolution;
+mod play;
+mod program;
+mod settings;
+mod simulator;
+
+use pyo3::prelude::*;
+
+/// The compiled module; `python/sinew/__init__.py` re-exports it.
+#[pymodule]
+fn _sinew(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::register(m)?;
+    m.add_class::<creature::PyCreature>()?;
+    m.add_class::<program::PyProgram>()?;
+    m.add_class::<play::PyTaskEvaluator>()?;
+    m.add_class::<evolution::PyEvolution>()?;
+    m.add_class::<simulator::PySimulator>()?;
+    m.add_function(wrap_pyfunction!(play::run, m)?)?;
+    m.add_function(wrap_pyfunction!(play::trace, m)?)?;
+    m.add_function(wrap_pyfunction!(play::evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(cli::cli_main, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("SETTINGS", settings::SETTING_NAMES.to_vec())?;
+    Ok(())
+}

@@ -1,0 +1,140 @@
+//! Keyword arguments to run settings: each keyword is a `sinew evolve` flag
+//! of the same name (`max_tilt` for `--max-tilt`), turned into settings by
+//! the command line's own rules (`sinew_cli::embed::evolve_settings`).
+
+use std::path::PathBuf;
+
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+use sinew_cli::embed::{self, SettingsArgs};
+use sinew_evolve::EvolveSettings;
+
+use crate::errors::{About, problems_error};
+
+/// Every keyword, in `sinew evolve --help` order.
+pub const SETTING_NAMES: [&str; 17] = [
+    "task",
+    "population",
+    "generations",
+    "target",
+    "seconds",
+    "max_tilt",
+    "max_froude",
+    "count_flight",
+    "effort",
+    "target_speed",
+    "seed",
+    "threads",
+    "crossover",
+    "mutation",
+    "selection",
+    "elitism",
+    "config",
+];
+
+/// The keywords that describe the task alone (what `evaluate` takes).
+pub const TASK_NAMES: [&str; 8] = [
+    "task",
+    "seconds",
+    "max_tilt",
+    "max_froude",
+    "count_flight",
+    "effort",
+    "target_speed",
+    "config",
+];
+
+fn opt<'py, T: FromPyObjectOwned<'py>>(
+    value: Option<Bound<'py, PyAny>>,
+    name: &str,
+    what: &str,
+) -> PyResult<Option<T>> {
+    match value {
+        None => Ok(None),
+        Some(v) if v.is_none() => Ok(None),
+        Some(v) => v.extract::<T>().map(Some).map_err(|_| {
+            PyTypeError::new_err(format!(
+                "{name} must be {what}, not {}",
+                v.get_type()
+                    .name()
+                    .map_or_else(|_| "?".to_owned(), |n| n.to_string())
+            ))
+        }),
+    }
+}
+
+/// A limit that may be a number or "off" (`max_tilt`, `max_froude`), as the flag's text.
+fn limit(value: Option<Bound<'_, PyAny>>, name: &str) -> PyResult<Option<String>> {
+    match value {
+        None => Ok(None),
+        Some(v) if v.is_none() => Ok(None),
+        Some(v) if v.is_instance_of::<PyString>() => Ok(Some(v.extract::<String>()?)),
+        Some(v) if v.is_instance_of::<pyo3::types::PyBool>() => Err(PyTypeError::new_err(format!(
+            "{name} must be a number of degrees or \"off\", not a bool"
+        ))),
+        Some(v) => {
+            let x: f64 = v
+                .extract()
+                .map_err(|_| PyTypeError::new_err(format!("{name} must be a number or \"off\"")))?;
+            // Rust's shortest round-trip formatting: the flag parser reads back the same f64.
+            Ok(Some(format!("{x:?}")))
+        }
+    }
+}
+
+/// Reads the keywords `allowed` from `kwargs` into the flags of `sinew evolve`.
+///
+/// # Errors
+/// `TypeError` for an unknown keyword (with the list of known ones) or a value of the wrong type.
+pub fn settings_args(
+    kwargs: Option<&Bound<'_, PyDict>>,
+    allowed: &[&str],
+    function: &str,
+) -> PyResult<SettingsArgs> {
+    let mut args = SettingsArgs::default();
+    let Some(kwargs) = kwargs else {
+        return Ok(args);
+    };
+    for (key, value) in kwargs.iter() {
+        let key: String = key.extract()?;
+        if !allowed.contains(&key.as_str()) {
+            return Err(PyTypeError::new_err(format!(
+                "{function}() got an unexpected keyword argument '{key}'; it takes {}",
+                allowed.join(", ")
+            )));
+        }
+        let v = Some(value);
+        match key.as_str() {
+            "task" => args.task = opt(v, "task", "\"walk\", \"jump\" or \"climb\"")?,
+            "population" => args.population = opt(v, "population", "an integer >= 2")?,
+            "generations" => args.generations = opt(v, "generations", "an integer >= 1")?,
+            "target" => args.target = opt(v, "target", "a number")?,
+            "seconds" => args.seconds = opt(v, "seconds", "a number of seconds")?,
+            "max_tilt" => args.scoring.max_tilt = limit(v, "max_tilt")?,
+            "max_froude" => args.scoring.max_froude = limit(v, "max_froude")?,
+            "count_flight" => {
+                args.scoring.count_flight =
+                    opt::<bool>(v, "count_flight", "True or False")?.unwrap_or(false);
+            }
+            "effort" => args.scoring.effort = opt(v, "effort", "a number >= 0")?,
+            "target_speed" => args.scoring.target_speed = opt(v, "target_speed", "a speed, m/s")?,
+            "seed" => args.seed = opt(v, "seed", "an integer >= 0")?,
+            "threads" => args.threads = opt(v, "threads", "an integer >= 0 (0: one per core)")?,
+            "crossover" => args.crossover = opt(v, "crossover", "a probability")?,
+            "mutation" => args.mutation = opt(v, "mutation", "a probability")?,
+            "selection" => {
+                args.selection = opt(v, "selection", "\"tournament\", \"roulette\" or \"rank\"")?;
+            }
+            "elitism" => args.elitism = opt(v, "elitism", "an integer >= 0")?,
+            "config" => args.config = opt::<PathBuf>(v, "config", "a path to a TOML file")?,
+            _ => unreachable!("checked against the allowed names"),
+        }
+    }
+    Ok(args)
+}
+
+/// The settings `sinew evolve` would use with these flags (`ValueError` for a bad one).
+pub fn evolve_settings(args: &SettingsArgs) -> PyResult<EvolveSettings> {
+    embed::evolve_settings(args).map_err(|p| problems_error(About::Settings, &p))
+}
