@@ -267,7 +267,7 @@ impl PyEvolution {
     #[getter]
     fn best_program(&self) -> PyResult<Option<PyProgram>> {
         let outcome = self.lock()?.outcome().map_err(evolve_error)?;
-        Ok((!outcome.history.is_empty()).then(|| PyProgram {
+        Ok((!outcome.history.is_empty()).then_some(PyProgram {
             program: outcome.best_program,
         }))
     }
