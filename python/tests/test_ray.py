@@ -77,3 +77,31 @@ def test_python_m_sinew_evolve_ray_is_the_cli_run(inchworm_path, cli, tmp_path):
     # The driver wrote the store as `sinew evolve` does.
     runs = json.loads(cli("runs", "list", "--store", str(tmp_path / "r.db"), "--json").stdout)
     assert runs[0]["status"] == "finished"
+
+
+def test_a_cluster_started_with_ray_start(inchworm_path, cli, tmp_path):
+    """`ray start --head` on loopback, joined by address, as docs/python.md shows."""
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    ray_cli = os.path.join(os.path.dirname(sys.executable), "ray")
+    env = dict(os.environ, RAY_ADDRESS="")
+    subprocess.run(
+        [ray_cli, "start", "--head", "--node-ip-address=127.0.0.1", f"--port={port}",
+         "--num-cpus=2", "--include-dashboard=false", "--disable-usage-stats"],
+        check=True, capture_output=True, text=True, env=env,
+    )
+    try:
+        args = ["evolve", inchworm_path, "--json", "--quiet", "--store", str(tmp_path / "r.db"),
+                "--ray", f"127.0.0.1:{port}"]
+        for k, v in SETTINGS.items():
+            args += [f"--{k}", str(v)]
+        ours = subprocess.run([sys.executable, "-m", "sinew", *args], capture_output=True, text=True,
+                              env=env)
+        assert ours.returncode == 0, ours.stderr
+        theirs = cli_run(cli, inchworm_path, tmp_path, "c.db")
+        assert without_wall_time(json.loads(ours.stdout)["history"]) == without_wall_time(theirs["history"])
+    finally:
+        subprocess.run([ray_cli, "stop", "--force"], capture_output=True, env=env)
