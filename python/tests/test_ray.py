@@ -105,3 +105,66 @@ def test_a_cluster_started_with_ray_start(inchworm_path, cli, tmp_path):
         assert without_wall_time(json.loads(ours.stdout)["history"]) == without_wall_time(theirs["history"])
     finally:
         subprocess.run([ray_cli, "stop", "--force"], capture_output=True, env=env)
+
+
+def test_a_killed_driver_resumes_with_the_cli(inchworm_path, cli, tmp_path):
+    """Kill `python -m sinew evolve --ray` mid-run; `sinew evolve --resume` finishes the same run."""
+    import time
+
+    store = str(tmp_path / "killed.db")
+    settings = {"population": 16, "generations": 40, "seed": 2}
+    args = ["evolve", inchworm_path, "--quiet", "--store", store, "--ray", "local", "--ray-actors", "1"]
+    for k, v in settings.items():
+        args += [f"--{k}", str(v)]
+    driver = subprocess.Popen([sys.executable, "-m", "sinew", *args], start_new_session=True,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    recorded = 0
+    deadline = time.monotonic() + 120
+    try:
+        while recorded < 3 and time.monotonic() < deadline and driver.poll() is None:
+            time.sleep(0.1)
+            shown = cli("runs", "show", "1", "--store", store, "--json", check=False)
+            if shown.returncode == 0:
+                recorded = len(json.loads(shown.stdout)["history"])
+    finally:
+        os.killpg(driver.pid, signal.SIGKILL)
+        driver.wait()
+    assert 3 <= recorded < 40, f"the driver was not killed mid-run ({recorded} generations recorded)"
+    resumed = json.loads(cli("evolve", "--resume", "1", "--store", store, "--json", "--quiet").stdout)
+    whole_args = ["evolve", inchworm_path, "--json", "--quiet", "--store", str(tmp_path / "whole.db")]
+    for k, v in settings.items():
+        whole_args += [f"--{k}", str(v)]
+    whole = json.loads(cli(*whole_args).stdout)
+    assert without_wall_time(resumed["history"]) == without_wall_time(whole["history"])
+
+
+def test_two_nodes_and_a_node_removed_mid_run(inchworm_path, cli, tmp_path):
+    """A two-node `ray.cluster_utils.Cluster` on loopback; one node is removed during the run."""
+    from ray.cluster_utils import Cluster
+
+    if ray.is_initialized():
+        ray.shutdown()
+    cluster = Cluster(initialize_head=True, head_node_args={"num_cpus": 1, "include_dashboard": False})
+    worker = cluster.add_node(num_cpus=1)
+    cluster.wait_for_nodes()
+    try:
+        ray.init(address=cluster.address, log_to_driver=False)
+        c = sinew.Creature.from_file(inchworm_path)
+        removed: list[bool] = []
+        retried: list[int] = []
+
+        def remove_worker_node(evo, stats, evaluator):
+            if evo.generation == 2 and not removed:
+                cluster.remove_node(worker, allow_graceful=False)
+                cluster.add_node(num_cpus=1)  # capacity for the replacement actor
+                removed.append(True)
+            retried.append(evaluator.retried_batches)
+
+        evo = sinew.ray.evolve(c, num_actors=2, on_generation=remove_worker_node, **SETTINGS)
+        # One of the two actors lived on the removed node (one CPU each), so its batch was redone.
+        assert removed and retried[-1] >= 1
+        shown = cli_run(cli, inchworm_path, tmp_path, "cli.db")
+        assert without_wall_time(evo.history) == without_wall_time(shown["history"])
+    finally:
+        ray.shutdown()
+        cluster.shutdown()
