@@ -130,10 +130,15 @@ impl Playback {
 
     /// Restarts with op-codes given as a slice (for evaluators that hold genomes, not programs).
     pub fn restart_with(&mut self, opcodes: &[u32], looped: bool) {
-        self.sim.reset();
         self.opcodes.clear();
         self.opcodes.extend_from_slice(opcodes);
         self.looped = looped;
+        self.reset();
+    }
+
+    /// Back to the starting pose at time 0, with the same program.
+    pub fn reset(&mut self) {
+        self.sim.reset();
         self.issued = 0;
         self.accumulator = 0;
         self.last_opcode = None;
@@ -143,6 +148,17 @@ impl Playback {
         self.unstable_at = None;
         self.motion.reset();
         self.tilted_at = None;
+    }
+
+    /// Plays `program` from its first op-code at the next op-code tick,
+    /// keeping the body, the time and the measures where they are (a game
+    /// switching from a walk to a jump).
+    pub fn switch_program(&mut self, program: &Program) {
+        self.opcodes.clear();
+        self.opcodes.extend_from_slice(&program.opcodes);
+        self.looped = program.looped;
+        self.issued = 0;
+        self.last_opcode = None;
     }
 
     /// The simulation being played.
@@ -348,6 +364,17 @@ impl GameTick {
     pub fn alpha(&self) -> f64 {
         let step_ns_times_hz = self.elapsed_ns * self.physics_hz % 1_000_000_000;
         step_ns_times_hz as f64 / 1.0e9
+    }
+
+    /// Back to the starting pose and time 0, with the same program.
+    pub fn reset(&mut self) {
+        self.playback.reset();
+        self.elapsed_ns = 0;
+    }
+
+    /// Switches program without moving the body (see [`Playback::switch_program`]).
+    pub fn switch_program(&mut self, program: &Program) {
+        self.playback.switch_program(program);
     }
 
     /// The playback being driven.

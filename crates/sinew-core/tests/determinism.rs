@@ -169,6 +169,52 @@ fn real_time_playback_equals_offline_playback() {
 }
 
 #[test]
+fn a_reset_game_tick_replays_the_same_run() {
+    let c = critter();
+    let p = program();
+    let mut tick = GameTick::new(Playback::new(&c, &p));
+    tick.advance(Duration::from_millis(1234));
+    let first = tick.playback().report();
+    tick.advance(Duration::from_millis(500));
+    tick.reset();
+    assert_eq!(tick.playback().steps(), 0);
+    tick.advance(Duration::from_millis(1234));
+    assert_eq!(tick.playback().report(), first);
+}
+
+#[test]
+fn switching_programs_keeps_the_body_and_starts_the_new_program() {
+    let c = critter();
+    let walk = program();
+    let other = Program::new(vec![1, 0, 3, 2], true);
+    let mut switched = Playback::new(&c, &walk);
+    switched.run_steps(400);
+    let before = switched.simulation().positions().to_vec();
+    switched.switch_program(&other);
+    // The body is where it was: switching moves nothing by itself.
+    assert_eq!(switched.simulation().positions(), before.as_slice());
+    assert_eq!(switched.steps(), 400);
+    switched.run_steps(400);
+    // The new program's first op-code is the first issued after the switch.
+    let mut after_switch = Playback::new(&c, &walk);
+    after_switch.run_steps(400);
+    after_switch.switch_program(&other);
+    assert_eq!(after_switch.last_opcode_index(), None);
+    // At 500 Hz and 200 op-codes/s the next op-code falls in the third step.
+    after_switch.run_steps(3);
+    assert_eq!(after_switch.last_opcode_index(), Some(0));
+    assert_ne!(
+        switched.report().state_hash,
+        {
+            let mut kept = Playback::new(&c, &walk);
+            kept.run_steps(800);
+            kept.report().state_hash
+        },
+        "the new program must change the motion"
+    );
+}
+
+#[test]
 fn opcode_timing_is_exact_over_long_runs() {
     // 200 op-codes per second at 500 steps per second: after exactly one hour
     // of simulated time, exactly 720,000 op-codes have been issued.

@@ -1,0 +1,27 @@
+//! The committed header `include/sinew.h` is what cbindgen makes of the
+//! sources today (`SINEW_BLESS=1` rewrites it).
+
+use std::path::Path;
+
+#[test]
+fn committed_header_is_up_to_date() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let config = cbindgen::Config::from_file(dir.join("cbindgen.toml")).expect("cbindgen.toml");
+    let mut generated = Vec::new();
+    cbindgen::Builder::new()
+        .with_crate(dir)
+        .with_config(config)
+        .generate()
+        .expect("cbindgen generates the header")
+        .write(&mut generated);
+    let generated = String::from_utf8(generated).expect("UTF-8 header");
+    let path = dir.join("include").join("sinew.h");
+    if std::env::var_os("SINEW_BLESS").is_some() {
+        std::fs::write(&path, &generated).expect("write include/sinew.h");
+    }
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        committed == generated,
+        "include/sinew.h is out of date with the Rust sources; regenerate it with SINEW_BLESS=1 cargo test -p sinew-ffi --test header"
+    );
+}
