@@ -10,7 +10,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { spawn, execFileSync } from "node:child_process";
-import { existsSync, mkdirSync, mkdtempSync, rmSync } from "node:fs";
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
@@ -236,6 +236,88 @@ test("sinew serve in a real browser", { timeout: 180000 }, async (t) => {
         return { status: response.status, type: response.headers.get("content-type"), head: String.fromCharCode(...bytes.slice(0, 6)) };
       });
       assert.deepEqual(gif, { status: 200, type: "image/gif", head: "GIF89a" });
+    });
+
+    await t.test("the Export panel's glTF plays in three.js and matches `sinew trace` within 1 mm", async () => {
+      const links = await page.evaluate(() =>
+        ["dl-glb", "dl-json", "dl-cycle"].map((id) => {
+          const a = document.getElementById(id);
+          return { href: a.href, hidden: a.hidden, download: a.getAttribute("download") };
+        }),
+      );
+      assert.ok(links.every((l) => l.href.includes("/generations/0/export/") && !l.hidden), JSON.stringify(links));
+      assert.match(links[2].href, /cycle=true/);
+      // The reference: the same program (generation 0's best) through `sinew trace`.
+      const program = await page.evaluate(async () => (await fetch(document.getElementById("dl-program").href)).text());
+      const programPath = join(out, "export-gen0.json");
+      writeFileSync(programPath, program);
+      const csv = join(out, "export-gen0.csv");
+      execFileSync(sinew, ["trace", "examples/creatures/inchworm.toml", "-p", programPath, "--seconds", "1", "-o", csv], { cwd: root });
+      const rows = new Map();
+      for (const row of readFileSync(csv, "utf8").trim().split("\n").slice(1)) {
+        const [time, , x, y] = row.split(",");
+        if (!rows.has(time)) rows.set(time, []);
+        rows.get(time).push([Number(x), Number(y)]);
+      }
+      const doc = await page.evaluate(async () => (await fetch(document.getElementById("dl-json").href)).json());
+      assert.equal(doc.format, "sinew-animation");
+      // three.js from tests/browser/node_modules, served on the app's origin for this test only.
+      const threeDir = join(root, "tests", "browser", "node_modules", "three");
+      await page.route(`${base}/__three/**`, (route) => {
+        const path = new URL(route.request().url()).pathname.replace("/__three/", "");
+        if (path === "test.html") {
+          return route.fulfill({
+            contentType: "text/html",
+            body: `<!doctype html><script type="importmap">{"imports": {"three": "/__three/build/three.module.js", "three/addons/": "/__three/examples/jsm/"}}</script><p>three.js test</p>`,
+          });
+        }
+        return route.fulfill({ contentType: "text/javascript", body: readFileSync(join(threeDir, path)) });
+      });
+      await page.goto(`${base}/__three/test.html`);
+      // Keyframe times that fall on steps 100, 250 and 450 (0.2, 0.5, 0.9 s at 60 fps and 500 Hz).
+      const times = [0.2, 0.5, 0.9];
+      const seen = await page.evaluate(
+        async ({ url, times, names }) => {
+          const THREE = await import("three");
+          const { GLTFLoader } = await import("three/addons/loaders/GLTFLoader.js");
+          const buffer = await (await fetch(url)).arrayBuffer();
+          const gltf = await new GLTFLoader().parseAsync(buffer, "");
+          const mixer = new THREE.AnimationMixer(gltf.scene);
+          mixer.clipAction(gltf.animations[0]).play();
+          const out = [];
+          for (const t of times) {
+            mixer.setTime(t);
+            gltf.scene.updateMatrixWorld(true);
+            out.push(
+              names.map((name) => {
+                const node = gltf.scene.getObjectByName(name);
+                if (!node) return null;
+                const v = node.getWorldPosition(new THREE.Vector3());
+                return [v.x, v.y, v.z];
+              }),
+            );
+          }
+          return { clips: gltf.animations.length, duration: gltf.animations[0].duration, out };
+        },
+        { url: links[0].href, times, names: doc.bones.map((b) => b.name) },
+      );
+      assert.equal(seen.clips, 1);
+      assert.ok(Math.abs(seen.duration - doc.duration) < 1e-6, `clip ${seen.duration} s, export ${doc.duration} s`);
+      times.forEach((time, k) => {
+        const state = rows.get(String(time));
+        assert.ok(state, `no trace row at t = ${time}`);
+        doc.bones.forEach((bone, i) => {
+          const [a, b] = bone.particles;
+          const expected = [0.5 * (state[a][0] + state[b][0]), 0.5 * (state[a][1] + state[b][1])];
+          const got = seen.out[k][i];
+          assert.ok(got, `three.js found no node ${bone.name}`);
+          const error = Math.hypot(got[0] - expected[0], got[1] - expected[1], got[2]);
+          assert.ok(error < 0.001, `${bone.name} at ${time} s: three.js ${got}, trace ${expected} (${error} m apart)`);
+        });
+      });
+      await page.unroute(`${base}/__three/**`);
+      await page.goto(`${base}/runs/1`);
+      await page.locator("#dl-glb").waitFor({ timeout: 15000 });
     });
 
     await t.test("the creature page draws the body with its parts", async () => {

@@ -13,12 +13,13 @@ use clap::{Parser, Subcommand};
   sinew evolve examples/creatures/inchworm.toml --out best.json
   sinew run examples/creatures/inchworm.toml --program best.json
   sinew render examples/creatures/inchworm.toml --program best.json -o walk.gif
+  sinew export --run 1 --cycle -o walk-cycle.glb
   sinew runs list
   sinew check examples/creatures/inchworm.toml
   sinew program random examples/creatures/inchworm.toml --length 12 --seed 7
 
 Docs: docs/creature-format.md, docs/programs.md, docs/physics.md, docs/evolution.md,
-docs/rendering.md, docs/web.md, BENCHMARKS.md.
+docs/rendering.md, docs/export.md, docs/web.md, docs/python.md, docs/embedding.md, BENCHMARKS.md.
 Exit codes: 0 success, 1 failure, 2 bad input, 130 interrupted by Ctrl-C.")]
 pub struct Cli {
     /// What to do.
@@ -171,6 +172,22 @@ sampled every round(physics_hz / fps) physics steps of the same deterministic
 playback `sinew run` uses. See docs/rendering.md for the legend.")]
     #[command(display_order = 3)]
     Render(Box<RenderArgs>),
+    /// Export an animation for games and 3-D tools: glTF (.glb, .gltf) or keyframe JSON.
+    #[command(after_help = "Examples:
+  sinew export examples/creatures/quadruped.toml -p examples/programs/quadruped.json -o walk.glb
+  sinew export --run 3 --cycle -o walk-cycle.glb        # one loopable cycle of run 3's best walk
+  sinew export --run 3 --cycle --in-place -o cycle.gltf # the cycle on the spot, no root motion
+  sinew export --run 3 -o walk.json --fps 30            # the sinew-animation keyframe JSON
+
+The format is the output's extension. glTF has one node per bone (a rigid
+limb in the z = 0 plane, translated and turned about z) with a box mesh,
+LINEAR keyframes at --fps, times in seconds; --particles adds a node per
+particle. --cycle finds the gait's period in its steady state and exports
+one cycle that loops with the smallest pose error, with the root motion as
+the root node's own track, and prints the loop error in metres. See
+docs/export.md.")]
+    #[command(display_order = 4)]
+    Export(Box<ExportArgs>),
     /// Chart a run's best, mean and worst fitness per generation (SVG or PNG).
     #[command(after_help = "Examples:
   sinew plot 1 -o fitness.svg
@@ -402,6 +419,50 @@ pub enum ProgramCommand {
         /// The program file (JSON).
         program: PathBuf,
     },
+}
+
+/// `sinew export ...`
+#[derive(Debug, clap::Args)]
+pub struct ExportArgs {
+    /// The creature file (TOML). Not needed with --run.
+    #[arg(required_unless_present = "run", conflicts_with = "run")]
+    pub creature: Option<PathBuf>,
+    /// The program file (JSON). Not needed with --run.
+    #[arg(
+        long,
+        short = 'p',
+        required_unless_present = "run",
+        conflicts_with = "run"
+    )]
+    pub program: Option<PathBuf>,
+    /// The file to write: .glb (binary glTF), .gltf (text glTF, buffer embedded) or .json (sinew-animation).
+    #[arg(long, short = 'o', value_name = "OUT.glb|gltf|json")]
+    pub output: PathBuf,
+    /// Simulated seconds to play, 0 < S <= 3600. Default 5 (with --run, the run's evaluation time;
+    /// with --cycle at least 10, the time searched for a steady cycle).
+    #[arg(long, short = 's', allow_negative_numbers = true)]
+    pub seconds: Option<f64>,
+    /// Keyframes per second, 1 to 500. Keyframes fall on simulated states.
+    #[arg(long, default_value_t = 60)]
+    pub fps: u32,
+    /// Export one loopable cycle of a looped program, found in its steady state.
+    #[arg(long)]
+    pub cycle: bool,
+    /// Remove the root motion: the body moves on the spot (tracks relative to the centre of mass's x).
+    #[arg(long)]
+    pub in_place: bool,
+    /// glTF: also a node per particle (translation only, a small cube).
+    #[arg(long)]
+    pub particles: bool,
+    /// Export the best program of a stored run (its creature, its task's upright gate).
+    #[arg(long, value_name = "RUN_ID")]
+    pub run: Option<String>,
+    /// With --run: the generation whose best program to export. Default: the run's best generation.
+    #[arg(long, requires = "run")]
+    pub generation: Option<u32>,
+    /// The run store (SQLite), read with --run.
+    #[arg(long, default_value = "sinew.db", value_name = "PATH")]
+    pub store: PathBuf,
 }
 
 /// `sinew render ...`

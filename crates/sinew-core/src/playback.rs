@@ -197,6 +197,13 @@ impl Playback {
         self.sim.steps()
     }
 
+    /// Op-code ticks so far (one every `physics_hz / opcode_hz` steps on
+    /// average), counted from the start or the last program switch.
+    #[must_use]
+    pub fn opcodes_issued(&self) -> u64 {
+        self.issued
+    }
+
     /// Issues the op-codes due before the next step, then takes it. Does nothing once stopped.
     pub fn step(&mut self) {
         if self.is_stopped() {

@@ -18,6 +18,9 @@ const ui = {
   generation: $("generation"),
   program: $("dl-program"),
   gif: $("dl-gif"),
+  glb: $("dl-glb"),
+  json: $("dl-json"),
+  cycle: $("dl-cycle"),
   play: $("play"),
   restart: $("restart"),
   back: $("back"),
@@ -190,6 +193,15 @@ async function chooseGeneration(g) {
   ui.program.setAttribute("download", `${stem}.json`);
   ui.gif.href = `${base}/replay.gif`;
   ui.gif.setAttribute("download", `${stem}.gif`);
+  ui.glb.href = `${base}/export/${stem}.glb`;
+  ui.glb.setAttribute("download", `${stem}.glb`);
+  ui.json.href = `${base}/export/${stem}.json`;
+  ui.json.setAttribute("download", `${stem}.json`);
+  // A cycle needs a looped program: walks and climbs, not jumps.
+  const looped = !(detail && detail.task === "jump");
+  ui.cycle.hidden = !looped;
+  ui.cycle.href = `${base}/export/${stem}-cycle.glb?cycle=true`;
+  ui.cycle.setAttribute("download", `${stem}-cycle.glb`);
   const request = api(`${base}/replay?fps=30`);
   loading = request;
   let data;

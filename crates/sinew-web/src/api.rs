@@ -27,6 +27,7 @@ pub(crate) fn routes() -> Router<AppState> {
         .route("/api/runs/{id}/generations/{g}/program", get(program))
         .route("/api/runs/{id}/generations/{g}/replay", get(replay_frames))
         .route("/api/runs/{id}/generations/{g}/replay.gif", get(replay_gif))
+        .route("/api/runs/{id}/generations/{g}/export/{file}", get(export))
 }
 
 /// A path with one id, as extracted (rejections become 400 with a JSON error).
@@ -415,6 +416,105 @@ async fn replay_gif(
         .into_response();
     crate::assets::no_store(&mut response);
     if let Ok(value) = HeaderValue::from_str(&format!("inline; filename=\"{name}\"")) {
+        response
+            .headers_mut()
+            .insert(header::CONTENT_DISPOSITION, value);
+    }
+    Ok(response)
+}
+
+/// Query of the export endpoint.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExportQuery {
+    /// Keyframes per second, `1..=500`. Default 60.
+    fps: Option<u32>,
+    /// Simulated seconds, `(0, 60]`. Default: the run's evaluation time (10 with `cycle`).
+    seconds: Option<f64>,
+    /// `true`: one loopable cycle of the gait.
+    cycle: Option<bool>,
+    /// `true`: the root motion removed.
+    in_place: Option<bool>,
+}
+
+/// `GET /api/runs/{id}/generations/{g}/export/{name}.glb|.gltf|.json?fps=60&cycle=true&in_place=false`:
+/// the generation's best program as `sinew export` writes it (format from the name's extension).
+async fn export(
+    State(state): State<AppState>,
+    path: Result<Path<(String, String, String)>, PathRejection>,
+    query: Result<Query<ExportQuery>, QueryRejection>,
+) -> Result<Response, ApiError> {
+    let Path((id, g, file)) = path.map_err(|e| path_error(&e))?;
+    let Query(query) = query.map_err(|e| query_error(&e, "?fps=60&cycle=true"))?;
+    let run_id = parse_run_id(&id)?;
+    let pick = parse_generation(&g)?;
+    let format = match file.rsplit_once('.').map(|(_, ext)| ext) {
+        Some("glb") => "glb",
+        Some("gltf") => "gltf",
+        Some("json") => "json",
+        _ => {
+            return Err(ApiError::bad_request(format!(
+                "`{file}` does not end in .glb, .gltf or .json: the extension picks the format"
+            )));
+        }
+    };
+    if let Some(s) = query.seconds {
+        if !(s.is_finite() && s > 0.0 && s <= 60.0) {
+            return Err(ApiError::bad_request(format!(
+                "seconds must be greater than 0 and at most 60, not {s}"
+            )));
+        }
+    }
+    let (detail, record) = state
+        .with_store(move |store| load_generation(store, run_id, pick))
+        .await?;
+    let bytes = blocking(move || {
+        let creature = creature_of(&detail)?;
+        let program = program_of(&detail, &record)?;
+        let task = task_of(&detail)?;
+        let cycle = query.cycle.unwrap_or(false);
+        let seconds = query.seconds.unwrap_or(if cycle {
+            task.seconds().max(10.0)
+        } else {
+            task.seconds()
+        });
+        let options = sinew_export::ExportOptions {
+            seconds,
+            fps: query.fps.unwrap_or(60),
+            cycle,
+            in_place: query.in_place.unwrap_or(false),
+            tilt_gate: task.tilt_gate(),
+        };
+        let bad = |e: sinew_export::ExportError| match e {
+            sinew_export::ExportError::Encode(_) => ApiError::internal(e.to_string()),
+            _ => ApiError::bad_request(e.to_string()),
+        };
+        let animation = sinew_export::record(&creature, &program, &options).map_err(bad)?;
+        let gltf = sinew_export::GltfOptions::default();
+        match format {
+            "glb" => sinew_export::to_glb(&animation, gltf),
+            "gltf" => sinew_export::to_gltf(&animation, gltf).map(String::into_bytes),
+            _ => sinew_export::to_json(&animation).map(String::into_bytes),
+        }
+        .map_err(bad)
+    })
+    .await?;
+    let content_type = match format {
+        "glb" => "model/gltf-binary",
+        "gltf" => "model/gltf+json",
+        _ => "application/json",
+    };
+    let mut response = (
+        [(header::CONTENT_TYPE, HeaderValue::from_static(content_type))],
+        bytes,
+    )
+        .into_response();
+    crate::assets::no_store(&mut response);
+    let name = file_stem(
+        file.rsplit_once('.')
+            .map_or(file.as_str(), |(stem, _)| stem),
+    );
+    if let Ok(value) = HeaderValue::from_str(&format!("attachment; filename=\"{name}.{format}\"")) {
         response
             .headers_mut()
             .insert(header::CONTENT_DISPOSITION, value);

@@ -3,6 +3,7 @@
 mod bench;
 mod check;
 pub mod evolve;
+mod export;
 mod plot;
 pub mod program;
 mod render;
@@ -114,6 +115,7 @@ pub fn run(argv: Vec<OsString>, host: Option<&mut dyn EvolveHost>) -> CliResult 
         Command::Serve { store, host, port } => serve::run(&store, &host, port),
         Command::Bench(args) => bench::run(&args),
         Command::Render(args) => render::run(&args),
+        Command::Export(args) => export::run(&args),
         Command::Plot {
             run_id,
             store,

@@ -35,8 +35,9 @@ pub fn run(args: &RenderArgs) -> CliResult {
 
     let (creature, program, what) = match &args.run {
         Some(run_id) => {
-            let (creature, program, seconds, what) =
+            let (creature, program, settings, what) =
                 from_store(run_id, args.generation, &args.store)?;
+            let seconds = settings.map_or(DEFAULT_SECONDS, |s| s.resolved_seconds());
             options = options.seconds(args.seconds.unwrap_or(seconds));
             (creature, program, what)
         }
@@ -95,12 +96,12 @@ pub fn run(args: &RenderArgs) -> CliResult {
 }
 
 /// The creature, the best program of a generation (default: the best generation), the run's
-/// evaluation time, and words saying which program it is.
-fn from_store(
+/// settings (if readable), and words saying which program it is.
+pub fn from_store(
     run_id: &str,
     generation: Option<u32>,
     store: &Path,
-) -> CliResult<(Creature, Program, f64, String)> {
+) -> CliResult<(Creature, Program, Option<EvolveSettings>, String)> {
     let run_id = parse_run_id(run_id)?;
     let store = open_store(store, true)?;
     let detail = store.run(run_id).map_err(store_error)?;
@@ -129,14 +130,12 @@ fn from_store(
             record.generation
         ))
     })?;
-    let seconds = serde_json::from_str::<EvolveSettings>(&detail.settings_json)
-        .map(|s| s.resolved_seconds())
-        .unwrap_or(DEFAULT_SECONDS);
+    let settings = serde_json::from_str::<EvolveSettings>(&detail.settings_json).ok();
     let what = format!(
         ", run {run_id} generation {} best {:.4} m",
         record.generation, record.best
     );
-    Ok((creature, program, seconds, what))
+    Ok((creature, program, settings, what))
 }
 
 fn format_of(path: &Path) -> CliResult<Format> {
