@@ -65,7 +65,9 @@ impl Serialize for ActuatorFrame {
     }
 }
 
-/// The animation as `sinew-animation` JSON (pretty-printed, one trailing newline).
+/// The animation as `sinew-animation` JSON: compact (one line, then a
+/// newline), since its arrays hold a number per keyframe; any JSON tool
+/// pretty-prints it.
 ///
 /// # Errors
 /// [`ExportError::Encode`] if a value cannot be encoded (a non-finite number).
@@ -109,7 +111,7 @@ pub fn to_json(a: &Animation) -> Result<String, ExportError> {
         cycle: a.cycle.as_ref(),
         measures: &a.motion,
     };
-    serde_json::to_string_pretty(&doc)
+    serde_json::to_string(&doc)
         .map(|s| s + "\n")
         .map_err(|e| ExportError::Encode(e.to_string()))
 }
