@@ -21,8 +21,39 @@ fn library_dir() -> PathBuf {
         .to_path_buf()
 }
 
+/// Builds libsinew.a as a user would (`cargo build -p sinew-ffi`): `cargo test` builds the
+/// library only as a dependency of the tests, so its static archive is not put in place.
+fn build_library() -> PathBuf {
+    static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            let dir = library_dir();
+            let target = dir.parent().expect("the target folder");
+            let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
+            let mut command = Command::new(cargo);
+            command
+                .args([
+                    "build",
+                    "--quiet",
+                    "--lib",
+                    "-p",
+                    "sinew-ffi",
+                    "--target-dir",
+                ])
+                .arg(target)
+                .current_dir(root());
+            if dir.file_name().is_some_and(|n| n == "release") {
+                command.arg("--release");
+            }
+            let status = command.status().expect("run cargo build -p sinew-ffi");
+            assert!(status.success(), "cargo build -p sinew-ffi failed");
+            dir.join("libsinew.a")
+        })
+        .clone()
+}
+
 fn compile(source: &Path, out: &Path) {
-    let lib = library_dir().join("libsinew.a");
+    let lib = build_library();
     assert!(lib.exists(), "{} was not built", lib.display());
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_owned());
     let status = Command::new(&cc)

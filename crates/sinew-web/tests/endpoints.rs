@@ -519,6 +519,46 @@ fn replay_gif_is_an_animated_gif_from_sinew_render() {
 }
 
 #[test]
+fn export_writes_what_sinew_export_writes() {
+    let (_dir, addr, _store) = served_store();
+    let glb = get(
+        addr,
+        "/api/runs/1/generations/best/export/walk.glb?seconds=1",
+    );
+    assert_eq!(glb.status, 200, "{}", glb.text());
+    assert_eq!(glb.header("content-type"), Some("model/gltf-binary"));
+    assert_eq!(
+        glb.header("content-disposition"),
+        Some("attachment; filename=\"walk.glb\"")
+    );
+    assert_eq!(&glb.body[..4], b"glTF");
+    let json = get(
+        addr,
+        "/api/runs/1/generations/0/export/walk.json?seconds=1&fps=10&in_place=true",
+    );
+    assert_eq!(json.status, 200, "{}", json.text());
+    let doc = json.json();
+    assert_eq!(doc["format"], "sinew-animation");
+    assert_eq!(doc["times"].as_array().map(Vec::len), Some(11));
+    assert_eq!(doc["in_place"], true);
+    let gltf = get(addr, "/api/runs/1/generations/best/export/w.gltf?seconds=1");
+    assert_eq!(gltf.header("content-type"), Some("model/gltf+json"));
+    assert_eq!(gltf.json()["asset"]["version"], "2.0");
+    for bad in [
+        "export/walk.fbx",
+        "export/walk",
+        "export/walk.glb?fps=0",
+        "export/walk.glb?seconds=0",
+        "export/walk.glb?seconds=100",
+        "export/walk.glb?cycle=maybe",
+        "export/walk.glb?colour=red",
+    ] {
+        get(addr, &format!("/api/runs/1/generations/0/{bad}")).expect_error(400);
+    }
+    get(addr, "/api/runs/1/generations/9/export/walk.glb").expect_error(404);
+}
+
+#[test]
 fn the_server_only_reads() {
     let (_dir, addr, _store) = served_store();
     let host = addr.to_string();
