@@ -77,6 +77,23 @@ unsafe fn text<'a>(ptr: *const c_char, what: &str) -> Result<&'a str, SinewStatu
     })
 }
 
+/// The text of the file named by the C string `path` (`what`: "creature", "program"),
+/// with the path itself for messages.
+///
+/// # Safety
+/// `path` must be null or point to a NUL-terminated string.
+unsafe fn file_text<'a>(path: *const c_char, what: &str) -> Result<(&'a str, String), SinewStatus> {
+    // SAFETY: the caller's contract on `path`.
+    let path = unsafe { text(path, "path") }?;
+    match std::fs::read_to_string(path) {
+        Ok(t) => Ok((path, t)),
+        Err(e) => Err(fail(
+            SinewStatus::Io,
+            format!("could not read {what} file `{path}`: {e}"),
+        )),
+    }
+}
+
 /// Stores `value` boxed into `*out`.
 ///
 /// # Safety
@@ -161,16 +178,9 @@ pub unsafe extern "C" fn sinew_creature_from_file(
             return null("out");
         }
         // SAFETY: the caller's contract on `path`.
-        let path = match unsafe { text(path, "path") } {
-            Ok(p) => p,
-            Err(status) => return status,
-        };
-        match std::fs::read_to_string(path) {
-            Ok(t) => parse_creature(path, &t, out),
-            Err(e) => fail(
-                SinewStatus::Io,
-                format!("could not read creature file `{path}`: {e}"),
-            ),
+        match unsafe { file_text(path, "creature") } {
+            Ok((path, t)) => parse_creature(path, &t, out),
+            Err(status) => status,
         }
     })
 }
@@ -260,16 +270,9 @@ pub unsafe extern "C" fn sinew_program_from_file(
             return null("out");
         }
         // SAFETY: the caller's contract on `path`.
-        let path = match unsafe { text(path, "path") } {
-            Ok(p) => p,
-            Err(status) => return status,
-        };
-        match std::fs::read_to_string(path) {
-            Ok(t) => parse_program(path, &t, out),
-            Err(e) => fail(
-                SinewStatus::Io,
-                format!("could not read program file `{path}`: {e}"),
-            ),
+        match unsafe { file_text(path, "program") } {
+            Ok((path, t)) => parse_program(path, &t, out),
+            Err(status) => status,
         }
     })
 }

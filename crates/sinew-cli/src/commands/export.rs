@@ -4,10 +4,10 @@ use std::path::Path;
 
 use sinew_export::{ExportError, ExportOptions, GltfOptions};
 
-use super::render::from_store;
+use super::render::{Source, load_source};
 use crate::cli::ExportArgs;
 use crate::error::{CliError, CliResult};
-use crate::input::{check_seconds, load_creature, load_program};
+use crate::input::check_seconds;
 
 /// The formats, by extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,25 +25,16 @@ pub fn run(args: &ExportArgs) -> CliResult {
     if let Some(s) = args.seconds {
         check_seconds(s)?;
     }
-    let (creature, program, stored, what) = match &args.run {
-        Some(run_id) => {
-            let (c, p, settings, what) = from_store(run_id, args.generation, &args.store)?;
-            (c, p, settings, what)
-        }
-        None => {
-            let (Some(creature), Some(program)) = (&args.creature, &args.program) else {
-                return Err(CliError::input(
-                    "give a creature and --program, or --run RUN_ID",
-                    Some(
-                        "for example: sinew export CREATURE.toml --program PROG.json -o walk.glb"
-                            .to_owned(),
-                    ),
-                ));
-            };
-            let (c, _) = load_creature(creature)?;
-            (c, load_program(program)?, None, String::new())
-        }
-    };
+    let (creature, program, stored, what) = load_source(
+        &Source {
+            creature: args.creature.as_deref(),
+            program: args.program.as_deref(),
+            run: args.run.as_deref(),
+            generation: args.generation,
+            store: &args.store,
+        },
+        "sinew export CREATURE.toml --program PROG.json -o walk.glb",
+    )?;
     let run_seconds = stored
         .as_ref()
         .map(sinew_evolve::EvolveSettings::resolved_seconds);
@@ -112,26 +103,14 @@ fn export_error(e: ExportError) -> CliError {
 }
 
 fn format_of(path: &Path) -> CliResult<Format> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("glb") => Ok(Format::Glb),
-        Some("gltf") => Ok(Format::Gltf),
-        Some("json") => Ok(Format::Json),
-        other => Err(CliError::input(
-            format!(
-                "cannot tell the export format of `{}`{}",
-                path.display(),
-                other.map_or_else(String::new, |e| format!(
-                    ": `.{e}` is not a format sinew exports"
-                ))
-            ),
-            Some(
-                "end the output file name with .glb, .gltf (glTF 2.0) or .json (sinew-animation)"
-                    .to_owned(),
-            ),
-        )),
-    }
+    super::format_by_extension(
+        path,
+        &[
+            ("glb", Format::Glb),
+            ("gltf", Format::Gltf),
+            ("json", Format::Json),
+        ],
+        ("export", "exports"),
+        "end the output file name with .glb, .gltf (glTF 2.0) or .json (sinew-animation)",
+    )
 }

@@ -137,6 +137,33 @@ pub fn format_seconds(t: f64) -> String {
     }
 }
 
+/// The format an output file's extension names, from `formats` (lower-case extension, format).
+/// `kind` and `verb` word the error (`picture`, `writes`), `help` says which extensions work.
+pub fn format_by_extension<F: Copy>(
+    path: &std::path::Path,
+    formats: &[(&str, F)],
+    (kind, verb): (&str, &str),
+    help: &str,
+) -> CliResult<F> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if let Some(&(_, format)) = formats.iter().find(|(e, _)| Some(*e) == ext.as_deref()) {
+        return Ok(format);
+    }
+    Err(CliError::input(
+        format!(
+            "cannot tell the {kind} format of `{}`{}",
+            path.display(),
+            ext.map_or_else(String::new, |e| format!(
+                ": `.{e}` is not a format sinew {verb}"
+            ))
+        ),
+        Some(help.to_owned()),
+    ))
+}
+
 /// Writes text to stdout, treating a closed pipe as success.
 pub fn print_out(text: &str) -> CliResult {
     use std::io::Write;

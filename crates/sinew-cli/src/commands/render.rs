@@ -33,28 +33,19 @@ pub fn run(args: &RenderArgs) -> CliResult {
         .seconds(args.seconds.unwrap_or(DEFAULT_SECONDS));
     options.validate().map_err(render_error)?;
 
-    let (creature, program, what) = match &args.run {
-        Some(run_id) => {
-            let (creature, program, settings, what) =
-                from_store(run_id, args.generation, &args.store)?;
-            let seconds = settings.map_or(DEFAULT_SECONDS, |s| s.resolved_seconds());
-            options = options.seconds(args.seconds.unwrap_or(seconds));
-            (creature, program, what)
-        }
-        None => {
-            let (Some(creature), Some(program)) = (&args.creature, &args.program) else {
-                return Err(CliError::input(
-                    "give a creature and --program, or --run RUN_ID",
-                    Some(
-                        "for example: sinew render CREATURE.toml --program PROG.json -o out.gif"
-                            .to_owned(),
-                    ),
-                ));
-            };
-            let (c, _) = load_creature(creature)?;
-            (c, load_program(program)?, String::new())
-        }
-    };
+    let (creature, program, settings, what) = load_source(
+        &Source {
+            creature: args.creature.as_deref(),
+            program: args.program.as_deref(),
+            run: args.run.as_deref(),
+            generation: args.generation,
+            store: &args.store,
+        },
+        "sinew render CREATURE.toml --program PROG.json -o out.gif",
+    )?;
+    if let Some(settings) = settings {
+        options = options.seconds(args.seconds.unwrap_or(settings.resolved_seconds()));
+    }
     options.validate().map_err(render_error)?;
 
     let scene =
@@ -95,9 +86,38 @@ pub fn run(args: &RenderArgs) -> CliResult {
     Ok(())
 }
 
+/// Where `render` and `export` take their program from: files, or a stored run.
+pub struct Source<'a> {
+    pub creature: Option<&'a Path>,
+    pub program: Option<&'a Path>,
+    pub run: Option<&'a str>,
+    pub generation: Option<u32>,
+    pub store: &'a Path,
+}
+
+/// The creature and program of `source`, with the run's settings and words saying which
+/// program it is when it comes from a run. `example` is the command line shown when neither
+/// files nor a run were given.
+pub fn load_source(
+    source: &Source<'_>,
+    example: &str,
+) -> CliResult<(Creature, Program, Option<EvolveSettings>, String)> {
+    if let Some(run_id) = source.run {
+        return from_store(run_id, source.generation, source.store);
+    }
+    let (Some(creature), Some(program)) = (source.creature, source.program) else {
+        return Err(CliError::input(
+            "give a creature and --program, or --run RUN_ID",
+            Some(format!("for example: {example}")),
+        ));
+    };
+    let (c, _) = load_creature(creature)?;
+    Ok((c, load_program(program)?, None, String::new()))
+}
+
 /// The creature, the best program of a generation (default: the best generation), the run's
 /// settings (if readable), and words saying which program it is.
-pub fn from_store(
+fn from_store(
     run_id: &str,
     generation: Option<u32>,
     store: &Path,
@@ -139,27 +159,16 @@ pub fn from_store(
 }
 
 fn format_of(path: &Path) -> CliResult<Format> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("gif") => Ok(Format::Gif),
-        Some("png") => Ok(Format::Png),
-        Some("svg") => Ok(Format::Svg),
-        other => Err(CliError::input(
-            format!(
-                "cannot tell the picture format of `{}`{}",
-                path.display(),
-                other.map_or_else(String::new, |e| format!(
-                    ": `.{e}` is not a format sinew writes"
-                ))
-            ),
-            Some(
-                "end the output file name with .gif (animation), .png or .svg (strobe)".to_owned(),
-            ),
-        )),
-    }
+    super::format_by_extension(
+        path,
+        &[
+            ("gif", Format::Gif),
+            ("png", Format::Png),
+            ("svg", Format::Svg),
+        ],
+        ("picture", "writes"),
+        "end the output file name with .gif (animation), .png or .svg (strobe)",
+    )
 }
 
 /// Parses `WIDTHxHEIGHT` (e.g. `640x360`).
