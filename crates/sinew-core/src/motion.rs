@@ -110,7 +110,7 @@ impl MotionTracker {
                 .collect(),
             weight,
             gravity: creature.world().gravity.length(),
-            start_height: start.y - creature.world().ground,
+            start_height: start.y - creature.world().ground_height_at(start.x),
             body_length: creature.body_length(),
             torsion_inv_arm: creature
                 .torsion_springs()

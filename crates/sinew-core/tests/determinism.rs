@@ -441,3 +441,85 @@ particle = "right"
         "the case was exercised only {both_anchored_steps} times"
     );
 }
+
+/// A course under and ahead of every example: stairs down from behind the
+/// creature (so it starts in the air and lands on treads and risers), then
+/// rough ground, a slope up and a wall.
+const COURSE: &str = r#"
+name = "course"
+[[terrain]]
+kind = "stairs"
+at = -1.0
+step_height = -0.03
+step_depth = 0.2
+count = 10
+[[terrain]]
+kind = "rough"
+at = 1.0
+length = 2.0
+amplitude = 0.02
+spacing = 0.05
+seed = 7
+[[terrain]]
+kind = "slope"
+at = 3.0
+length = 1.0
+angle = 20.0
+[[terrain]]
+kind = "wall"
+at = 4.5
+height = 0.5
+"#;
+
+fn on_course(c: &Creature) -> Creature {
+    let course = sinew_core::creature::Terrain::from_toml(COURSE, "course").expect("valid course");
+    c.with_terrain(&course).expect("every example starts above the course")
+}
+
+/// The pinned final state hash of `CRITTER` on `COURSE` playing `program()`
+/// for 5 s: guards the terrain contact (the profile search and push-out).
+const GOLDEN_HASH_TERRAIN: u64 = 0xa7b5_a548_1ab0_1d20;
+
+#[test]
+fn the_terrain_hash_is_pinned_and_the_course_changes_the_run() {
+    let report = play(&on_course(&critter()), &program(), 5.0);
+    assert!(!report.unstable);
+    assert_eq!(
+        report.state_hash, GOLDEN_HASH_TERRAIN,
+        "state hash {:016x} differs from the pinned terrain hash",
+        report.state_hash
+    );
+    assert_ne!(report.state_hash, play(&critter(), &program(), 5.0).state_hash);
+}
+
+#[test]
+fn lanes_match_alone_on_terrain() {
+    let mut buffers = sinew_core::LaneBuffers::new();
+    for creature in examples().iter().map(on_course) {
+        let make = |seed: u64| {
+            let mut rng = SinewRng::from_seed(seed);
+            let n = u64::from(creature.opcode_count()) * 3 / 2 + 1;
+            let opcodes: Vec<u32> = (0..40).map(|_| rng.below(n) as u32).collect();
+            Playback::new(&creature, &Program::new(opcodes, true))
+        };
+        let mut together: Vec<Playback> = (0..8).map(make).collect();
+        let mut alone = together.clone();
+        let mut touched = false;
+        for step in 0..1500 {
+            Playback::step_together(&mut together, &mut buffers);
+            for a in alone.iter_mut() {
+                a.step();
+            }
+            for (lane, (t, a)) in together.iter().zip(&alone).enumerate() {
+                assert_eq!(
+                    t.simulation().state_hash(),
+                    a.simulation().state_hash(),
+                    "{} on the course: lane {lane} differs after step {step}",
+                    creature.name()
+                );
+                touched |= t.simulation().touches_a_surface();
+            }
+        }
+        assert!(touched, "{} never touched the course", creature.name());
+    }
+}

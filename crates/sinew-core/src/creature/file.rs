@@ -46,6 +46,38 @@ pub(crate) struct WorldFile {
     pub muscle_strength: Option<Spanned<f64>>,
     #[serde(default, rename = "segment")]
     pub segments: Vec<Spanned<SegmentFile>>,
+    #[serde(default)]
+    pub terrain: Vec<Spanned<TerrainFeatureFile>>,
+}
+
+/// One `[[world.terrain]]` (or `[[terrain]]` of a terrain file): every key of
+/// every kind, optional, so that validation can say which keys a kind takes.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct TerrainFeatureFile {
+    pub kind: Name,
+    pub at: Option<Spanned<f64>>,
+    pub step_height: Option<Spanned<f64>>,
+    pub step_depth: Option<Spanned<f64>>,
+    pub count: Option<Spanned<i64>>,
+    pub height: Option<Spanned<f64>>,
+    pub length: Option<Spanned<f64>>,
+    pub angle: Option<Spanned<f64>>,
+    pub amplitude: Option<Spanned<f64>>,
+    pub spacing: Option<Spanned<f64>>,
+    pub seed: Option<Spanned<i64>>,
+    pub width: Option<Spanned<f64>>,
+    pub depth: Option<Spanned<f64>>,
+    pub thickness: Option<Spanned<f64>>,
+}
+
+/// A terrain file: an optional name and its `[[terrain]]` features.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct TerrainFile {
+    pub name: Option<Name>,
+    #[serde(default)]
+    pub terrain: Vec<Spanned<TerrainFeatureFile>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -6,6 +6,7 @@ mod error;
 mod file;
 mod model;
 mod parse;
+mod terrain;
 
 pub use error::{CreatureError, Problem, ProblemKind, line_column};
 pub use model::{
@@ -15,3 +16,4 @@ pub use model::{
     MAX_CONTRACTION_TIME, Particle, Segment, SimulationSettings, Spring, TorsionSpring, World,
     bend_angle,
 };
+pub use terrain::{GroundProfile, MAX_TERRAIN_VERTICES, Terrain, TerrainFeature};

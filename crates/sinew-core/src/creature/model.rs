@@ -2,6 +2,7 @@
 
 use core::f64::consts::PI;
 
+use super::terrain::{GroundProfile, TerrainFeature};
 use crate::vec2::{Vec2, signed_angle};
 
 /// Gravity when `[world] gravity` is absent: Earth's, pointing down (m/s²).
@@ -43,6 +44,9 @@ pub struct World {
     pub grip_distance: f64,
     /// Extra static surfaces: walls, steps, ledges.
     pub segments: Vec<Segment>,
+    /// Ground features that reshape the floor (`[[world.terrain]]`): stairs,
+    /// slopes, rough ground, gaps and walls. Empty (the default): the flat floor.
+    pub terrain: Vec<TerrainFeature>,
     /// Default `contraction_time` of every spring and torsion spring, s,
     /// `0..=60`. Default [`DEFAULT_CONTRACTION_TIME`]; 0 is the paper's instant switch.
     pub contraction_time: f64,
@@ -50,6 +54,23 @@ pub struct World {
     /// weight (`> 0`); `None` (the default) leaves muscles uncapped. See
     /// [`Spring::max_force`] and [`TorsionSpring::max_torque`].
     pub muscle_strength: Option<f64>,
+}
+
+impl World {
+    /// The solid ground of the terrain, or `None` for the flat floor at `ground`.
+    #[must_use]
+    pub fn ground_profile(&self) -> Option<GroundProfile> {
+        (!self.terrain.is_empty()).then(|| GroundProfile::new(self.ground, &self.terrain))
+    }
+
+    /// The height of the ground's surface at `x`, m: the floor, or the
+    /// terrain's top there. Builds the terrain's profile: callers that ask
+    /// often keep a [`World::ground_profile`].
+    #[must_use]
+    pub fn ground_height_at(&self, x: f64) -> f64 {
+        self.ground_profile()
+            .map_or(self.ground, |g| g.height_at(x))
+    }
 }
 
 impl Default for World {
@@ -61,6 +82,7 @@ impl Default for World {
             air_damping: 0.0,
             grip_distance: DEFAULT_GRIP_DISTANCE,
             segments: Vec::new(),
+            terrain: Vec::new(),
             contraction_time: DEFAULT_CONTRACTION_TIME,
             muscle_strength: None,
         }

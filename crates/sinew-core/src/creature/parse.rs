@@ -6,13 +6,14 @@ use std::collections::BTreeMap;
 use toml::Spanned;
 
 use super::error::{CreatureError, Problem, ProblemKind};
-use super::file::{CreatureFile, Name, Names, Numbers};
+use super::file::{CreatureFile, Name, Names, Numbers, TerrainFeatureFile, TerrainFile};
 use super::model::{
     Bone, Claw, Creature, DEFAULT_CONTRACTED_RATIO, DEFAULT_CONTRACTION_TIME, DEFAULT_FRICTION,
     DEFAULT_GRIP_DISTANCE, DEFAULT_ITERATIONS, DEFAULT_OPCODE_HZ, DEFAULT_PHYSICS_HZ,
     DEFAULT_STRETCHED_RATIO, DEFAULT_TORSION_SWING_DEGREES, Joint, MAX_CONTRACTION_TIME, Particle,
     Segment, SimulationSettings, Spring, TorsionSpring, World, bend_angle, clamp_angle,
 };
+use super::terrain::{GroundProfile, MAX_TERRAIN_VERTICES, Terrain, TerrainFeature};
 use crate::vec2::Vec2;
 
 /// Largest accepted `physics_hz` / `opcode_hz`.
@@ -79,8 +80,67 @@ impl Creature {
     }
 }
 
+impl Terrain {
+    /// Reads and validates a terrain file: an optional `name` and `[[terrain]]`
+    /// tables with the keys of `[[world.terrain]]`. A file without a name is
+    /// named `fallback_name` (the CLI passes the file's stem).
+    ///
+    /// # Errors
+    /// A [`CreatureError`] listing every problem found, each with its byte span.
+    pub fn from_toml(source: &str, fallback_name: &str) -> Result<Self, CreatureError> {
+        let file: TerrainFile = toml::from_str(source).map_err(|e| toml_problem(&e, source))?;
+        let mut v = Validator::new(source);
+        let features = v.terrain_features(&file.terrain);
+        let name = file
+            .name
+            .as_ref()
+            .map_or(fallback_name, |n| n.get_ref().trim())
+            .to_owned();
+        if v.problems.is_empty() {
+            Ok(Self { name, features })
+        } else {
+            v.problems
+                .sort_by_key(|p| p.span.as_ref().map_or(usize::MAX, |s| s.start));
+            Err(CreatureError {
+                problems: v.problems,
+            })
+        }
+    }
+}
+
+impl Creature {
+    /// This creature on another ground: `terrain`'s features replace the
+    /// world's `[[world.terrain]]` (segments, floor height and friction stay).
+    ///
+    /// # Errors
+    /// A [`CreatureError`] when a particle would start inside the terrain
+    /// (the problems carry no span: the place is the creature's pose).
+    pub fn with_terrain(&self, terrain: &Terrain) -> Result<Self, CreatureError> {
+        let mut out = self.clone();
+        out.world.terrain.clone_from(&terrain.features);
+        let mut v = Validator::new("");
+        v.placed = vec![true; out.particles.len()];
+        v.particles_above(
+            &out.particles,
+            &out.world,
+            0..0,
+            &format!("terrain `{}`", terrain.name),
+        );
+        if v.problems.is_empty() {
+            Ok(out)
+        } else {
+            for p in &mut v.problems {
+                p.span = None;
+            }
+            Err(CreatureError {
+                problems: v.problems,
+            })
+        }
+    }
+}
+
 /// Tables that the format writes as arrays of tables (`[[particle]]`), by dotted path.
-const ARRAY_TABLES: [&str; 7] = [
+const ARRAY_TABLES: [&str; 9] = [
     "particle",
     "bone",
     "joint",
@@ -88,6 +148,8 @@ const ARRAY_TABLES: [&str; 7] = [
     "torsion_spring",
     "claw",
     "world.segment",
+    "world.terrain",
+    "terrain",
 ];
 /// Tables that the format writes once (`[world]`), by dotted path.
 const SINGLE_TABLES: [&str; 2] = ["world", "simulation"];
@@ -394,6 +456,13 @@ impl<'s> Validator<'s> {
                 t.max_torque = Some(strength * weight * arm);
             }
         }
+        if let Some(first) = file
+            .world
+            .as_ref()
+            .and_then(|w| w.get_ref().terrain.first())
+        {
+            self.particles_above(&particles, &world, first.span(), "the terrain");
+        }
         self.claw_particles_unique(&file.claws);
         self.unique_names(
             "claw",
@@ -682,7 +751,357 @@ impl<'s> Validator<'s> {
                 }
             }
         }
+        world.terrain = self.terrain_features(&file.terrain);
         world
+    }
+
+    /// Validates terrain features, and their total size.
+    fn terrain_features(&mut self, file: &[Spanned<TerrainFeatureFile>]) -> Vec<TerrainFeature> {
+        let features: Vec<TerrainFeature> = file
+            .iter()
+            .filter_map(|f| self.terrain_feature(f))
+            .collect();
+        let vertices: usize = features.iter().map(TerrainFeature::vertex_count).sum();
+        if vertices > MAX_TERRAIN_VERTICES {
+            if let Some(first) = file.first() {
+                self.push(
+                    Problem::new(
+                        ProblemKind::OutOfRange,
+                        format!(
+                            "the terrain has {vertices} corners, more than the {MAX_TERRAIN_VERTICES} allowed"
+                        ),
+                    )
+                    .at(first.span(), "this terrain")
+                    .help("use fewer steps, or a larger `spacing` for rough ground"),
+                );
+            }
+            return Vec::new();
+        }
+        features
+    }
+
+    /// One `[[world.terrain]]` or `[[terrain]]` table: its kind, the keys that kind takes, their ranges.
+    fn terrain_feature(&mut self, f: &Spanned<TerrainFeatureFile>) -> Option<TerrainFeature> {
+        const KINDS: [(&str, &[&str]); 6] = [
+            ("stairs", &["at", "step_height", "step_depth", "count"]),
+            ("step", &["at", "height"]),
+            ("slope", &["at", "length", "angle"]),
+            ("rough", &["at", "length", "amplitude", "spacing", "seed"]),
+            ("gap", &["at", "width", "depth"]),
+            ("wall", &["at", "height", "thickness"]),
+        ];
+        let t = f.get_ref();
+        let kind = t.kind.get_ref().trim();
+        let Some((_, allowed)) = KINDS.iter().find(|(k, _)| *k == kind) else {
+            let names: Vec<&str> = KINDS.iter().map(|(k, _)| *k).collect();
+            let help = match closest(kind, &names) {
+                Some(best) => format!("did you mean `{best}`?"),
+                None => format!("the kinds of terrain are: {}", names.join(", ")),
+            };
+            self.push(
+                Problem::new(
+                    ProblemKind::OutOfRange,
+                    format!("unknown terrain kind `{kind}`"),
+                )
+                .at(t.kind.span(), "unknown kind")
+                .help(help),
+            );
+            return None;
+        };
+        let given: [(&str, Option<Range<usize>>); 13] = [
+            ("at", t.at.as_ref().map(Spanned::span)),
+            ("step_height", t.step_height.as_ref().map(Spanned::span)),
+            ("step_depth", t.step_depth.as_ref().map(Spanned::span)),
+            ("count", t.count.as_ref().map(Spanned::span)),
+            ("height", t.height.as_ref().map(Spanned::span)),
+            ("length", t.length.as_ref().map(Spanned::span)),
+            ("angle", t.angle.as_ref().map(Spanned::span)),
+            ("amplitude", t.amplitude.as_ref().map(Spanned::span)),
+            ("spacing", t.spacing.as_ref().map(Spanned::span)),
+            ("seed", t.seed.as_ref().map(Spanned::span)),
+            ("width", t.width.as_ref().map(Spanned::span)),
+            ("depth", t.depth.as_ref().map(Spanned::span)),
+            ("thickness", t.thickness.as_ref().map(Spanned::span)),
+        ];
+        let mut ok = true;
+        for (key, span) in &given {
+            if let Some(span) = span {
+                if !allowed.contains(key) {
+                    ok = false;
+                    self.push(
+                        Problem::new(
+                            ProblemKind::UnknownKey,
+                            format!("a `{kind}` terrain has no key `{key}`"),
+                        )
+                        .at(span.clone(), "not a key of this kind")
+                        .help(format!("a `{kind}` takes: {}", allowed.join(", "))),
+                    );
+                }
+            }
+        }
+        let span = f.span();
+        let required = |v: &mut Self,
+                        n: Option<&Spanned<f64>>,
+                        key: &str,
+                        range: &str,
+                        check: fn(f64) -> bool|
+         -> Option<f64> {
+            match n {
+                Some(n) => v.ranged(n, &format!("terrain `{key}`"), range, check),
+                None => {
+                    v.push(
+                        Problem::new(
+                            ProblemKind::MissingKey,
+                            format!("a `{kind}` terrain needs `{key}`"),
+                        )
+                        .at(span.clone(), "this terrain")
+                        .help(format!(
+                            "add `{key} = ...` ({range}); a `{kind}` takes: {}",
+                            allowed.join(", ")
+                        )),
+                    );
+                    None
+                }
+            }
+        };
+        let any = |_: f64| true;
+        let positive = |v: f64| v > 0.0;
+        let rise = |v: f64| v != 0.0 && v.abs() <= 10.0;
+        let at = required(
+            self,
+            t.at.as_ref(),
+            "at",
+            "a finite x position in metres",
+            any,
+        );
+        let feature = match kind {
+            "stairs" => {
+                let step_height = required(
+                    self,
+                    t.step_height.as_ref(),
+                    "step_height",
+                    "non-zero, at most 10 m either way (negative goes down)",
+                    rise,
+                );
+                let step_depth = required(
+                    self,
+                    t.step_depth.as_ref(),
+                    "step_depth",
+                    "greater than 0 (metres)",
+                    positive,
+                );
+                let count = match &t.count {
+                    Some(c) => {
+                        let v = *c.get_ref();
+                        match u32::try_from(v) {
+                            Ok(n) if (1..=1000).contains(&n) => Some(n),
+                            _ => {
+                                self.push(
+                                    Problem::new(
+                                        ProblemKind::OutOfRange,
+                                        format!("terrain `count` is {v}, but it must be a whole number from 1 to 1000"),
+                                    )
+                                    .at(c.span(), "out of range")
+                                    .help("set `count` to the number of steps, from 1 to 1000"),
+                                );
+                                None
+                            }
+                        }
+                    }
+                    None => {
+                        self.push(
+                            Problem::new(
+                                ProblemKind::MissingKey,
+                                "a `stairs` terrain needs `count`",
+                            )
+                            .at(span.clone(), "this terrain")
+                            .help("add `count = ...`, the number of steps (1 to 1000)"),
+                        );
+                        None
+                    }
+                };
+                Some(TerrainFeature::Stairs {
+                    at: at?,
+                    step_height: step_height?,
+                    step_depth: step_depth?,
+                    count: count?,
+                })
+            }
+            "step" => {
+                let height = required(
+                    self,
+                    t.height.as_ref(),
+                    "height",
+                    "non-zero, at most 10 m either way (negative goes down)",
+                    rise,
+                );
+                Some(TerrainFeature::Step {
+                    at: at?,
+                    height: height?,
+                })
+            }
+            "slope" => {
+                let length = required(
+                    self,
+                    t.length.as_ref(),
+                    "length",
+                    "greater than 0 (metres)",
+                    positive,
+                );
+                let angle = required(
+                    self,
+                    t.angle.as_ref(),
+                    "angle",
+                    "from -60 to 60 (degrees)",
+                    |v| (-60.0..=60.0).contains(&v),
+                );
+                Some(TerrainFeature::Slope {
+                    at: at?,
+                    length: length?,
+                    angle: angle?,
+                })
+            }
+            "rough" => {
+                let length = required(
+                    self,
+                    t.length.as_ref(),
+                    "length",
+                    "greater than 0 (metres)",
+                    positive,
+                );
+                let amplitude = required(
+                    self,
+                    t.amplitude.as_ref(),
+                    "amplitude",
+                    "from 0 to 1 (metres)",
+                    |v| (0.0..=1.0).contains(&v),
+                );
+                let spacing = self.optional(
+                    t.spacing.as_ref(),
+                    0.1,
+                    "terrain `spacing`",
+                    "greater than 0 (metres)",
+                    positive,
+                );
+                let seed = match &t.seed {
+                    Some(s) => match u64::try_from(*s.get_ref()) {
+                        Ok(seed) => Some(seed),
+                        Err(_) => {
+                            self.push(
+                                Problem::new(
+                                    ProblemKind::OutOfRange,
+                                    format!(
+                                        "terrain `seed` is {}, but it must be 0 or more",
+                                        s.get_ref()
+                                    ),
+                                )
+                                .at(s.span(), "negative")
+                                .help("use a whole number 0 or more"),
+                            );
+                            None
+                        }
+                    },
+                    None => Some(1),
+                };
+                let (length, amplitude, seed) = (length?, amplitude?, seed?);
+                if length / spacing > MAX_TERRAIN_VERTICES as f64 {
+                    self.push(
+                        Problem::new(
+                            ProblemKind::OutOfRange,
+                            format!("rough ground {length} m long with a bump every {spacing} m has more than {MAX_TERRAIN_VERTICES} bumps"),
+                        )
+                        .at(span.clone(), "this terrain")
+                        .help("use a larger `spacing` or a shorter `length`"),
+                    );
+                    return None;
+                }
+                Some(TerrainFeature::Rough {
+                    at: at?,
+                    length,
+                    amplitude,
+                    spacing,
+                    seed,
+                })
+            }
+            "gap" => {
+                let width = required(
+                    self,
+                    t.width.as_ref(),
+                    "width",
+                    "greater than 0 (metres)",
+                    positive,
+                );
+                let depth = self.optional(
+                    t.depth.as_ref(),
+                    1.0,
+                    "terrain `depth`",
+                    "greater than 0 (metres)",
+                    positive,
+                );
+                Some(TerrainFeature::Gap {
+                    at: at?,
+                    width: width?,
+                    depth,
+                })
+            }
+            _ => {
+                let height = required(
+                    self,
+                    t.height.as_ref(),
+                    "height",
+                    "greater than 0 (metres)",
+                    positive,
+                );
+                let thickness = self.optional(
+                    t.thickness.as_ref(),
+                    0.05,
+                    "terrain `thickness`",
+                    "greater than 0 (metres)",
+                    positive,
+                );
+                Some(TerrainFeature::Wall {
+                    at: at?,
+                    height: height?,
+                    thickness,
+                })
+            }
+        };
+        if ok { feature } else { None }
+    }
+
+    /// Problems for particles that start inside the terrain's solid ground.
+    fn particles_above(
+        &mut self,
+        particles: &[Particle],
+        world: &World,
+        span: Range<usize>,
+        what: &str,
+    ) {
+        if world.terrain.is_empty() {
+            return;
+        }
+        let ground = GroundProfile::new(world.ground, &world.terrain);
+        for (i, p) in particles.iter().enumerate() {
+            if !self.placed.get(i).copied().unwrap_or(true) {
+                continue;
+            }
+            let surface = ground.height_at(p.position.x);
+            if p.position.y < surface {
+                self.push(
+                    Problem::new(
+                        ProblemKind::OutOfRange,
+                        format!(
+                            "particle `{}` starts inside {what}: {:.3} m below its surface at x = {} m",
+                            p.name,
+                            surface - p.position.y,
+                            p.position.x
+                        ),
+                    )
+                    .at(span.clone(), "this terrain")
+                    .help("start the creature on open ground: move the feature's `at`, or raise the creature"),
+                );
+            }
+        }
     }
 
     fn simulation(

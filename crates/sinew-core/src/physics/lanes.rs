@@ -653,7 +653,32 @@ impl LaneBuffers {
                 weight,
             } = self.particles[i];
             let free = weight.ne(LaneF64::ZERO);
-            let below = y.lt(ground) & free;
+            if let Some(terrain) = &c.terrain {
+                // The terrain's contact is scalar per lane (a search along the
+                // profile); the same function as the scalar step, so the same bits.
+                let mut touched = false;
+                for lane in (0..LANE_WIDTH).filter(|&l| free.lane(l)) {
+                    let p = Vec2::new(x.0[lane], y.0[lane]);
+                    if let Some(hit) = terrain.contact(p) {
+                        touched = true;
+                        self.push[i].0[lane] += hit.depth;
+                        self.normal_x[i].0[lane] = hit.normal.x;
+                        self.normal_y[i].0[lane] = hit.normal.y;
+                        self.friction[i].0[lane] = c.friction;
+                        x.0[lane] = hit.point.x;
+                        y.0[lane] = hit.point.y;
+                    }
+                }
+                if touched {
+                    let p = &mut self.particles[i];
+                    (p.x, p.y) = (x, y);
+                }
+            }
+            let below = if c.terrain.is_some() {
+                LaneMask::from_bools([false; LANE_WIDTH])
+            } else {
+                y.lt(ground) & free
+            };
             let mut touched = below.any();
             if surfaces == 0 && !touched {
                 // Nothing touches this particle in any lane: nothing to write.

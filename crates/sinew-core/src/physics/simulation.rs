@@ -21,8 +21,9 @@
 //!    first step from rest uses `½·F/m·dt²`, the exact start).
 //! 3. `iterations` passes of relaxation, each: bones (mass-weighted distance
 //!    projection), joint limits (a position-based angle constraint), then
-//!    contacts (floor and segments), so a pass always ends with every particle
-//!    outside every surface.
+//!    contacts (floor or terrain, then segments), so a pass always ends with
+//!    every particle outside every surface. A terrain's ground is solid: a
+//!    particle inside it moves to the nearest point of its surface.
 //! 4. Coulomb friction on particles that were pushed out of a surface this
 //!    step: the tangential motion of the step is cancelled up to `μ × push`
 //!    (static when it is fully cancelled, kinetic otherwise).
@@ -31,7 +32,7 @@
 //! 6. Stability check: any coordinate non-finite or beyond [`MAX_COORDINATE`],
 //!    or any speed beyond [`MAX_SPEED`], marks the simulation unstable.
 
-use crate::creature::{Creature, bend_angle};
+use crate::creature::{Creature, GroundProfile, bend_angle};
 use crate::opcode::{Action, ClawCommand, MuscleState};
 use crate::physics::hash::StateHasher;
 use crate::physics::lanes::{LANE_WIDTH, LaneBuffers};
@@ -200,6 +201,8 @@ pub(super) struct Model {
     pub(super) velocity_keep: f64,
     pub(super) gravity: Vec2,
     pub(super) ground: f64,
+    /// The terrain's solid ground; `None`: the flat floor at `ground`.
+    pub(super) terrain: Option<GroundProfile>,
     pub(super) friction: f64,
     pub(super) grip_distance: f64,
     pub(super) total_mass: f64,
@@ -229,6 +232,7 @@ impl Model {
             velocity_keep: libm::exp(-world.air_damping * dt),
             gravity: world.gravity,
             ground: world.ground,
+            terrain: world.ground_profile(),
             friction: world.friction,
             grip_distance: world.grip_distance,
             total_mass: mass.iter().sum(),
@@ -651,7 +655,11 @@ impl Simulation {
     /// `true` when particle `i` is within `grip_distance` of the floor or of a segment.
     fn touching(&self, i: usize) -> bool {
         let p = self.pos[i];
-        if p.y - self.model.ground <= self.model.grip_distance {
+        let on_ground = match &self.model.terrain {
+            Some(ground) => ground.within(p, self.model.grip_distance),
+            None => p.y - self.model.ground <= self.model.grip_distance,
+        };
+        if on_ground {
             return true;
         }
         self.model.surfaces.iter().any(|s| {
@@ -830,7 +838,14 @@ impl Simulation {
                 continue;
             }
             let mut p = self.pos[i];
-            if p.y < c.ground {
+            if let Some(ground) = &c.terrain {
+                if let Some(hit) = ground.contact(p) {
+                    self.push[i] += hit.depth;
+                    self.contact_normal[i] = hit.normal;
+                    self.contact_friction[i] = c.friction;
+                    p = hit.point;
+                }
+            } else if p.y < c.ground {
                 self.push[i] += c.ground - p.y;
                 self.contact_normal[i] = Vec2::new(0.0, 1.0);
                 self.contact_friction[i] = c.friction;

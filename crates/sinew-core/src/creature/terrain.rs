@@ -1,0 +1,626 @@
+//! Terrain: ground described in a few lines (stairs, slopes, rough ground, gaps, walls) and the solid ground profile it builds.
+//!
+//! # Design
+//! A terrain is a list of features, each an *offset* added to the flat floor
+//! (`[world] ground`) over part of the x axis: stairs raise the ground by
+//! `step_height` at each riser and keep it raised after the last one, a slope
+//! raises it linearly, rough ground adds seeded bumps that start and end at
+//! zero, a gap lowers it by `depth` over its width, a wall raises it by
+//! `height` over its thickness. Features simply add where they overlap, so a
+//! course is written feature by feature, each placed with `at` (m along x).
+//!
+//! The sum is a piecewise-linear height `y(x)` with vertical jumps (the
+//! risers and the walls), stored once as a polyline whose x never decreases
+//! ([`GroundProfile`]). Everything *below* it is solid. That, and not thin
+//! two-sided segments, is what makes stairs climbable: a foot that lifts
+//! above a tread lands on it, a foot that swings into a riser is stopped by
+//! it, and there is no per-particle state to go stale. A particle found
+//! inside the ground after a relaxation pass is moved to the nearest point of
+//! the profile (the shortest way out), which at a riser is sideways and on a
+//! tread is up; at the speeds the stability check allows (under 2 mm a step
+//! at 1 m/s) a particle never gets deep enough to pick the wrong way out.
+//!
+//! Only `+ − × ÷`, `sqrt` and `libm::tan` are used, so profile and contacts
+//! are bit-identical on every machine.
+
+use sinew_rng::SinewRng;
+
+use crate::vec2::Vec2;
+
+/// Largest number of vertices a terrain may build (rough ground with a tiny spacing over a long way).
+pub const MAX_TERRAIN_VERTICES: usize = 100_000;
+
+/// The profile is extended flat this far (m) beyond its first and last
+/// vertex: twice the largest coordinate a stable simulation can reach.
+const PROFILE_REACH: f64 = 2.0e6;
+
+/// A terrain on its own, as read from a terrain file (`--terrain FILE`):
+/// the features that replace a creature's `[[world.terrain]]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Terrain {
+    /// The file's `name`, or `flat` for [`Terrain::flat`]; for listings and run records.
+    pub name: String,
+    /// Its features, in file order.
+    pub features: Vec<TerrainFeature>,
+}
+
+impl Terrain {
+    /// The flat floor: no features at all.
+    #[must_use]
+    pub fn flat() -> Self {
+        Self {
+            name: "flat".to_owned(),
+            features: Vec::new(),
+        }
+    }
+}
+
+/// One feature of a terrain. Lengths in metres; `at` is where along x the
+/// feature starts.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TerrainFeature {
+    /// `count` steps: a riser of `step_height` every `step_depth` from `at`;
+    /// the ground stays at the top after the last riser. A negative
+    /// `step_height` makes stairs down.
+    Stairs {
+        /// x of the first riser, m.
+        at: f64,
+        /// Rise of each step, m, non-zero, `|h| <= 10`; negative goes down.
+        step_height: f64,
+        /// Tread length, m, `> 0`.
+        step_depth: f64,
+        /// Number of steps, `1..=1000`.
+        count: u32,
+    },
+    /// One riser of `height` at `at` (stairs of one step); negative goes down.
+    Step {
+        /// x of the riser, m.
+        at: f64,
+        /// Rise, m, non-zero, `|h| <= 10`.
+        height: f64,
+    },
+    /// A straight incline over `length` (m, horizontal) at `angle` degrees
+    /// (`-60..=60`, positive climbs to the right); the ground stays at the top after it.
+    Slope {
+        /// x where the incline starts, m.
+        at: f64,
+        /// Horizontal length, m, `> 0`.
+        length: f64,
+        /// Incline, degrees, `-60..=60`.
+        angle: f64,
+    },
+    /// Seeded bumps: a height drawn uniformly from `[-amplitude, amplitude]`
+    /// every `spacing` m over `length`, zero at both ends, straight between.
+    Rough {
+        /// x where the rough ground starts, m.
+        at: f64,
+        /// Horizontal length, m, `> 0`.
+        length: f64,
+        /// Largest bump, m, `0..=1`.
+        amplitude: f64,
+        /// Horizontal distance between bumps, m, `> 0` (rounded so a whole number fits in `length`).
+        spacing: f64,
+        /// Seed of the bumps (the same seed gives the same ground everywhere).
+        seed: u64,
+    },
+    /// A pit `width` wide and `depth` deep.
+    Gap {
+        /// x of the near edge, m.
+        at: f64,
+        /// Width, m, `> 0`.
+        width: f64,
+        /// Depth, m, `> 0`.
+        depth: f64,
+    },
+    /// A block `height` high and `thickness` thick standing on the ground.
+    Wall {
+        /// x of the near face, m.
+        at: f64,
+        /// Height, m, `> 0`.
+        height: f64,
+        /// Thickness, m, `> 0`.
+        thickness: f64,
+    },
+}
+
+impl TerrainFeature {
+    /// The kind as written in files: `stairs`, `step`, `slope`, `rough`, `gap` or `wall`.
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Stairs { .. } => "stairs",
+            Self::Step { .. } => "step",
+            Self::Slope { .. } => "slope",
+            Self::Rough { .. } => "rough",
+            Self::Gap { .. } => "gap",
+            Self::Wall { .. } => "wall",
+        }
+    }
+
+    /// One line in words, for listings: `stairs at 1 m: 5 steps of 0.05 m × 0.3 m`.
+    #[must_use]
+    pub fn describe(&self) -> String {
+        match *self {
+            Self::Stairs {
+                at,
+                step_height,
+                step_depth,
+                count,
+            } => format!(
+                "stairs {} at {at} m: {count} steps of {} m, {step_depth} m deep",
+                if step_height > 0.0 { "up" } else { "down" },
+                step_height.abs()
+            ),
+            Self::Step { at, height } => format!(
+                "step {} at {at} m: {} m",
+                if height > 0.0 { "up" } else { "down" },
+                height.abs()
+            ),
+            Self::Slope { at, length, angle } => {
+                format!("slope at {at} m: {angle}° over {length} m")
+            }
+            Self::Rough {
+                at,
+                length,
+                amplitude,
+                spacing,
+                seed,
+            } => format!(
+                "rough ground at {at} m: ±{amplitude} m every {spacing} m over {length} m (seed {seed})"
+            ),
+            Self::Gap { at, width, depth } => {
+                format!("gap at {at} m: {width} m wide, {depth} m deep")
+            }
+            Self::Wall {
+                at,
+                height,
+                thickness,
+            } => format!("wall at {at} m: {height} m high, {thickness} m thick"),
+        }
+    }
+
+    /// Appends the x positions where this feature's offset bends or jumps.
+    fn breakpoints(&self, out: &mut Vec<f64>) {
+        match *self {
+            Self::Stairs {
+                at,
+                step_depth,
+                count,
+                ..
+            } => out.extend((0..count).map(|i| at + f64::from(i) * step_depth)),
+            Self::Step { at, .. } => out.push(at),
+            Self::Slope { at, length, .. } => out.extend([at, at + length]),
+            Self::Rough { at, length, .. } => {
+                let n = self.rough_points();
+                out.extend((0..=n).map(|i| at + length * (i as f64) / (n as f64)));
+            }
+            Self::Gap { at, width, .. } => out.extend([at, at + width]),
+            Self::Wall { at, thickness, .. } => out.extend([at, at + thickness]),
+        }
+    }
+
+    /// Number of intervals of rough ground (`length / spacing`, rounded, at least 1).
+    fn rough_points(&self) -> usize {
+        match *self {
+            Self::Rough {
+                length, spacing, ..
+            } => {
+                let n = libm::round(length / spacing);
+                if n.is_finite() && n >= 1.0 {
+                    (n as usize).min(MAX_TERRAIN_VERTICES)
+                } else {
+                    1
+                }
+            }
+            _ => 0,
+        }
+    }
+
+    /// The number of vertices this feature adds to a profile (for the size check).
+    pub(crate) fn vertex_count(&self) -> usize {
+        match *self {
+            Self::Stairs { count, .. } => 2 * count as usize,
+            Self::Rough { .. } => self.rough_points() + 1,
+            _ => 4,
+        }
+    }
+}
+
+/// The bumps of rough ground: heights at its `n + 1` points, zero at both ends.
+fn rough_heights(amplitude: f64, seed: u64, n: usize) -> Vec<f64> {
+    let mut rng = SinewRng::from_seed(seed);
+    (0..=n)
+        .map(|i| {
+            let u = rng.unit();
+            if i == 0 || i == n {
+                0.0
+            } else {
+                amplitude * (2.0 * u - 1.0)
+            }
+        })
+        .collect()
+}
+
+/// Which one-sided value of a piecewise function to take at a jump.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Limit {
+    Left,
+    Right,
+}
+
+/// A feature with what it needs precomputed (the bumps of rough ground).
+struct Offset<'a> {
+    feature: &'a TerrainFeature,
+    bumps: Vec<f64>,
+}
+
+impl Offset<'_> {
+    /// The feature's height offset at `x`, m, taking the `limit` side at a jump.
+    fn at(&self, x: f64, limit: Limit) -> f64 {
+        // `past(e)`: x is beyond the edge e, on the side `limit` asks for.
+        let past = |e: f64| match limit {
+            Limit::Left => x > e,
+            Limit::Right => x >= e,
+        };
+        match *self.feature {
+            TerrainFeature::Stairs {
+                at,
+                step_height,
+                step_depth,
+                count,
+            } => {
+                let risen = (0..count)
+                    .filter(|&i| past(at + f64::from(i) * step_depth))
+                    .count();
+                step_height * risen as f64
+            }
+            TerrainFeature::Step { at, height } => {
+                if past(at) {
+                    height
+                } else {
+                    0.0
+                }
+            }
+            TerrainFeature::Slope { at, length, angle } => {
+                let rise = length * libm::tan(angle.to_radians());
+                if x <= at {
+                    0.0
+                } else if x >= at + length {
+                    rise
+                } else {
+                    rise * ((x - at) / length)
+                }
+            }
+            TerrainFeature::Rough { at, length, .. } => {
+                let n = self.bumps.len() - 1;
+                if x <= at || x >= at + length {
+                    return 0.0;
+                }
+                let f = (x - at) / length * n as f64;
+                let i = (libm::floor(f) as usize).min(n - 1);
+                let x0 = at + length * (i as f64) / (n as f64);
+                let x1 = at + length * ((i + 1) as f64) / (n as f64);
+                let (y0, y1) = (self.bumps[i], self.bumps[i + 1]);
+                if x1 > x0 {
+                    y0 + (y1 - y0) * ((x - x0) / (x1 - x0))
+                } else {
+                    y0
+                }
+            }
+            TerrainFeature::Gap { at, width, depth } => {
+                if past(at) && !past(at + width) {
+                    -depth
+                } else {
+                    0.0
+                }
+            }
+            TerrainFeature::Wall {
+                at,
+                height,
+                thickness,
+            } => {
+                if past(at) && !past(at + thickness) {
+                    height
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+}
+
+/// The solid ground a terrain builds: a polyline of vertices whose x never
+/// decreases (two vertices at one x make a vertical face), extended flat far
+/// beyond both ends; everything below it is solid.
+///
+/// # Layout
+/// Vertices are two flat arrays (`xs`, `ys`) so the binary search over x
+/// walks one dense array; a contact looks at the few edges within its depth.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundProfile {
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+}
+
+/// A point pushed out of the ground.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct GroundContact {
+    /// Where the point goes: the nearest point of the profile, m.
+    pub point: Vec2,
+    /// How far it moved, m, `> 0`.
+    pub depth: f64,
+    /// Unit direction it moved in: the surface's outward normal there.
+    pub normal: Vec2,
+}
+
+impl GroundProfile {
+    /// The profile of `features` over a floor at height `ground` (m).
+    #[must_use]
+    pub fn new(ground: f64, features: &[TerrainFeature]) -> Self {
+        let offsets: Vec<Offset<'_>> = features
+            .iter()
+            .map(|feature| Offset {
+                feature,
+                bumps: match *feature {
+                    TerrainFeature::Rough {
+                        amplitude, seed, ..
+                    } => rough_heights(amplitude, seed, feature.rough_points()),
+                    _ => Vec::new(),
+                },
+            })
+            .collect();
+        let mut breaks = Vec::new();
+        for f in features {
+            f.breakpoints(&mut breaks);
+        }
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup();
+        let height = |x: f64, limit: Limit| {
+            offsets
+                .iter()
+                .fold(ground, |y, offset| y + offset.at(x, limit))
+        };
+        let mut xs = Vec::with_capacity(2 * breaks.len() + 2);
+        let mut ys = Vec::with_capacity(2 * breaks.len() + 2);
+        let first = breaks.first().copied().unwrap_or(0.0);
+        let last = breaks.last().copied().unwrap_or(0.0);
+        xs.push(first - PROFILE_REACH);
+        ys.push(height(first - PROFILE_REACH, Limit::Left));
+        for &x in &breaks {
+            let (left, right) = (height(x, Limit::Left), height(x, Limit::Right));
+            xs.push(x);
+            ys.push(left);
+            if right != left {
+                xs.push(x);
+                ys.push(right);
+            }
+        }
+        xs.push(last + PROFILE_REACH);
+        ys.push(height(last + PROFILE_REACH, Limit::Right));
+        Self { xs, ys }
+    }
+
+    /// The vertices, in order of x (vertical faces as two vertices at one x),
+    /// including the two far ends of the flat extensions.
+    pub fn vertices(&self) -> impl Iterator<Item = Vec2> + '_ {
+        self.xs.iter().zip(&self.ys).map(|(&x, &y)| Vec2::new(x, y))
+    }
+
+    /// The vertices whose x lies within `[from, to]`, plus the profile's
+    /// height at both ends: the part of the ground a drawing of that range shows.
+    #[must_use]
+    pub fn outline(&self, from: f64, to: f64) -> Vec<Vec2> {
+        let mut out = vec![Vec2::new(from, self.height_at(from))];
+        out.extend(self.vertices().filter(|v| v.x > from && v.x < to));
+        out.push(Vec2::new(to, self.height_at(to)));
+        out
+    }
+
+    /// The height of the surface at `x`, m; at a vertical face, its top.
+    #[must_use]
+    pub fn height_at(&self, x: f64) -> f64 {
+        let n = self.xs.len();
+        // The first edge whose right end is at or past x.
+        let i = self.xs.partition_point(|&v| v < x).clamp(1, n - 1);
+        let mut top = f64::NEG_INFINITY;
+        // Every edge touching x (more than one at a vertical face).
+        let mut e = i;
+        while e < n && self.xs[e - 1] <= x {
+            let (x0, x1, y0, y1) = (self.xs[e - 1], self.xs[e], self.ys[e - 1], self.ys[e]);
+            let y = if x1 > x0 {
+                y0 + (y1 - y0) * ((x - x0) / (x1 - x0))
+            } else {
+                y0.max(y1)
+            };
+            top = top.max(y);
+            if x1 > x {
+                break;
+            }
+            e += 1;
+        }
+        if top == f64::NEG_INFINITY {
+            self.ys[i]
+        } else {
+            top
+        }
+    }
+
+    /// The nearest point of the profile to `p` among the edges that reach
+    /// into `[p.x − reach, p.x + reach]`, with its squared distance.
+    fn nearest(&self, p: Vec2, reach: f64) -> (Vec2, f64) {
+        let n = self.xs.len();
+        let lo = p.x - reach;
+        let hi = p.x + reach;
+        let mut best = (Vec2::new(p.x, self.height_at(p.x)), f64::INFINITY);
+        let mut e = self.xs.partition_point(|&v| v < lo).clamp(1, n - 1);
+        while e < n && self.xs[e - 1] <= hi {
+            let a = Vec2::new(self.xs[e - 1], self.ys[e - 1]);
+            let b = Vec2::new(self.xs[e], self.ys[e]);
+            let ab = b - a;
+            let len2 = ab.length_squared();
+            let q = if len2 > 0.0 {
+                let t = ((p - a).dot(ab) / len2).clamp(0.0, 1.0);
+                a + ab * t
+            } else {
+                a
+            };
+            let d2 = (q - p).length_squared();
+            if d2 < best.1 {
+                best = (q, d2);
+            }
+            e += 1;
+        }
+        best
+    }
+
+    /// `p` pushed out of the ground, or `None` when it is not inside.
+    pub(crate) fn contact(&self, p: Vec2) -> Option<GroundContact> {
+        let surface = self.height_at(p.x);
+        if p.y >= surface {
+            return None;
+        }
+        // The surface straight above is at most `surface − p.y` away, so no
+        // nearer point lies outside that reach.
+        let (point, d2) = self.nearest(p, surface - p.y);
+        let depth = d2.sqrt();
+        if depth > 0.0 {
+            Some(GroundContact {
+                point,
+                depth,
+                normal: (point - p) * (1.0 / depth),
+            })
+        } else {
+            None
+        }
+    }
+
+    /// `true` when `p` is inside the ground or within `distance` (m) of its surface.
+    #[must_use]
+    pub fn within(&self, p: Vec2, distance: f64) -> bool {
+        if p.y < self.height_at(p.x) {
+            return true;
+        }
+        self.nearest(p, distance).1 <= distance * distance
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{GroundProfile, TerrainFeature};
+    use crate::vec2::Vec2;
+
+    fn stairs(count: u32, h: f64) -> GroundProfile {
+        GroundProfile::new(
+            0.0,
+            &[TerrainFeature::Stairs {
+                at: 1.0,
+                step_height: h,
+                step_depth: 0.5,
+                count,
+            }],
+        )
+    }
+
+    #[test]
+    fn stairs_rise_by_a_step_at_each_riser_and_stay_at_the_top() {
+        let g = stairs(3, 0.25);
+        assert_eq!(g.height_at(0.0), 0.0);
+        assert_eq!(g.height_at(0.99), 0.0);
+        assert_eq!(g.height_at(1.0), 0.25, "a riser's own x counts as its top");
+        assert_eq!(g.height_at(1.2), 0.25);
+        assert_eq!(g.height_at(1.7), 0.5);
+        assert_eq!(g.height_at(2.2), 0.75);
+        assert_eq!(g.height_at(100.0), 0.75);
+        let v: Vec<Vec2> = g.vertices().collect();
+        // Two far ends plus two vertices per riser.
+        assert_eq!(v.len(), 2 + 6);
+        assert_eq!(v[1], Vec2::new(1.0, 0.0));
+        assert_eq!(v[2], Vec2::new(1.0, 0.25));
+    }
+
+    #[test]
+    fn a_foot_under_a_tread_goes_up_and_a_foot_in_a_riser_goes_back() {
+        let g = stairs(2, 0.2);
+        // Landing on the first tread from above: straight up.
+        let c = g.contact(Vec2::new(1.3, 0.19)).expect("inside");
+        assert!((c.point.y - 0.2).abs() < 1e-12 && (c.point.x - 1.3).abs() < 1e-12);
+        assert!((c.normal.y - 1.0).abs() < 1e-12);
+        // Walking into the first riser at floor height: pushed back to x = 1.
+        let c = g.contact(Vec2::new(1.004, 0.05)).expect("inside");
+        assert_eq!(c.point, Vec2::new(1.0, 0.05));
+        assert!((c.normal.x + 1.0).abs() < 1e-12);
+        assert!((c.depth - 0.004).abs() < 1e-12);
+        // Above the ground: no contact.
+        assert!(g.contact(Vec2::new(1.3, 0.21)).is_none());
+        assert!(g.contact(Vec2::new(0.5, 0.0)).is_none());
+    }
+
+    #[test]
+    fn gaps_walls_and_slopes_add_up() {
+        let g = GroundProfile::new(
+            0.1,
+            &[
+                TerrainFeature::Gap {
+                    at: 1.0,
+                    width: 0.5,
+                    depth: 2.0,
+                },
+                TerrainFeature::Wall {
+                    at: 3.0,
+                    height: 0.4,
+                    thickness: 0.1,
+                },
+                TerrainFeature::Slope {
+                    at: 5.0,
+                    length: 1.0,
+                    angle: 45.0,
+                },
+            ],
+        );
+        assert_eq!(g.height_at(1.2), 0.1 - 2.0);
+        assert_eq!(g.height_at(2.0), 0.1);
+        assert_eq!(g.height_at(3.05), 0.1 + 0.4);
+        assert_eq!(g.height_at(4.0), 0.1);
+        assert!((g.height_at(5.5) - 0.6).abs() < 1e-12);
+        assert!((g.height_at(9.0) - 1.1).abs() < 1e-12);
+        // Under the slope the way out is along its normal.
+        let c = g.contact(Vec2::new(5.5, 0.5)).expect("inside");
+        let s = core::f64::consts::FRAC_1_SQRT_2;
+        assert!((c.normal.x + s).abs() < 1e-9 && (c.normal.y - s).abs() < 1e-9);
+    }
+
+    #[test]
+    fn rough_ground_is_seeded_and_starts_and_ends_flat() {
+        let rough = |seed| {
+            GroundProfile::new(
+                0.0,
+                &[TerrainFeature::Rough {
+                    at: 0.0,
+                    length: 2.0,
+                    amplitude: 0.03,
+                    spacing: 0.1,
+                    seed,
+                }],
+            )
+        };
+        assert_eq!(rough(4), rough(4));
+        assert_ne!(rough(4), rough(5));
+        let g = rough(4);
+        assert_eq!(g.height_at(0.0), 0.0);
+        assert_eq!(g.height_at(2.0), 0.0);
+        let heights: Vec<f64> = (1..20).map(|i| g.height_at(0.1 * f64::from(i))).collect();
+        assert!(heights.iter().all(|h| h.abs() <= 0.03));
+        assert!(heights.iter().any(|h| h.abs() > 0.005), "{heights:?}");
+    }
+
+    #[test]
+    fn within_sees_walls_beside_and_floors_below() {
+        let g = stairs(1, 0.3);
+        assert!(g.within(Vec2::new(0.995, 0.1), 0.01), "beside the riser");
+        assert!(!g.within(Vec2::new(0.9, 0.1), 0.01));
+        assert!(
+            g.within(Vec2::new(0.5, 0.005), 0.01),
+            "just above the floor"
+        );
+    }
+}
