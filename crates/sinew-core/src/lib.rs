@@ -30,7 +30,7 @@ mod vec2;
 
 pub use creature::{Creature, CreatureError, Problem, ProblemKind, line_column};
 pub use motion::Motion;
-pub use opcode::{Action, ClawCommand, MuscleState, OpcodeTable};
+pub use opcode::{Action, ClawCommand, Condition, Decoded, MuscleState, OpcodeTable, Sense};
 pub use physics::{LANE_WIDTH, LaneBuffers, Simulation};
 pub use playback::{GameTick, Playback, RunReport, play, steps_for_seconds};
 pub use program::{Program, ProgramError};

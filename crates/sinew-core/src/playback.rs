@@ -11,6 +11,15 @@
 //! at or after that moment's preceding step boundary. A float accumulator
 //! would drift over long runs; integers do not.
 //!
+//! # Conditional op-codes
+//! A conditional op-code (a creature with `[senses]`) takes its tick like
+//! any other and does nothing itself. The next non-conditional op-code is
+//! carried out only if every conditional op-code of the run just before it
+//! holds *when it is issued*, so a sense switches behaviour at the first
+//! op-code tick after the contact or angle changes. The program's rhythm
+//! (one op-code per tick) never depends on what it senses, and nothing is
+//! stored but the tick at which the run began.
+//!
 //! [`GameTick`] is the real-time form for viewers: it takes irregular frame
 //! times and runs exactly the steps that are due, so a viewer reaches the
 //! bit-identical state that offline playback reaches.
@@ -19,7 +28,7 @@ use core::time::Duration;
 
 use crate::creature::Creature;
 use crate::motion::{Motion, MotionTracker};
-use crate::opcode::OpcodeTable;
+use crate::opcode::{Decoded, OpcodeTable};
 use crate::physics::{LaneBuffers, Simulation};
 use crate::program::Program;
 use crate::vec2::Vec2;
@@ -80,6 +89,9 @@ pub struct Playback {
     /// `(steps · opcode_hz) mod physics_hz`: the paper's `accumOpDT` in exact units of `1/(physics_hz·opcode_hz)` s.
     accumulator: u64,
     last_opcode: Option<usize>,
+    /// The tick (count of op-codes issued) at which the current run of
+    /// conditional op-codes began; `None` when the last op-code was not conditional.
+    guard_from: Option<u64>,
     start_com: Vec2,
     last_com: Vec2,
     max_height: f64,
@@ -106,6 +118,7 @@ impl Playback {
             issued: 0,
             accumulator: 0,
             last_opcode: None,
+            guard_from: None,
             start_com: com,
             last_com: com,
             max_height: 0.0,
@@ -142,6 +155,7 @@ impl Playback {
         self.issued = 0;
         self.accumulator = 0;
         self.last_opcode = None;
+        self.guard_from = None;
         self.start_com = self.sim.center_of_mass();
         self.last_com = self.start_com;
         self.max_height = 0.0;
@@ -159,6 +173,7 @@ impl Playback {
         self.looped = program.looped;
         self.issued = 0;
         self.last_opcode = None;
+        self.guard_from = None;
     }
 
     /// The simulation being played.
@@ -273,13 +288,38 @@ impl Playback {
         } else {
             None
         };
+        let tick = self.issued;
         self.issued += 1;
-        if let Some(i) = index {
-            self.last_opcode = Some(i);
-            if let Some(action) = self.table.decode(self.opcodes[i]) {
-                self.sim.apply(action);
+        let Some(i) = index else { return };
+        self.last_opcode = Some(i);
+        match self.table.decode_any(self.opcodes[i]) {
+            Decoded::If(_) => {
+                self.guard_from.get_or_insert(tick);
+            }
+            Decoded::Act(action) => {
+                if self.guards_hold(tick) {
+                    self.sim.apply(action);
+                }
+            }
+            Decoded::Nothing => {
+                self.guard_from = None;
             }
         }
+    }
+
+    /// `true` when every conditional op-code issued since `guard_from`
+    /// (the run just before tick `tick`) holds now; ends the run.
+    fn guards_hold(&mut self, tick: u64) -> bool {
+        let Some(from) = self.guard_from.take() else {
+            return true;
+        };
+        let len = self.opcodes.len() as u64;
+        (from..tick).all(|t| {
+            let i = if self.looped { t % len } else { t } as usize;
+            self.table
+                .condition(self.opcodes[i])
+                .is_none_or(|c| self.sim.senses(c.sense) == c.holds)
+        })
     }
 
     /// Takes `steps` steps (stopping early if the simulation becomes unstable or tilts past the gate).

@@ -473,7 +473,8 @@ height = 0.5
 
 fn on_course(c: &Creature) -> Creature {
     let course = sinew_core::creature::Terrain::from_toml(COURSE, "course").expect("valid course");
-    c.with_terrain(&course).expect("every example starts above the course")
+    c.with_terrain(&course)
+        .expect("every example starts above the course")
 }
 
 /// The pinned final state hash of `CRITTER` on `COURSE` playing `program()`
@@ -489,7 +490,10 @@ fn the_terrain_hash_is_pinned_and_the_course_changes_the_run() {
         "state hash {:016x} differs from the pinned terrain hash",
         report.state_hash
     );
-    assert_ne!(report.state_hash, play(&critter(), &program(), 5.0).state_hash);
+    assert_ne!(
+        report.state_hash,
+        play(&critter(), &program(), 5.0).state_hash
+    );
 }
 
 #[test]

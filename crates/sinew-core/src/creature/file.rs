@@ -32,6 +32,16 @@ pub(crate) struct CreatureFile {
     pub torsion_springs: Vec<Spanned<TorsionSpringFile>>,
     #[serde(default, rename = "claw")]
     pub claws: Vec<Spanned<ClawFile>>,
+    #[serde(default)]
+    pub senses: Option<Spanned<SensesFile>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SensesFile {
+    pub touch: Option<Names>,
+    pub joints: Option<Spanned<bool>>,
+    pub torsion_springs: Option<Spanned<bool>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -13,7 +13,7 @@ pub use model::{
     Bone, Claw, Creature, DEFAULT_CONTRACTED_RATIO, DEFAULT_CONTRACTION_TIME, DEFAULT_FRICTION,
     DEFAULT_GRAVITY, DEFAULT_GRIP_DISTANCE, DEFAULT_ITERATIONS, DEFAULT_OPCODE_HZ,
     DEFAULT_PHYSICS_HZ, DEFAULT_STRETCHED_RATIO, DEFAULT_TORSION_SWING_DEGREES, Joint,
-    MAX_CONTRACTION_TIME, Particle, Segment, SimulationSettings, Spring, TorsionSpring, World,
-    bend_angle,
+    MAX_CONTRACTION_TIME, Particle, Segment, Senses, SimulationSettings, Spring, TorsionSpring,
+    World, bend_angle,
 };
 pub use terrain::{GroundProfile, MAX_TERRAIN_VERTICES, Terrain, TerrainFeature};

@@ -244,6 +244,26 @@ pub struct Claw {
     pub particle: usize,
 }
 
+/// What the creature's program can sense (`[senses]`): each sense adds two
+/// conditional op-codes after the actuators' (see `docs/programs.md`).
+///
+/// Fixed when the creature is read, from its own starting pose: a creature
+/// moved onto another terrain ([`Creature::with_terrain`]) keeps the same
+/// senses, so a program means the same on every ground.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Senses {
+    /// Particles whose touch the program feels, in this order. Default: the
+    /// feet (every particle within `grip_distance` of the ground in the
+    /// starting pose) and every claw's particle, in particle file order.
+    pub touch: Vec<usize>,
+    /// Whether each joint's bend (above or below the middle of its range) is
+    /// sensed, in joint file order. Default `true`.
+    pub joints: bool,
+    /// Whether each torsion spring's bend (above or below its relaxed angle)
+    /// is sensed, in file order. Default `true`.
+    pub torsion_springs: bool,
+}
+
 /// A validated creature: every index is in range, every number finite and in range.
 ///
 /// Build one with [`Creature::from_toml`] (or [`Creature::from_toml_bytes`]).
@@ -258,6 +278,7 @@ pub struct Creature {
     pub(crate) springs: Vec<Spring>,
     pub(crate) torsion_springs: Vec<TorsionSpring>,
     pub(crate) claws: Vec<Claw>,
+    pub(crate) senses: Option<Senses>,
 }
 
 impl Creature {
@@ -265,6 +286,12 @@ impl Creature {
     #[must_use]
     pub fn name(&self) -> &str {
         &self.name
+    }
+    /// What its program senses; `None` (no `[senses]` table): a blind
+    /// program, the paper's model, whose op-codes are actuators only.
+    #[must_use]
+    pub fn senses(&self) -> Option<&Senses> {
+        self.senses.as_ref()
     }
     /// Its world: gravity, floor, friction, segments.
     #[must_use]
@@ -311,11 +338,25 @@ impl Creature {
     pub fn total_mass(&self) -> f64 {
         self.particles.iter().map(|p| p.mass).sum()
     }
-    /// Number of valid op-codes: `3·springs + 3·torsion springs + 2·claws`.
+    /// Number of valid op-codes: `3·springs + 3·torsion springs + 2·claws + 2·senses`.
     #[must_use]
     pub fn opcode_count(&self) -> u32 {
-        let n = 3 * self.springs.len() + 3 * self.torsion_springs.len() + 2 * self.claws.len();
-        u32::try_from(n).unwrap_or(u32::MAX)
+        let actuators =
+            3 * self.springs.len() + 3 * self.torsion_springs.len() + 2 * self.claws.len();
+        u32::try_from(actuators + 2 * self.sense_count()).unwrap_or(u32::MAX)
+    }
+    /// Number of senses (each gives two conditional op-codes): 0 for a blind creature.
+    #[must_use]
+    pub fn sense_count(&self) -> usize {
+        self.senses.as_ref().map_or(0, |s| {
+            s.touch.len()
+                + if s.joints { self.joints.len() } else { 0 }
+                + if s.torsion_springs {
+                    self.torsion_springs.len()
+                } else {
+                    0
+                }
+        })
     }
     /// Weight, N: total mass times the magnitude of gravity.
     #[must_use]

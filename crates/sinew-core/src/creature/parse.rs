@@ -11,7 +11,7 @@ use super::model::{
     Bone, Claw, Creature, DEFAULT_CONTRACTED_RATIO, DEFAULT_CONTRACTION_TIME, DEFAULT_FRICTION,
     DEFAULT_GRIP_DISTANCE, DEFAULT_ITERATIONS, DEFAULT_OPCODE_HZ, DEFAULT_PHYSICS_HZ,
     DEFAULT_STRETCHED_RATIO, DEFAULT_TORSION_SWING_DEGREES, Joint, MAX_CONTRACTION_TIME, Particle,
-    Segment, SimulationSettings, Spring, TorsionSpring, World, bend_angle, clamp_angle,
+    Segment, Senses, SimulationSettings, Spring, TorsionSpring, World, bend_angle, clamp_angle,
 };
 use super::terrain::{GroundProfile, MAX_TERRAIN_VERTICES, Terrain, TerrainFeature};
 use crate::vec2::Vec2;
@@ -152,7 +152,7 @@ const ARRAY_TABLES: [&str; 9] = [
     "terrain",
 ];
 /// Tables that the format writes once (`[world]`), by dotted path.
-const SINGLE_TABLES: [&str; 2] = ["world", "simulation"];
+const SINGLE_TABLES: [&str; 3] = ["world", "simulation", "senses"];
 
 /// Translates a TOML/serde error into a [`Problem`] that names the key, with a "did you mean" for unknown keys.
 fn toml_problem(e: &toml::de::Error, source: &str) -> CreatureError {
@@ -472,6 +472,10 @@ impl<'s> Validator<'s> {
                 (&mut c.name, default)
             }),
         );
+        let senses = file
+            .senses
+            .as_ref()
+            .map(|s| self.senses(s.get_ref(), &particles, &world, &claws));
         Creature {
             name,
             world,
@@ -482,6 +486,7 @@ impl<'s> Validator<'s> {
             springs,
             torsion_springs,
             claws,
+            senses,
         }
     }
 
@@ -1067,6 +1072,62 @@ impl<'s> Validator<'s> {
             }
         };
         if ok { feature } else { None }
+    }
+
+    /// `[senses]`: named touch particles (or the feet and claws), joints and torsion springs on or off.
+    fn senses(
+        &mut self,
+        file: &crate::creature::file::SensesFile,
+        particles: &[Particle],
+        world: &World,
+        claws: &[Claw],
+    ) -> Senses {
+        let touch = match &file.touch {
+            Some(names) => {
+                let mut touch = Vec::new();
+                for n in names.get_ref() {
+                    let name = n.get_ref().trim();
+                    match self.particle_index.get(name) {
+                        Some(&i) if touch.contains(&i) => self.push(
+                            Problem::new(
+                                ProblemKind::DuplicateName,
+                                format!("particle `{name}` is listed twice in `touch`"),
+                            )
+                            .at(n.span(), "listed again")
+                            .help("list each particle once"),
+                        ),
+                        Some(&i) => touch.push(i),
+                        None => {
+                            let help = self.unknown_particle_help(name);
+                            self.push(
+                                Problem::new(
+                                    ProblemKind::UnknownParticle,
+                                    format!("`touch` names particle `{name}`, which the creature does not have"),
+                                )
+                                .at(n.span(), "unknown particle")
+                                .help(help),
+                            );
+                        }
+                    }
+                }
+                touch
+            }
+            None => {
+                let ground = world.ground_profile();
+                (0..particles.len())
+                    .filter(|&i| {
+                        let p = particles[i].position;
+                        let height = ground.as_ref().map_or(world.ground, |g| g.height_at(p.x));
+                        p.y - height <= world.grip_distance || claws.iter().any(|c| c.particle == i)
+                    })
+                    .collect()
+            }
+        };
+        Senses {
+            touch,
+            joints: file.joints.as_ref().is_none_or(|j| *j.get_ref()),
+            torsion_springs: file.torsion_springs.as_ref().is_none_or(|t| *t.get_ref()),
+        }
     }
 
     /// Problems for particles that start inside the terrain's solid ground.

@@ -33,7 +33,7 @@
 //!    or any speed beyond [`MAX_SPEED`], marks the simulation unstable.
 
 use crate::creature::{Creature, GroundProfile, bend_angle};
-use crate::opcode::{Action, ClawCommand, MuscleState};
+use crate::opcode::{Action, ClawCommand, MuscleState, Sense};
 use crate::physics::hash::StateHasher;
 use crate::physics::lanes::{LANE_WIDTH, LaneBuffers};
 use crate::vec2::{Vec2, wrap_angle};
@@ -457,6 +457,32 @@ impl Simulation {
             .iter()
             .zip(held)
             .map(|(push, held)| *push > 0.0 || held)
+    }
+
+    /// Whether `sense` holds now, read from the state after the last step
+    /// (allocation-free; what a conditional op-code asks). A sense naming a
+    /// part the creature does not have never holds.
+    #[must_use]
+    pub fn senses(&self, sense: Sense) -> bool {
+        match sense {
+            Sense::Touch { particle } => {
+                self.push.get(particle).is_some_and(|p| *p > 0.0)
+                    || self
+                        .claw_anchor
+                        .iter()
+                        .zip(&self.model.claw_particle)
+                        .any(|(anchor, &p)| p == particle && anchor.is_some())
+            }
+            Sense::JointAbove { index } => self.model.joints.get(index).is_some_and(|j| {
+                let bend = bend_angle(self.pos[j.a], self.pos[j.b], self.pos[j.c]);
+                bend > 0.5 * (j.min + j.max)
+            }),
+            Sense::TorsionAbove { index } => self.model.torsions.get(index).is_some_and(|t| {
+                let relaxed = t.angles[MuscleState::Relaxed.code() as usize];
+                let bend = bend_angle(self.pos[t.a], self.pos[t.b], self.pos[t.c]);
+                wrap_angle(bend - relaxed) > 0.0
+            }),
+        }
     }
 
     /// The particle indices `[a, b]` of each spring, in file order.

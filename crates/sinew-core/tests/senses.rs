@@ -1,0 +1,239 @@
+//! Senses: the conditional op-codes' table, their timing (a sense switches
+//! behaviour at the first op-code tick after it changes), and lanes that
+//! match the scalar step with sensing programs.
+
+use sinew_core::{
+    Creature, Decoded, MuscleState, OpcodeTable, Playback, Program, Sense, Simulation,
+};
+use sinew_rng::SinewRng;
+
+/// A leg dropped from 0.3 m: a foot and a hip joined by a spring, a knee
+/// joint between them through a shin particle, a torsion spring at the knee.
+const DROP: &str = r#"
+name = "drop"
+[senses]
+touch = ["foot"]
+[[particle]]
+name = "foot"
+position = [0.0, 0.3]
+[[particle]]
+name = "knee"
+position = [0.05, 0.45]
+[[particle]]
+name = "hip"
+position = [0.0, 0.6]
+[[bone]]
+between = ["foot", "knee"]
+[[bone]]
+between = ["knee", "hip"]
+[[joint]]
+particles = ["foot", "knee", "hip"]
+min_angle = -120.0
+max_angle = 120.0
+[[spring]]
+name = "leg"
+between = ["foot", "hip"]
+stiffness = 300.0
+[[torsion_spring]]
+name = "knee"
+particles = ["foot", "knee", "hip"]
+stiffness = 2.0
+"#;
+
+fn drop_creature(senses: &str) -> Creature {
+    let text = DROP.replace("[senses]\ntouch = [\"foot\"]\n", senses);
+    Creature::from_toml(&text).expect("valid test creature")
+}
+
+#[test]
+fn the_table_numbers_senses_after_the_actuators_two_op_codes_each() {
+    let c = drop_creature("[senses]\ntouch = [\"foot\"]\n");
+    let table = OpcodeTable::new(&c);
+    // 3 spring + 3 torsion spring op-codes, then foot, knee joint, knee torsion spring.
+    assert_eq!(table.actuator_count(), 6);
+    assert_eq!(table.len(), 6 + 2 * 3);
+    assert_eq!(c.opcode_count(), table.len());
+    assert_eq!(c.sense_count(), 3);
+    let foot = Sense::Touch { particle: 0 };
+    assert_eq!(
+        table.condition(6).map(|c| (c.sense, c.holds)),
+        Some((foot, true))
+    );
+    assert_eq!(
+        table.condition(7).map(|c| (c.sense, c.holds)),
+        Some((foot, false))
+    );
+    assert_eq!(table.describe(6), "if foot touches");
+    assert_eq!(table.describe(7), "if foot does not touch");
+    assert_eq!(
+        table.condition(8).map(|c| c.sense),
+        Some(Sense::JointAbove { index: 0 })
+    );
+    assert_eq!(
+        table.describe(10),
+        "if torsion spring knee is bent above rest"
+    );
+    assert_eq!(table.decode_any(12), Decoded::Nothing);
+    assert_eq!(table.decode(6), None, "a condition is not an action");
+
+    // Without [senses] the program is blind: actuators only.
+    let blind = drop_creature("");
+    assert_eq!(OpcodeTable::new(&blind).len(), 6);
+    assert!(blind.senses().is_none());
+    // Joints and torsion springs can be left out; touch defaults to the feet.
+    let c = drop_creature("[senses]\njoints = false\ntorsion_springs = false\n");
+    assert_eq!(
+        c.sense_count(),
+        0,
+        "nothing touches the ground at the start"
+    );
+    let standing = Creature::from_toml(&DROP.replace("0.3]", "0.0]")).expect("valid");
+    assert_eq!(standing.senses().map(|s| s.touch.clone()), Some(vec![0]));
+}
+
+/// Steps `program` on `creature` one step at a time and returns, for every
+/// step at which op-code `watched` was issued, whether `sense` held just
+/// before the step and the spring's state just after.
+fn watch(
+    creature: &Creature,
+    program: &[u32],
+    watched: usize,
+    sense: Sense,
+) -> Vec<(bool, MuscleState)> {
+    let mut p = Playback::new(creature, &Program::new(program.to_vec(), true));
+    let mut seen = Vec::new();
+    let mut last = None;
+    for _ in 0..1500 {
+        let before = p.simulation().senses(sense);
+        p.step();
+        if p.last_opcode_index() != last {
+            last = p.last_opcode_index();
+            if last == Some(watched) {
+                seen.push((before, p.simulation().spring_states()[0]));
+            }
+        }
+    }
+    seen
+}
+
+#[test]
+fn a_touch_switches_behaviour_at_the_first_tick_after_contact() {
+    let c = drop_creature("[senses]\ntouch = [\"foot\"]\n");
+    let foot = Sense::Touch { particle: 0 };
+    // [if foot touches, contract leg, relax leg]: the leg contracts only on
+    // ticks at which the foot touches, and is relaxed again one tick later.
+    let seen = watch(&c, &[6, 0, 1], 1, foot);
+    let first_contact = seen.iter().position(|(touching, _)| *touching);
+    let first = first_contact.expect("the foot lands within 3 s");
+    assert!(first > 10, "the foot starts in the air ({first} ticks)");
+    for (tick, (touching, state)) in seen.iter().enumerate() {
+        let expected = if *touching {
+            MuscleState::Contracted
+        } else {
+            MuscleState::Relaxed
+        };
+        assert_eq!(*state, expected, "tick {tick}: touching {touching}");
+    }
+    // The opposite condition does the opposite.
+    let seen = watch(&c, &[7, 0, 1], 1, foot);
+    assert!(seen.iter().any(|(t, _)| *t) && seen.iter().any(|(t, _)| !*t));
+    for (touching, state) in &seen {
+        let contracted = *state == MuscleState::Contracted;
+        assert_eq!(contracted, !*touching);
+    }
+}
+
+#[test]
+fn a_joint_angle_switches_behaviour_at_the_first_tick_after_it_crosses_mid_range() {
+    let c = drop_creature("[senses]\ntouch = [\"foot\"]\n");
+    let knee = Sense::JointAbove { index: 0 };
+    // Stretch and relax the knee's torsion spring in turn so the bend
+    // crosses its mid-range both ways; the leg contracts only while it is above.
+    let program = [3, 3, 3, 8, 0, 1, 5, 5, 5, 8, 0, 1];
+    let mut p = Playback::new(&c, &Program::new(program.to_vec(), true));
+    let (mut above, mut below) = (0, 0);
+    let mut last = None;
+    for _ in 0..3000 {
+        let before = p.simulation().senses(knee);
+        p.step();
+        if p.last_opcode_index() != last {
+            last = p.last_opcode_index();
+            if matches!(last, Some(4 | 10)) {
+                let contracted = p.simulation().spring_states()[0] == MuscleState::Contracted;
+                assert_eq!(contracted, before);
+                if before { above += 1 } else { below += 1 }
+            }
+        }
+    }
+    assert!(above > 0 && below > 0, "above {above}, below {below}");
+}
+
+#[test]
+fn several_conditions_in_a_row_must_all_hold_and_a_blind_op_code_clears_them() {
+    let c = drop_creature("[senses]\ntouch = [\"foot\"]\n");
+    // "if foot touches, if foot does not touch" can never both hold.
+    let seen = watch(&c, &[6, 7, 0, 1], 2, Sense::Touch { particle: 0 });
+    assert!(seen.iter().any(|(t, _)| *t));
+    assert!(seen.iter().all(|(_, s)| *s == MuscleState::Relaxed));
+    // A "nothing" op-code after a condition consumes it: the contract after it is unconditional.
+    let seen = watch(&c, &[7, 99, 0, 1], 2, Sense::Touch { particle: 0 });
+    assert!(seen.iter().any(|(t, _)| *t));
+    assert!(seen.iter().all(|(_, s)| *s == MuscleState::Contracted));
+}
+
+fn sensing_examples() -> Vec<Creature> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/creatures");
+    let mut paths: Vec<_> = std::fs::read_dir(dir)
+        .expect("examples exist")
+        .map(|e| e.expect("readable").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    paths.sort();
+    paths
+        .iter()
+        .map(|p| {
+            let text = std::fs::read_to_string(p).expect("readable");
+            Creature::from_toml(&format!("{text}\n[senses]\n")).expect("valid with senses")
+        })
+        .collect()
+}
+
+#[test]
+fn sensing_programs_step_the_same_in_lanes_as_alone() {
+    let mut buffers = sinew_core::LaneBuffers::new();
+    for creature in sensing_examples() {
+        let table = OpcodeTable::new(&creature);
+        assert!(table.len() > table.actuator_count(), "{}", creature.name());
+        let make = |seed: u64| {
+            let mut rng = SinewRng::from_seed(seed);
+            let n = u64::from(creature.opcode_count()) * 3 / 2 + 1;
+            let opcodes: Vec<u32> = (0..40).map(|_| rng.below(n) as u32).collect();
+            Playback::new(&creature, &Program::new(opcodes, true))
+        };
+        let mut together: Vec<Playback> = (0..8).map(make).collect();
+        let mut alone = together.clone();
+        for step in 0..1500 {
+            Playback::step_together(&mut together, &mut buffers);
+            for a in alone.iter_mut() {
+                a.step();
+            }
+            for (lane, (t, a)) in together.iter().zip(&alone).enumerate() {
+                assert_eq!(
+                    t.simulation().state_hash(),
+                    a.simulation().state_hash(),
+                    "{} with senses: lane {lane} differs after step {step}",
+                    creature.name()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_sense_of_a_missing_part_never_holds() {
+    let c = drop_creature("");
+    let sim = Simulation::new(&c);
+    assert!(!sim.senses(Sense::Touch { particle: 99 }));
+    assert!(!sim.senses(Sense::JointAbove { index: 5 }));
+    assert!(!sim.senses(Sense::TorsionAbove { index: 5 }));
+}
