@@ -59,6 +59,10 @@ pub enum Command {
             allow_negative_numbers = true
         )]
         seconds: f64,
+        /// Play on this ground instead of the creature's own: a terrain file
+        /// of [[terrain]] tables (docs/terrain.md), or `flat`.
+        #[arg(long, value_name = "FILE.toml|flat")]
+        terrain: Option<String>,
         /// Score the run as this task would (walk, jump or climb): applies the
         /// task's upright gate and prints its fitness.
         #[arg(long, value_parser = ["walk", "jump", "climb"])]
@@ -92,6 +96,10 @@ pub enum Command {
         /// Write a row every N physics steps (1 = every step). The start (t = 0) is always written.
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         every: u64,
+        /// Play on this ground instead of the creature's own: a terrain file
+        /// of [[terrain]] tables (docs/terrain.md), or `flat`.
+        #[arg(long, value_name = "FILE.toml|flat")]
+        terrain: Option<String>,
         /// The CSV file to write.
         #[arg(long, short = 'o')]
         output: PathBuf,
@@ -281,6 +289,15 @@ pub struct SettingsArgs {
     /// Best programs copied unchanged into the next generation. Default 2.
     #[arg(long)]
     pub elitism: Option<usize>,
+    /// Evaluate every program on this ground (repeat for several): a
+    /// terrain file of [[terrain]] tables (docs/terrain.md), or `flat`. Each
+    /// replaces the creature's own [[world.terrain]]; see --terrain-score.
+    #[arg(long, value_name = "FILE.toml|flat")]
+    pub terrain: Vec<String>,
+    /// With several --terrain: a program's fitness is the mean over them
+    /// (the default) or the min (its worst ground).
+    #[arg(long, value_parser = ["mean", "min"])]
+    pub terrain_score: Option<String>,
     /// A TOML file with any of the settings (flags given here override it); see docs/evolution.md.
     #[arg(long, value_name = "FILE.toml")]
     pub config: Option<PathBuf>,
@@ -460,6 +477,10 @@ pub struct ExportArgs {
     /// With --run: the generation whose best program to export. Default: the run's best generation.
     #[arg(long, requires = "run")]
     pub generation: Option<u32>,
+    /// Play on this ground instead of the creature's own (or the run's): a
+    /// terrain file of [[terrain]] tables (docs/terrain.md), or `flat`.
+    #[arg(long, value_name = "FILE.toml|flat")]
+    pub terrain: Option<String>,
     /// The run store (SQLite), read with --run.
     #[arg(long, default_value = "sinew.db", value_name = "PATH")]
     pub store: PathBuf,
@@ -500,6 +521,10 @@ pub struct RenderArgs {
     /// With --run: the generation whose best program to render. Default: the run's best generation.
     #[arg(long, requires = "run")]
     pub generation: Option<u32>,
+    /// Play on this ground instead of the creature's own (or the run's): a
+    /// terrain file of [[terrain]] tables (docs/terrain.md), or `flat`.
+    #[arg(long, value_name = "FILE.toml|flat")]
+    pub terrain: Option<String>,
     /// The run store (SQLite), read with --run.
     #[arg(long, default_value = "sinew.db", value_name = "PATH")]
     pub store: PathBuf,

@@ -3,7 +3,9 @@
 use std::path::Path;
 
 use miette::{LabeledSpan, MietteDiagnostic, NamedSource, Report};
+use sinew_core::creature::Terrain;
 use sinew_core::{Creature, ProblemKind, Program};
+use sinew_evolve::TerrainSpec;
 
 use crate::error::{CliError, CliResult};
 
@@ -40,43 +42,87 @@ pub fn creature_from_bytes(name: &str, bytes: &[u8]) -> CliResult<(Creature, Str
             let text = String::from_utf8_lossy(bytes).into_owned();
             Ok((c, text))
         }
-        Err(err) => {
-            let text = String::from_utf8_lossy(bytes).into_owned();
-            let reports = err
-                .problems
-                .iter()
-                .map(|p| {
-                    let mut d = MietteDiagnostic::new(format!("{name}: {}", p.message))
-                        .with_code(format!("sinew::creature::{:?}", p.kind).to_lowercase());
-                    // Quoting the lines of a binary file would only print garbage.
-                    let quote = p.kind != ProblemKind::NotText;
-                    if let Some(span) = p.span.as_ref().filter(|_| quote) {
-                        let label = if p.label.is_empty() {
-                            None
-                        } else {
-                            Some(p.label.clone())
-                        };
-                        d = d.with_label(LabeledSpan::new(label, span.start, span.len()));
-                    }
-                    if let Some(h) = &p.help {
-                        d = d.with_help(h.clone());
-                    }
-                    let place = p
-                        .line_column(&text)
-                        .map(|(l, c)| format!(" (at {name}:{l}:{c})"))
-                        .unwrap_or_default();
-                    d.message.push_str(&place);
-                    if quote {
-                        Report::new(d)
-                            .with_source_code(NamedSource::new(name.clone(), text.clone()))
-                    } else {
-                        Report::new(d)
-                    }
-                })
-                .collect();
-            Err(CliError::Input(reports))
-        }
+        Err(err) => Err(problems_error(&name, &String::from_utf8_lossy(bytes), &err)),
     }
+}
+
+/// Every problem of a creature or terrain file as a diagnostic naming the
+/// file, with the line and column and the quoted source.
+fn problems_error(name: &str, text: &str, err: &sinew_core::CreatureError) -> CliError {
+    let reports = err
+        .problems
+        .iter()
+        .map(|p| {
+            let mut d = MietteDiagnostic::new(format!("{name}: {}", p.message))
+                .with_code(format!("sinew::creature::{:?}", p.kind).to_lowercase());
+            // Quoting the lines of a binary file would only print garbage.
+            let quote = p.kind != ProblemKind::NotText;
+            if let Some(span) = p.span.as_ref().filter(|_| quote) {
+                let label = if p.label.is_empty() {
+                    None
+                } else {
+                    Some(p.label.clone())
+                };
+                d = d.with_label(LabeledSpan::new(label, span.start, span.len()));
+            }
+            if let Some(h) = &p.help {
+                d = d.with_help(h.clone());
+            }
+            let place = p
+                .line_column(text)
+                .map(|(l, c)| format!(" (at {name}:{l}:{c})"))
+                .unwrap_or_default();
+            d.message.push_str(&place);
+            if quote && p.span.is_some() {
+                Report::new(d).with_source_code(NamedSource::new(name.to_owned(), text.to_owned()))
+            } else {
+                Report::new(d)
+            }
+        })
+        .collect();
+    CliError::Input(reports)
+}
+
+/// Reads a `--terrain` argument: `flat` (the flat floor) or a terrain file;
+/// returns the run's record of it (name and text).
+pub fn load_terrain(arg: &str) -> CliResult<TerrainSpec> {
+    if arg == "flat" {
+        return Ok(TerrainSpec::flat());
+    }
+    let path = Path::new(arg);
+    let bytes = read_bytes(path, "terrain")?;
+    let name = path.display().to_string();
+    let text = String::from_utf8(bytes).map_err(|_| {
+        CliError::input(
+            format!("terrain file `{name}` is not UTF-8 text"),
+            Some(
+                "a terrain file is a TOML text file of [[terrain]] tables; see docs/terrain.md"
+                    .to_owned(),
+            ),
+        )
+    })?;
+    let stem = path
+        .file_stem()
+        .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
+    let terrain = Terrain::from_toml(&text, &stem).map_err(|e| problems_error(&name, &text, &e))?;
+    Ok(TerrainSpec {
+        name: terrain.name,
+        toml: text,
+    })
+}
+
+/// `creature` on the terrain of a `--terrain` argument, if one is given.
+pub fn on_terrain(creature: Creature, terrain: Option<&str>) -> CliResult<Creature> {
+    let Some(arg) = terrain else {
+        return Ok(creature);
+    };
+    let spec = load_terrain(arg)?;
+    let terrain = spec
+        .terrain()
+        .map_err(|e| problems_error(arg, &spec.toml, &e))?;
+    creature
+        .with_terrain(&terrain)
+        .map_err(|e| problems_error(arg, &spec.toml, &e))
 }
 
 /// Reads a program file.

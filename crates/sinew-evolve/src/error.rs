@@ -11,6 +11,14 @@ pub enum EvolveError {
     /// The creature text is not a valid creature.
     #[error("the creature is invalid: {0}")]
     Creature(#[from] sinew_core::CreatureError),
+    /// A terrain of the run is invalid, or the creature starts inside it.
+    #[error("terrain `{name}`: {message}")]
+    Terrain {
+        /// The terrain's name.
+        name: String,
+        /// What is wrong.
+        message: String,
+    },
     /// The run store failed.
     #[error(transparent)]
     Store(#[from] StoreError),

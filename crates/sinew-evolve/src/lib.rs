@@ -19,14 +19,16 @@
 mod bench;
 mod error;
 mod evaluate;
+mod grounds;
 mod run;
 mod settings;
 
 pub use bench::{BENCH_SECONDS, BenchReport, bench};
 pub use error::EvolveError;
 pub use evaluate::{evaluate_population, thread_pool};
+pub use grounds::Grounds;
 pub use run::{
     Driver, GenerationReport, HistoryEntry, LocalEvaluator, Observer, Outcome, PopulationEvaluator,
     Told, best_generation, creature_hash, resume, resume_with, start, start_with,
 };
-pub use settings::{EvolveSettings, SettingsError};
+pub use settings::{EvolveSettings, MAX_TERRAINS, SettingsError, TerrainScore, TerrainSpec};

@@ -20,7 +20,8 @@ use sinew_rng::SinewRng;
 use sinew_store::{Checkpoint, GenerationRecord, NewRun, RunId, RunStatus, Store};
 
 use crate::error::EvolveError;
-use crate::evaluate::{evaluate_population, thread_pool};
+use crate::evaluate::thread_pool;
+use crate::grounds::Grounds;
 use crate::settings::EvolveSettings;
 
 /// What an observer is told after each generation is committed.
@@ -157,14 +158,16 @@ pub trait PopulationEvaluator {
         Ok(())
     }
 
-    /// The fitness of each program of `programs`, in order, for `task` on `creature`.
+    /// The fitness of each program of `programs`, in order, for `task` on
+    /// the run's `grounds` (the creature on each terrain, combined by the
+    /// run's rule: [`Grounds::evaluate`]).
     ///
     /// # Errors
     /// [`EvolveError::Evaluator`] (or any other) if the generation cannot be
     /// evaluated; the run stops there, its store still consistent.
     fn evaluate(
         &mut self,
-        creature: &Creature,
+        grounds: &Grounds,
         task: &dyn Task,
         programs: &[Vec<u32>],
     ) -> Result<Vec<f64>, EvolveError>;
@@ -191,11 +194,11 @@ impl LocalEvaluator {
 impl PopulationEvaluator for LocalEvaluator {
     fn evaluate(
         &mut self,
-        creature: &Creature,
+        grounds: &Grounds,
         task: &dyn Task,
         programs: &[Vec<u32>],
     ) -> Result<Vec<f64>, EvolveError> {
-        Ok(evaluate_population(&self.pool, creature, task, programs))
+        Ok(grounds.evaluate(&self.pool, task, programs))
     }
 }
 
@@ -221,6 +224,7 @@ pub struct Driver<S: BorrowMut<Store>> {
     run_id: RunId,
     creature_text: String,
     creature: Creature,
+    grounds: Grounds,
     settings: EvolveSettings,
     task: Box<dyn Task>,
     evolution: Evolution<OpcodeGenome, OpcodeSampler>,
@@ -252,6 +256,7 @@ impl<S: BorrowMut<Store>> Driver<S> {
     ) -> Result<Self, EvolveError> {
         settings.validate()?;
         let creature = Creature::from_toml(creature_text)?;
+        let grounds = Grounds::new(&creature, settings)?;
         let sampler = OpcodeSampler::new(creature.opcode_count(), settings.ga.nothing_ratio)
             .map_err(sinew_ga::GaError::from)?;
         let resolved = settings.resolved();
@@ -277,7 +282,7 @@ impl<S: BorrowMut<Store>> Driver<S> {
         Ok(Self::new(
             store,
             run_id,
-            (creature_text.to_owned(), creature),
+            (creature_text.to_owned(), creature, grounds),
             resolved,
             evolution,
         ))
@@ -309,6 +314,7 @@ impl<S: BorrowMut<Store>> Driver<S> {
         }
         settings.validate()?;
         let creature = Creature::from_toml(&detail.creature_text)?;
+        let grounds = Grounds::new(&creature, &settings)?;
         let sampler = OpcodeSampler::new(creature.opcode_count(), settings.ga.nothing_ratio)
             .map_err(sinew_ga::GaError::from)?;
         let evolution = match store.borrow_mut().checkpoint(run_id)? {
@@ -328,7 +334,7 @@ impl<S: BorrowMut<Store>> Driver<S> {
         Ok(Self::new(
             store,
             run_id,
-            (detail.creature_text, creature),
+            (detail.creature_text, creature, grounds),
             settings,
             evolution,
         ))
@@ -337,7 +343,7 @@ impl<S: BorrowMut<Store>> Driver<S> {
     fn new(
         store: S,
         run_id: RunId,
-        (creature_text, creature): (String, Creature),
+        (creature_text, creature, grounds): (String, Creature, Grounds),
         settings: EvolveSettings,
         evolution: Evolution<OpcodeGenome, OpcodeSampler>,
     ) -> Self {
@@ -347,6 +353,7 @@ impl<S: BorrowMut<Store>> Driver<S> {
             run_id,
             creature_text,
             creature,
+            grounds,
             settings,
             task,
             evolution,
@@ -370,6 +377,13 @@ impl<S: BorrowMut<Store>> Driver<S> {
     #[must_use]
     pub fn creature_text(&self) -> &str {
         &self.creature_text
+    }
+
+    /// The grounds every program is evaluated on (the creature on each of
+    /// the run's terrains, or on its own world).
+    #[must_use]
+    pub fn grounds(&self) -> &Grounds {
+        &self.grounds
     }
 
     /// The creature being evolved.
@@ -615,7 +629,7 @@ fn drive(
     observer.started(driver.run_id(), driver.generation(), driver.evaluations());
     while !driver.is_finished() {
         let programs = driver.ask()?.to_vec();
-        let fitness = match evaluator.evaluate(driver.creature(), driver.task(), &programs) {
+        let fitness = match evaluator.evaluate(driver.grounds(), driver.task(), &programs) {
             Ok(f) => f,
             Err(e) => {
                 driver.interrupt()?;

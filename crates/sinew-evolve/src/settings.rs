@@ -1,6 +1,7 @@
 //! Every setting of an evolution run, with defaults that work on every example creature.
 
 use serde::{Deserialize, Serialize};
+use sinew_core::creature::Terrain;
 use sinew_core::{Limit, Scoring, TaskKind};
 use sinew_ga::{GaConfig, GaConfigError};
 
@@ -23,6 +24,7 @@ pub const MAX_TILT_DEG: f64 = 3600.0;
 /// target_speed = 0.5   # m/s; progress beyond it earns nothing (walk, climb)
 /// seed = 1
 /// threads = 0          # 0 = one per core; never changes the result
+/// terrain_score = "mean" # with several terrains: "mean" or "min" of their fitness
 ///
 /// [ga]
 /// population_size = 50
@@ -55,8 +57,82 @@ pub struct EvolveSettings {
     pub seed: u64,
     /// Worker threads, `0..=1024`; 0 means one per core. Default 0. The result is the same for every value.
     pub threads: usize,
+    /// The grounds every program is evaluated on, in order (`--terrain`):
+    /// each replaces the creature's `[[world.terrain]]`. Empty (the
+    /// default): the creature's own world only. At most [`MAX_TERRAINS`].
+    pub terrains: Vec<TerrainSpec>,
+    /// How the fitness on several terrains becomes one. Default `mean`.
+    pub terrain_score: TerrainScore,
     /// The genetic algorithm's settings (see `docs/evolution.md`).
     pub ga: GaConfig,
+}
+
+/// Most terrains one run may evaluate on.
+pub const MAX_TERRAINS: usize = 16;
+
+/// One ground of a run: a terrain file's name and text, kept whole so a
+/// stored run resumes on exactly the ground it started on.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TerrainSpec {
+    /// The terrain's name (its `name`, else the file's stem; `flat` for the flat floor).
+    pub name: String,
+    /// The terrain file's TOML text (`[[terrain]]` tables); empty for the flat floor.
+    pub toml: String,
+}
+
+impl TerrainSpec {
+    /// The flat floor: no features.
+    #[must_use]
+    pub fn flat() -> Self {
+        Self {
+            name: "flat".to_owned(),
+            toml: String::new(),
+        }
+    }
+
+    /// The terrain this spec describes.
+    ///
+    /// # Errors
+    /// The terrain file's problems, each with its place in `toml`.
+    pub fn terrain(&self) -> Result<Terrain, sinew_core::CreatureError> {
+        Terrain::from_toml(&self.toml, &self.name)
+    }
+}
+
+/// How a program's fitness on several terrains becomes one number.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TerrainScore {
+    /// The mean over terrains (in their order): a program is paid for every ground.
+    #[default]
+    Mean,
+    /// The worst terrain's: a program is only as good as on its hardest ground.
+    Min,
+}
+
+impl TerrainScore {
+    /// The name as written in settings: `mean` or `min`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Mean => "mean",
+            Self::Min => "min",
+        }
+    }
+}
+
+impl core::str::FromStr for TerrainScore {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "mean" => Ok(Self::Mean),
+            "min" => Ok(Self::Min),
+            other => Err(format!(
+                "unknown terrain score `{other}`: use `mean` or `min`"
+            )),
+        }
+    }
 }
 
 impl Default for EvolveSettings {
@@ -71,6 +147,8 @@ impl Default for EvolveSettings {
             target_speed: None,
             seed: 1,
             threads: 0,
+            terrains: Vec::new(),
+            terrain_score: TerrainScore::Mean,
             ga: GaConfig::default(),
         }
     }
@@ -102,6 +180,9 @@ pub enum SettingsError {
     /// `target_speed` is out of range or set for a task that has none.
     #[error("{0}")]
     TargetSpeed(String),
+    /// A terrain is invalid, or there are too many.
+    #[error("{0}")]
+    Terrain(String),
     /// `threads` is out of range.
     #[error("threads is {0}, but it must be from 0 (one per core) to {MAX_THREADS}")]
     Threads(usize),
@@ -223,6 +304,17 @@ impl EvolveSettings {
         }
         if self.threads > MAX_THREADS {
             return Err(SettingsError::Threads(self.threads));
+        }
+        if self.terrains.len() > MAX_TERRAINS {
+            return Err(SettingsError::Terrain(format!(
+                "{} terrains were given, but a run takes at most {MAX_TERRAINS}",
+                self.terrains.len()
+            )));
+        }
+        for t in &self.terrains {
+            t.terrain().map_err(|e| {
+                SettingsError::Terrain(format!("terrain `{}` is invalid: {e}", t.name))
+            })?;
         }
         self.ga.validate()?;
         Ok(())

@@ -7,8 +7,8 @@ use std::ffi::OsString;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sinew_cli::embed::{self, EvolveHost, HostOption};
-use sinew_core::{Creature, Task};
-use sinew_evolve::{EvolveError, EvolveSettings, PopulationEvaluator};
+use sinew_core::Task;
+use sinew_evolve::{EvolveError, EvolveSettings, Grounds, PopulationEvaluator};
 
 /// The host: the options it adds and the Python factory that makes a Ray evaluator.
 struct PythonHost {
@@ -96,7 +96,7 @@ impl PopulationEvaluator for PythonEvaluator {
 
     fn evaluate(
         &mut self,
-        _creature: &Creature,
+        _grounds: &Grounds,
         _task: &dyn Task,
         programs: &[Vec<u32>],
     ) -> Result<Vec<f64>, EvolveError> {

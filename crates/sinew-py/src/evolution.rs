@@ -2,7 +2,7 @@
 //! recorded in the run store exactly as `sinew evolve` records it.
 
 use std::path::PathBuf;
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::{Mutex, MutexGuard};
 
 use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
@@ -50,8 +50,8 @@ impl PyEvolution {
     }
 
     fn build(driver: Driver<Store>, store_path: Option<PathBuf>) -> Self {
-        let evaluator = PyTaskEvaluator::from_parts(
-            Arc::new(driver.creature().clone()),
+        let evaluator = PyTaskEvaluator::from_grounds(
+            driver.grounds().clone(),
             driver.creature_text().to_owned(),
             driver.settings().clone(),
         );

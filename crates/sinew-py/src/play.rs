@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use sinew_cli::embed;
 use sinew_core::{Creature, Playback, Program, Task, steps_for_seconds};
-use sinew_evolve::{EvolveSettings, evaluate_population, thread_pool};
+use sinew_evolve::{EvolveSettings, Grounds, thread_pool};
 
 use crate::creature::PyCreature;
 use crate::errors::{About, evolve_error, problems_error};
@@ -163,21 +163,32 @@ pub fn opcode_lists(programs: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<u32>>> {
 /// actor holds. Pickles as the creature text and the resolved settings.
 #[pyclass(module = "sinew", name = "TaskEvaluator", frozen)]
 pub struct PyTaskEvaluator {
-    creature: Arc<Creature>,
+    grounds: Arc<Grounds>,
     creature_text: String,
     settings: EvolveSettings,
     task: Arc<dyn Task>,
 }
 
 impl PyTaskEvaluator {
+    /// The evaluator of `creature` on the grounds of `settings` (its terrains, or its own world).
+    ///
+    /// # Errors
+    /// `ValueError` if a terrain of `settings` is invalid or the creature starts inside it.
     pub fn from_parts(
-        creature: Arc<Creature>,
+        creature: &Creature,
         creature_text: String,
         settings: EvolveSettings,
-    ) -> Self {
+    ) -> PyResult<Self> {
+        let grounds =
+            Grounds::new(creature, &settings).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(Self::from_grounds(grounds, creature_text, settings))
+    }
+
+    /// The evaluator of grounds already built (a run's).
+    pub fn from_grounds(grounds: Grounds, creature_text: String, settings: EvolveSettings) -> Self {
         let task: Arc<dyn Task> = Arc::from(settings.build_task());
         Self {
-            creature,
+            grounds: Arc::new(grounds),
             creature_text,
             settings,
             task,
@@ -192,9 +203,9 @@ impl PyTaskEvaluator {
         threads: usize,
     ) -> PyResult<Vec<f64>> {
         let pool = pool(threads)?;
-        let creature = Arc::clone(&self.creature);
+        let grounds = Arc::clone(&self.grounds);
         let task = Arc::clone(&self.task);
-        Ok(py.detach(move || evaluate_population(&pool, &creature, task.as_ref(), &programs)))
+        Ok(py.detach(move || grounds.evaluate(&pool, task.as_ref(), &programs)))
     }
 }
 
@@ -208,11 +219,11 @@ impl PyTaskEvaluator {
     fn new(creature: &PyCreature, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
         let args = settings_args(settings, &TASK_NAMES, "TaskEvaluator")?;
         let settings = evolve_settings(&args)?;
-        Ok(Self::from_parts(
-            Arc::clone(&creature.creature),
+        Self::from_parts(
+            &creature.creature,
             creature.text.clone(),
             settings.resolved(),
-        ))
+        )
     }
 
     /// An evaluator from a creature's TOML text and a run's stored settings
@@ -226,7 +237,7 @@ impl PyTaskEvaluator {
         settings
             .validate()
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(Self::from_parts(Arc::new(creature), text, settings))
+        Self::from_parts(&creature, text, settings)
     }
 
     /// The fitness of each program (a sequence of `Program`s or op-code
@@ -279,11 +290,8 @@ pub fn evaluate<'py>(
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let args = settings_args(settings, &TASK_NAMES, "evaluate")?;
     let settings = evolve_settings(&args)?;
-    let evaluator = PyTaskEvaluator::from_parts(
-        Arc::clone(&creature.creature),
-        creature.text.clone(),
-        settings,
-    );
+    let evaluator =
+        PyTaskEvaluator::from_parts(&creature.creature, creature.text.clone(), settings)?;
     let lists = opcode_lists(programs)?;
     let fitness = evaluator.evaluate_lists(py, lists, threads)?;
     Ok(PyArray1::from_vec(py, fitness))

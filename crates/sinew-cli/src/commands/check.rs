@@ -19,6 +19,14 @@ struct Summary<'a> {
     torsion_springs: usize,
     claws: usize,
     segments: usize,
+    /// Each terrain feature in words, in file order.
+    terrain: Vec<String>,
+    /// Senses (each gives two conditional op-codes); 0 for a blind creature.
+    senses: usize,
+    /// The particles whose touch the program senses.
+    touch: Vec<&'a str>,
+    /// Actuator op-codes; the conditional ones follow them.
+    actuator_opcodes: u32,
     opcodes: u32,
     total_mass: f64,
     body_length: f64,
@@ -40,6 +48,20 @@ pub fn run(path: &Path, json: bool) -> CliResult {
         torsion_springs: creature.torsion_springs().len(),
         claws: creature.claws().len(),
         segments: creature.world().segments.len(),
+        terrain: creature
+            .world()
+            .terrain
+            .iter()
+            .map(sinew_core::creature::TerrainFeature::describe)
+            .collect(),
+        senses: creature.sense_count(),
+        touch: creature.senses().map_or_else(Vec::new, |s| {
+            s.touch
+                .iter()
+                .map(|&i| creature.particles()[i].name.as_str())
+                .collect()
+        }),
+        actuator_opcodes: table.actuator_count(),
         opcodes: table.len(),
         total_mass: creature.total_mass(),
         body_length: creature.body_length(),
@@ -50,8 +72,29 @@ pub fn run(path: &Path, json: bool) -> CliResult {
     if json {
         return print_out(&json_line(&summary)?);
     }
+    let senses = match creature.senses() {
+        None => {
+            "  blind: no [senses] (the program cannot react to touch or joint angles)\n".to_owned()
+        }
+        Some(_) => format!(
+            "  {} senses (touch: {}): {} conditional op-codes after the {} actuator op-codes\n",
+            summary.senses,
+            if summary.touch.is_empty() {
+                "none".to_owned()
+            } else {
+                summary.touch.join(", ")
+            },
+            summary.opcodes - summary.actuator_opcodes,
+            summary.actuator_opcodes
+        ),
+    };
+    let terrain: String = summary
+        .terrain
+        .iter()
+        .map(|t| format!("  terrain: {t}\n"))
+        .collect();
     let mut out = format!(
-        "{}: ok\n  {} particles, {} bones, {} joints, {} springs, {} torsion springs, {} claws, {} segments\n  mass {:.3} kg, body length {:.3} m\n  physics {} Hz, op-codes {} Hz, {} relaxation passes\n  {} valid op-codes:\n",
+        "{}: ok\n  {} particles, {} bones, {} joints, {} springs, {} torsion springs, {} claws, {} segments\n{terrain}  mass {:.3} kg, body length {:.3} m\n  physics {} Hz, op-codes {} Hz, {} relaxation passes\n{senses}  {} valid op-codes:\n",
         summary.name,
         summary.particles,
         summary.bones,

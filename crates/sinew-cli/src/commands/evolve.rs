@@ -164,6 +164,16 @@ pub fn settings_from_args(args: &SettingsArgs) -> CliResult<EvolveSettings> {
     if let Some(k) = args.elitism {
         s.ga.elitism = k;
     }
+    if !args.terrain.is_empty() {
+        s.terrains = args
+            .terrain
+            .iter()
+            .map(|t| crate::input::load_terrain(t))
+            .collect::<CliResult<_>>()?;
+    }
+    if let Some(rule) = &args.terrain_score {
+        s.terrain_score = rule.parse().map_err(|e: String| CliError::input(e, None))?;
+    }
     s.validate().map_err(|e| settings_error(&e, None))?;
     Ok(s)
 }

@@ -32,6 +32,7 @@ pub fn run(args: &ExportArgs) -> CliResult {
             run: args.run.as_deref(),
             generation: args.generation,
             store: &args.store,
+            terrain: args.terrain.as_deref(),
         },
         "sinew export CREATURE.toml --program PROG.json -o walk.glb",
     )?;

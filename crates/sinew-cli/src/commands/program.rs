@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use sinew_core::{OpcodeTable, Program};
+use sinew_core::{Decoded, OpcodeTable, Program};
 use sinew_ga::{GeneSampler, OpcodeSampler};
 use sinew_rng::SinewRng;
 
@@ -56,13 +56,39 @@ pub fn explain(creature: &Path, program: &Path) -> CliResult {
     let table = OpcodeTable::new(&creature);
     let hz = f64::from(creature.simulation().opcode_hz);
     let mut out = String::new();
+    // Each run of conditions indents the op-code it guards, one step per condition.
+    let mut depth = 0;
     for (i, &op) in program.opcodes.iter().enumerate() {
         let t = (i as f64 + 1.0) / hz;
-        out.push_str(&format!(
-            "t={} s  {}\n",
-            format_seconds(t),
-            table.describe(op)
-        ));
+        let indent = "  ".repeat(depth);
+        let line = match table.decode_any(op) {
+            Decoded::If(_) => {
+                depth += 1;
+                format!("{}, then:", table.describe(op))
+            }
+            Decoded::Act(_) if depth > 0 => {
+                let guards = std::mem::take(&mut depth);
+                let which = if guards == 1 {
+                    "the condition above holds"
+                } else {
+                    "all the conditions above hold"
+                };
+                format!("{} (only if {which})", table.describe(op))
+            }
+            Decoded::Nothing if depth > 0 => {
+                depth = 0;
+                "nothing (the condition above guards nothing)".to_owned()
+            }
+            _ => table.describe(op).to_owned(),
+        };
+        out.push_str(&format!("t={} s  {indent}{line}\n", format_seconds(t)));
+    }
+    if depth > 0 {
+        out.push_str(if program.looped {
+            "(the conditions at the end guard the first op-code of the next loop)\n"
+        } else {
+            "(the conditions at the end guard nothing: the program ends)\n"
+        });
     }
     let period = program.opcodes.len() as f64 / hz;
     if program.looped && !program.opcodes.is_empty() {

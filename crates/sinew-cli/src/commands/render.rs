@@ -9,7 +9,7 @@ use sinew_render::{DEFAULT_SECONDS, RenderError, RenderOptions, Scene};
 use super::runs::{open_store, parse_run_id, store_error};
 use crate::cli::RenderArgs;
 use crate::error::{CliError, CliResult};
-use crate::input::{check_seconds, load_creature, load_program};
+use crate::input::{check_seconds, load_creature, load_program, on_terrain};
 
 /// The output formats, chosen by the file extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -40,6 +40,7 @@ pub fn run(args: &RenderArgs) -> CliResult {
             run: args.run.as_deref(),
             generation: args.generation,
             store: &args.store,
+            terrain: args.terrain.as_deref(),
         },
         "sinew render CREATURE.toml --program PROG.json -o out.gif",
     )?;
@@ -93,6 +94,8 @@ pub struct Source<'a> {
     pub run: Option<&'a str>,
     pub generation: Option<u32>,
     pub store: &'a Path,
+    /// `--terrain`: play on this ground instead.
+    pub terrain: Option<&'a str>,
 }
 
 /// The creature and program of `source`, with the run's settings and words saying which
@@ -103,7 +106,8 @@ pub fn load_source(
     example: &str,
 ) -> CliResult<(Creature, Program, Option<EvolveSettings>, String)> {
     if let Some(run_id) = source.run {
-        return from_store(run_id, source.generation, source.store);
+        let (c, program, settings, what) = from_store(run_id, source.generation, source.store)?;
+        return Ok((on_terrain(c, source.terrain)?, program, settings, what));
     }
     let (Some(creature), Some(program)) = (source.creature, source.program) else {
         return Err(CliError::input(
@@ -112,6 +116,7 @@ pub fn load_source(
         ));
     };
     let (c, _) = load_creature(creature)?;
+    let c = on_terrain(c, source.terrain)?;
     Ok((c, load_program(program)?, None, String::new()))
 }
 

@@ -9,7 +9,7 @@ use sinew_evolve::EvolveSettings;
 use super::{json_line, print_out, scoring};
 use crate::cli::ScoringArgs;
 use crate::error::{CliError, CliResult};
-use crate::input::{check_seconds, load_creature, load_program};
+use crate::input::{check_seconds, load_creature, load_program, on_terrain};
 
 /// The JSON form of a run report (the state hash as a 16-digit hex string).
 #[derive(Serialize)]
@@ -137,6 +137,7 @@ pub fn run(
     creature: &Path,
     program: &Path,
     seconds: f64,
+    terrain: Option<&str>,
     task: Option<&str>,
     scoring_args: &ScoringArgs,
     json: bool,
@@ -144,6 +145,7 @@ pub fn run(
     // Arguments first, files second: the order of the messages a user sees.
     scored_task(task, scoring_args, check_seconds(seconds)?)?;
     let (creature, _) = load_creature(creature)?;
+    let creature = on_terrain(creature, terrain)?;
     let program = load_program(program)?;
     let played = play(&creature, &program, seconds, task, scoring_args)?;
     if json {

@@ -6,11 +6,19 @@ use std::path::Path;
 use sinew_core::{Playback, steps_for_seconds};
 
 use crate::error::{CliError, CliResult};
-use crate::input::{check_seconds, load_creature, load_program};
+use crate::input::{check_seconds, load_creature, load_program, on_terrain};
 
-pub fn run(creature: &Path, program: &Path, seconds: f64, every: u64, output: &Path) -> CliResult {
+pub fn run(
+    creature: &Path,
+    program: &Path,
+    seconds: f64,
+    every: u64,
+    terrain: Option<&str>,
+    output: &Path,
+) -> CliResult {
     let seconds = check_seconds(seconds)?;
     let (creature, _) = load_creature(creature)?;
+    let creature = on_terrain(creature, terrain)?;
     let program = load_program(program)?;
     let steps = steps_for_seconds(seconds, creature.simulation().physics_hz);
     let write_error = |e: std::io::Error| {
