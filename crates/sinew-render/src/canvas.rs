@@ -68,6 +68,8 @@ pub trait Canvas {
     fn line(&mut self, class: &str, a: Point, b: Point, stroke: &Stroke);
     /// An open polyline with round joins and caps.
     fn polyline(&mut self, class: &str, points: &[Point], stroke: &Stroke);
+    /// A filled polygon (closed from the last point back to the first).
+    fn polygon(&mut self, class: &str, points: &[Point], fill: Rgb);
     /// A circle of radius `r`, filled and/or outlined.
     fn circle(&mut self, class: &str, c: Point, r: f64, fill: Option<Rgb>, stroke: Option<&Stroke>);
     /// A circular arc from screen angle `start` sweeping by `sweep` radians (positive sweeps

@@ -56,12 +56,31 @@ impl View {
     }
 }
 
-/// Draws the ground below the floor, the floor line, distance marks and the world's segments.
+/// Draws the ground below the floor (or the terrain's solid ground), the
+/// surface line, distance marks and the world's segments.
 pub fn world(canvas: &mut dyn Canvas, creature: &Creature, view: &View, sizes: &Sizes) {
     let (w, h) = (f64::from(canvas.width()), f64::from(canvas.height()));
     let ground = creature.world().ground;
     let floor = view.py(ground);
-    if floor < h {
+    if let Some(profile) = creature.world().ground_profile() {
+        let outline: Vec<Point> = profile
+            .outline(view.world_x(-2.0), view.world_x(w + 2.0))
+            .into_iter()
+            .map(|v| view.px(v))
+            .map(|(x, y)| (x, y.clamp(-4.0, h + 4.0)))
+            .collect();
+        let mut solid = outline.clone();
+        solid.extend([(w + 2.0, h + 4.0), (-2.0, h + 4.0)]);
+        canvas.polygon("ground", &solid, style::GROUND);
+        canvas.polyline(
+            "floor",
+            &outline,
+            &Stroke::solid(style::SURFACE, sizes.surface),
+        );
+        if (0.0..h).contains(&floor) {
+            distance_marks(canvas, view, floor, sizes);
+        }
+    } else if floor < h {
         let top = floor.max(0.0);
         canvas.rect("ground", (0.0, top), (w, h - top), style::GROUND, 1.0);
         if floor >= 0.0 {

@@ -148,6 +148,10 @@ impl Canvas for Raster {
         self.stroke_path(poly_path(points, false), stroke);
     }
 
+    fn polygon(&mut self, _class: &str, points: &[Point], fill: Rgb) {
+        self.fill_path(poly_path(points, true).as_ref(), fill, 1.0);
+    }
+
     fn circle(
         &mut self,
         _class: &str,

@@ -192,6 +192,14 @@ impl Canvas for Svg {
         ));
     }
 
+    fn polygon(&mut self, class: &str, points: &[Point], fill: Rgb) {
+        self.push(&format!(
+            "<polygon class=\"{class}\" points=\"{}\" fill=\"{}\"/>",
+            points_attr(points),
+            fill.hex()
+        ));
+    }
+
     fn circle(
         &mut self,
         class: &str,
