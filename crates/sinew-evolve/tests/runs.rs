@@ -273,3 +273,70 @@ fn the_ga_beats_random_search_at_equal_evaluations() {
         );
     }
 }
+
+#[test]
+fn runs_on_several_terrains_are_stored_scored_by_their_rule_and_resume_bit_identically() {
+    use sinew_evolve::{Grounds, TerrainScore, TerrainSpec};
+    let text = format!("{}\n[senses]\n", example("quadruped"));
+    let rough = TerrainSpec {
+        name: "rough".to_owned(),
+        toml: "[[terrain]]\nkind = \"rough\"\nat = 0.7\nlength = 5.0\namplitude = 0.03\nspacing = 0.1\nseed = 3\n"
+            .to_owned(),
+    };
+    let stairs = TerrainSpec {
+        name: "stairs".to_owned(),
+        toml: "[[terrain]]\nkind = \"stairs\"\nat = 0.7\nstep_height = 0.02\nstep_depth = 0.2\ncount = 10\n"
+            .to_owned(),
+    };
+    let (_dir, mut store) = store();
+    let own = start(&mut store, &text, &small_settings(2), &mut Quiet).expect("runs");
+    for score in [TerrainScore::Mean, TerrainScore::Min] {
+        let mut settings = small_settings(2);
+        settings.terrains = vec![TerrainSpec::flat(), rough.clone(), stairs.clone()];
+        settings.terrain_score = score;
+        let whole = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
+        let stored: EvolveSettings =
+            serde_json::from_str(&store.run(whole.run_id).expect("stored").settings_json)
+                .expect("settings JSON");
+        assert_eq!(
+            stored.terrains, settings.terrains,
+            "the terrains' text is stored"
+        );
+        assert_eq!(stored.terrain_score, score);
+        assert_ne!(whole.best_fitness.to_bits(), own.best_fitness.to_bits());
+        // The best fitness is the rule applied to the best program's fitness on each ground.
+        let creature = Creature::from_toml(&text).expect("valid");
+        let grounds = Grounds::new(&creature, &settings).expect("valid grounds");
+        let task = settings.build_task();
+        let each: Vec<f64> = grounds
+            .creatures()
+            .iter()
+            .map(|c| evaluate(c, &whole.best_program.opcodes, task.as_ref()).fitness)
+            .collect();
+        let expected = match score {
+            TerrainScore::Mean => each.iter().sum::<f64>() / 3.0,
+            TerrainScore::Min => each.iter().copied().fold(f64::INFINITY, f64::min),
+        };
+        assert_eq!(
+            whole.best_fitness.to_bits(),
+            expected.to_bits(),
+            "{score:?}: {each:?}"
+        );
+        let mut stopper = StopAfter { after: 2, seen: 0 };
+        let partial = start(&mut store, &text, &settings, &mut stopper).expect("runs");
+        assert_eq!(partial.status, RunStatus::Interrupted);
+        let resumed = resume(&mut store, partial.run_id, Some(1), &mut Quiet).expect("resumes");
+        assert_eq!(resumed.best_program, whole.best_program);
+        assert_eq!(resumed.best_fitness.to_bits(), whole.best_fitness.to_bits());
+    }
+    // A terrain the creature starts inside is refused before anything is written.
+    let mut settings = small_settings(2);
+    settings.terrains = vec![TerrainSpec {
+        name: "wall".to_owned(),
+        toml: "[[terrain]]\nkind = \"wall\"\nat = -1.0\nheight = 1.0\nthickness = 5.0\n".to_owned(),
+    }];
+    let runs_before = store.list_runs().expect("lists").len();
+    let e = start(&mut store, &text, &settings, &mut Quiet).expect_err("refused");
+    assert!(e.to_string().contains("starts inside"), "{e}");
+    assert_eq!(store.list_runs().expect("lists").len(), runs_before);
+}

@@ -146,6 +146,8 @@ function renderSettings() {
     ["flight counts", s.count_flight === undefined || s.count_flight === null ? "–" : s.count_flight ? "yes" : "no (walk on the ground)"],
     ["effort", s.effort === undefined ? "–" : fmtValue(s.effort)],
     ["speed target", s.target_speed === undefined || s.target_speed === null ? "none" : `${fmtValue(s.target_speed)} m/s`],
+    ["terrains", !s.terrains || s.terrains.length === 0 ? "the creature's own world"
+      : `${s.terrains.map((t) => t.name).join(", ")}${s.terrains.length > 1 ? ` (${s.terrain_score || "mean"} of their fitness)` : ""}`],
     ["seed", detail.seed],
     ["generations", `${detail.generations_done}${detail.generations_planned ? ` of ${detail.generations_planned}` : ""}`],
     ["best fitness", detail.best_fitness === null ? "–" : `${num(detail.best_fitness, 4)} m`],

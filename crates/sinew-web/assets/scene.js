@@ -140,14 +140,38 @@ export class Scene {
     ctx.fillStyle = sky;
     ctx.fillRect(0, 0, width, height);
     this.drawDistanceMarks(ctx, width, v, X, cx, b);
-    ctx.fillStyle = COLORS.ground;
-    ctx.fillRect(0, v.floorY, width, height - v.floorY);
-    ctx.strokeStyle = COLORS.floor;
-    ctx.lineWidth = 2;
-    ctx.beginPath();
-    ctx.moveTo(0, v.floorY);
-    ctx.lineTo(width, v.floorY);
-    ctx.stroke();
+    const terrain = this.creature.world.terrain || [];
+    if (terrain.length > 0) {
+      // The terrain's solid ground: its surface, closed along the bottom of the picture.
+      const left = cx - width / 2 / v.scale - 1;
+      const right = cx + width / 2 / v.scale + 1;
+      const shown = terrain.filter(([x], i) => {
+        const next = terrain[Math.min(i + 1, terrain.length - 1)][0];
+        const prev = terrain[Math.max(i - 1, 0)][0];
+        return next >= left && prev <= right;
+      });
+      ctx.fillStyle = COLORS.ground;
+      ctx.beginPath();
+      shown.forEach(([x, y], i) => (i === 0 ? ctx.moveTo(X(x), Y(y)) : ctx.lineTo(X(x), Y(y))));
+      ctx.lineTo(width + 10, height + 10);
+      ctx.lineTo(-10, height + 10);
+      ctx.closePath();
+      ctx.fill();
+      ctx.strokeStyle = COLORS.floor;
+      ctx.lineWidth = 2;
+      ctx.beginPath();
+      shown.forEach(([x, y], i) => (i === 0 ? ctx.moveTo(X(x), Y(y)) : ctx.lineTo(X(x), Y(y))));
+      ctx.stroke();
+    } else {
+      ctx.fillStyle = COLORS.ground;
+      ctx.fillRect(0, v.floorY, width, height - v.floorY);
+      ctx.strokeStyle = COLORS.floor;
+      ctx.lineWidth = 2;
+      ctx.beginPath();
+      ctx.moveTo(0, v.floorY);
+      ctx.lineTo(width, v.floorY);
+      ctx.stroke();
+    }
     this.drawFloorTicks(ctx, width, v, X, cx, b);
 
     // Segments.

@@ -103,6 +103,9 @@ pub(crate) struct WorldJson {
     pub friction: f64,
     /// Segments (walls, steps, ledges).
     pub segments: Vec<SegmentJson>,
+    /// The terrain's surface, `[x, y]` vertices in order of x from x = −10 km
+    /// to 10 km (solid below); empty for the flat floor at `ground`.
+    pub terrain: Vec<[f64; 2]>,
 }
 
 /// One entry of the op-code table.
@@ -172,6 +175,12 @@ impl CreatureJson {
                         friction: s.friction,
                     })
                     .collect(),
+                terrain: world.ground_profile().map_or_else(Vec::new, |g| {
+                    g.outline(-1.0e4, 1.0e4)
+                        .into_iter()
+                        .map(|v| [v.x, v.y])
+                        .collect()
+                }),
             },
             particles: creature
                 .particles()

@@ -215,6 +215,14 @@ fn evolve_error(e: EvolveError, store: &Path) -> CliError {
             e.to_string(),
             Some(format!("see `sinew runs list --store {}`", store.display())),
         ),
+        EvolveError::Terrain { .. } => CliError::input(
+            e.to_string(),
+            Some(
+                "start the creature on open ground: move the terrain's first feature (`at`) \
+                 ahead of the creature, or raise the creature"
+                    .to_owned(),
+            ),
+        ),
         other => CliError::failure(other.to_string()),
     }
 }

@@ -69,7 +69,22 @@ pub fn describe(settings: &EvolveSettings) -> String {
         Some(v) => format!("speed target {v} m/s"),
         None => "no speed target".to_owned(),
     };
-    format!("{gate}{froude}{flight}, effort {}, {speed}", s.effort)
+    let grounds = match settings.terrains.as_slice() {
+        [] => String::new(),
+        [one] => format!(", on terrain {}", one.name),
+        many => format!(
+            ", on terrains {} ({} fitness)",
+            many.iter()
+                .map(|t| t.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+            settings.terrain_score.name()
+        ),
+    };
+    format!(
+        "{gate}{froude}{flight}, effort {}, {speed}{grounds}",
+        s.effort
+    )
 }
 
 /// The motion measures as indented lines of text.
