@@ -84,6 +84,8 @@ def run(
     count_flight: bool = False,
     effort: float | None = None,
     target_speed: float | None = None,
+    terrains: Sequence[str | PathLike[str]] | None = None,
+    terrain_score: str | None = None,
 ) -> dict[str, Any]: ...
 def trace(
     creature: Creature, program: Program, seconds: float = 5.0, every: int = 1
@@ -100,6 +102,8 @@ def evaluate(
     count_flight: bool = False,
     effort: float | None = None,
     target_speed: float | None = None,
+    terrains: Sequence[str | PathLike[str]] | None = None,
+    terrain_score: str | None = None,
     config: str | PathLike[str] | None = None,
 ) -> npt.NDArray[np.float64]: ...
 
@@ -115,6 +119,8 @@ class TaskEvaluator:
         count_flight: bool = False,
         effort: float | None = None,
         target_speed: float | None = None,
+        terrains: Sequence[str | PathLike[str]] | None = None,
+        terrain_score: str | None = None,
         config: str | PathLike[str] | None = None,
     ) -> None: ...
     @staticmethod
@@ -141,6 +147,8 @@ class Evolution:
         count_flight: bool = False,
         effort: float | None = None,
         target_speed: float | None = None,
+        terrains: Sequence[str | PathLike[str]] | None = None,
+        terrain_score: str | None = None,
         seed: int | None = None,
         threads: int | None = None,
         crossover: float | None = None,

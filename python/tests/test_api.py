@@ -137,3 +137,24 @@ def test_objects_pickle(inchworm_path):
     assert np.array_equal(ev2.evaluate([p]), ev.evaluate([p]))
     with pytest.raises(ValueError, match="cannot be pickled"):
         pickle.dumps(sinew.Evolution(c, population=4, generations=1))
+
+
+def test_evaluate_on_terrains_is_the_binary_run_on_each(inchworm_path, cli, tmp_path):
+    step = tmp_path / "step.toml"
+    step.write_text('name = "step"\n[[terrain]]\nkind = "step"\nat = 0.6\nheight = 0.02\n')
+    c = sinew.Creature.from_file(inchworm_path)
+    programs = [sinew.Program.random(c, seed=s, length=30) for s in range(4)]
+    on_step = sinew.evaluate(c, programs, task="walk", terrains=[step])
+    flat = sinew.evaluate(c, programs, task="walk")
+    both = sinew.evaluate(c, programs, task="walk", terrains=["flat", str(step)], terrain_score="min")
+    assert np.array_equal(both, np.minimum(on_step, flat))
+    for i, p in enumerate(programs):
+        path = tmp_path / f"p{i}.json"
+        path.write_text(p.to_json())
+        out = cli("run", inchworm_path, "--program", str(path), "--task", "walk",
+                  "--terrain", str(step), "--json")
+        assert json.loads(out.stdout)["fitness"] == on_step[i]
+    with pytest.raises(ValueError, match="unknown terrain kind"):
+        bad = tmp_path / "bad.toml"
+        bad.write_text('[[terrain]]\nkind = "stair"\nat = 1.0\n')
+        sinew.evaluate(c, programs, task="walk", terrains=[bad])

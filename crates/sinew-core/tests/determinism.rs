@@ -527,3 +527,22 @@ fn lanes_match_alone_on_terrain() {
         assert!(touched, "{} never touched the course", creature.name());
     }
 }
+
+#[test]
+fn every_example_terrain_fits_under_every_example_creature() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/terrains");
+    let mut terrains = 0;
+    for entry in std::fs::read_dir(dir).expect("examples/terrains exists") {
+        let path = entry.expect("readable").path();
+        let text = std::fs::read_to_string(&path).expect("readable");
+        let terrain = sinew_core::creature::Terrain::from_toml(&text, "example")
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(!terrain.features.is_empty(), "{}", path.display());
+        for c in examples() {
+            c.with_terrain(&terrain)
+                .unwrap_or_else(|e| panic!("{} on {}: {e}", c.name(), path.display()));
+        }
+        terrains += 1;
+    }
+    assert!(terrains >= 4, "found {terrains} example terrains");
+}

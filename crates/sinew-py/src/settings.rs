@@ -13,7 +13,7 @@ use sinew_evolve::EvolveSettings;
 use crate::errors::{About, problems_error};
 
 /// Every keyword, in `sinew evolve --help` order.
-pub const SETTING_NAMES: [&str; 17] = [
+pub const SETTING_NAMES: [&str; 19] = [
     "task",
     "population",
     "generations",
@@ -30,11 +30,13 @@ pub const SETTING_NAMES: [&str; 17] = [
     "mutation",
     "selection",
     "elitism",
+    "terrains",
+    "terrain_score",
     "config",
 ];
 
 /// The keywords that describe the task alone (what `evaluate` takes).
-pub const TASK_NAMES: [&str; 8] = [
+pub const TASK_NAMES: [&str; 10] = [
     "task",
     "seconds",
     "max_tilt",
@@ -42,6 +44,8 @@ pub const TASK_NAMES: [&str; 8] = [
     "count_flight",
     "effort",
     "target_speed",
+    "terrains",
+    "terrain_score",
     "config",
 ];
 
@@ -127,6 +131,18 @@ pub fn settings_args(
                 args.selection = opt(v, "selection", "\"tournament\", \"roulette\" or \"rank\"")?;
             }
             "elitism" => args.elitism = opt(v, "elitism", "an integer >= 0")?,
+            "terrains" => {
+                let paths: Option<Vec<PathBuf>> =
+                    opt(v, "terrains", "a list of terrain file paths (or \"flat\")")?;
+                args.terrain = paths
+                    .unwrap_or_default()
+                    .into_iter()
+                    .map(|p| p.to_string_lossy().into_owned())
+                    .collect();
+            }
+            "terrain_score" => {
+                args.terrain_score = opt(v, "terrain_score", "\"mean\" or \"min\"")?;
+            }
             "config" => args.config = opt::<PathBuf>(v, "config", "a path to a TOML file")?,
             _ => unreachable!("checked against the allowed names"),
         }
