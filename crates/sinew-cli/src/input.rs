@@ -74,7 +74,7 @@ fn problems_error(name: &str, text: &str, err: &sinew_core::CreatureError) -> Cl
                 .unwrap_or_default();
             d.message.push_str(&place);
             if quote && p.span.is_some() {
-                Report::new(d).with_source_code(NamedSource::new(name.to_owned(), text.to_owned()))
+                Report::new(d).with_source_code(NamedSource::new(name, text.to_owned()))
             } else {
                 Report::new(d)
             }

@@ -237,3 +237,29 @@ fn a_sense_of_a_missing_part_never_holds() {
     assert!(!sim.senses(Sense::JointAbove { index: 5 }));
     assert!(!sim.senses(Sense::TorsionAbove { index: 5 }));
 }
+
+#[test]
+fn bad_senses_are_refused_with_their_place() {
+    let text = DROP.replace(
+        "touch = [\"foot\"]",
+        "touch = [\"fot\", \"hip\", \"hip\"]\nsmell = true",
+    );
+    let e = Creature::from_toml(&text).expect_err("unknown key");
+    assert!(e.problems[0].message.contains("unknown key `smell`"), "{e}");
+    let text = DROP.replace("touch = [\"foot\"]", "touch = [\"fot\", \"hip\", \"hip\"]");
+    let e = Creature::from_toml(&text).expect_err("bad names");
+    let messages: Vec<&str> = e.problems.iter().map(|p| p.message.as_str()).collect();
+    assert!(
+        messages[0].contains("`touch` names particle `fot`"),
+        "{messages:?}"
+    );
+    assert_eq!(e.problems[0].help.as_deref(), Some("did you mean `foot`?"));
+    assert!(
+        messages[1].contains("`hip` is listed twice"),
+        "{messages:?}"
+    );
+    assert!(e.problems.iter().all(|p| p.span.is_some()));
+    let text = DROP.replace("[senses]\n", "[[senses]]\n");
+    let e = Creature::from_toml(&text).expect_err("array of senses");
+    assert!(e.problems[0].message.contains("single table"), "{e}");
+}
