@@ -48,14 +48,47 @@ fn allocations() -> usize {
     ALLOCATIONS.with(Cell::get)
 }
 
+fn example(name: &str) -> String {
+    let path = format!(
+        "{}/../../examples/creatures/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::read_to_string(path).expect("example exists")
+}
+
 #[test]
 fn stepping_and_reevaluating_allocate_nothing() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../examples/creatures/wall_climber.toml"
+    steps_allocate_nothing(&example("wall_climber"));
+}
+
+#[test]
+fn sensing_programs_on_terrain_allocate_nothing() {
+    let text = format!(
+        "{}
+[senses]
+
+[[world.terrain]]
+kind = \"rough\"
+at = 0.7
+length = 5.0
+amplitude = 0.02
+
+[[world.terrain]]
+kind = \"stairs\"
+at = 1.5
+step_height = 0.02
+step_depth = 0.2
+count = 5
+",
+        example("quadruped")
     );
-    let text = std::fs::read_to_string(path).expect("example exists");
     let creature = Creature::from_toml(&text).expect("valid");
+    assert!(creature.sense_count() > 0 && !creature.world().terrain.is_empty());
+    steps_allocate_nothing(&text);
+}
+
+fn steps_allocate_nothing(text: &str) {
+    let creature = Creature::from_toml(text).expect("valid");
     let n = creature.opcode_count();
     let program = Program::new((0..64).map(|i| (i * 7) % (n + 5)).collect(), true);
 

@@ -336,11 +336,29 @@ impl Offset<'_> {
 /// # Layout
 /// Vertices are two flat arrays (`xs`, `ys`) so the binary search over x
 /// walks one dense array; a contact looks at the few edges within its depth.
+///
+/// Most particles of a body are well above the ground at any moment, so a
+/// contact first looks up the highest point of the profile in the particle's
+/// bucket of x (`bucket_top`, [`BUCKETS`] equal buckets over the vertices'
+/// span): a particle at or above it cannot be inside, whatever the search
+/// would find, so the answer is the same and the search is skipped.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroundProfile {
     xs: Vec<f64>,
     ys: Vec<f64>,
+    /// x of the first finite vertex (after the far left end), m.
+    bucket_from: f64,
+    /// Buckets per metre.
+    bucket_scale: f64,
+    /// The highest point of the profile over each bucket, m.
+    bucket_top: Vec<f64>,
+    /// For each bucket, the index of the first vertex at or past its left
+    /// edge: where the search for an x in the next bucket starts.
+    bucket_vertex: Vec<usize>,
 }
+
+/// Buckets of the quick "above the ground" test.
+const BUCKETS: usize = 1024;
 
 /// A point pushed out of the ground.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -397,7 +415,94 @@ impl GroundProfile {
         }
         xs.push(last + PROFILE_REACH);
         ys.push(height(last + PROFILE_REACH, Limit::Right));
-        Self { xs, ys }
+        let mut profile = Self {
+            xs,
+            ys,
+            bucket_from: first,
+            bucket_scale: 0.0,
+            bucket_top: Vec::new(),
+            bucket_vertex: Vec::new(),
+        };
+        profile.build_buckets(first, last);
+        profile
+    }
+
+    /// Fills `bucket_top`: for each bucket, the highest of the profile's
+    /// heights at its two edges and of every vertex inside it (the profile
+    /// is straight between vertices, so nothing in the bucket is higher).
+    fn build_buckets(&mut self, first: f64, last: f64) {
+        let span = last - first;
+        if !(span > 0.0) {
+            return;
+        }
+        self.bucket_scale = BUCKETS as f64 / span;
+        let edge = |i: usize| first + span * (i as f64) / (BUCKETS as f64);
+        let mut top: Vec<f64> = (0..BUCKETS)
+            .map(|i| self.height_at(edge(i)).max(self.height_at(edge(i + 1))))
+            .collect();
+        for (&x, &y) in self.xs.iter().zip(&self.ys) {
+            // A vertex on a bucket edge counts in both buckets it touches.
+            let f = (x - first) * self.bucket_scale;
+            if !(0.0..=BUCKETS as f64).contains(&f) {
+                continue;
+            }
+            let i = (libm::floor(f) as usize).min(BUCKETS - 1);
+            top[i] = top[i].max(y);
+            if i > 0 && libm::floor(f) == f {
+                top[i - 1] = top[i - 1].max(y);
+            }
+        }
+        self.bucket_top = top;
+        self.bucket_vertex = (0..BUCKETS)
+            .map(|i| {
+                let x = edge(i);
+                self.xs.partition_point(|&v| v < x)
+            })
+            .collect();
+    }
+
+    /// The index of the first vertex at or past `x` (`xs.partition_point(v < x)`),
+    /// found from the bucket of `x` in a step or two instead of a binary search.
+    fn first_vertex_from(&self, x: f64) -> usize {
+        let f = (x - self.bucket_from) * self.bucket_scale;
+        if !(f >= 0.0 && f < BUCKETS as f64) || self.bucket_vertex.is_empty() {
+            return self.xs.partition_point(|&v| v < x);
+        }
+        // The bucket before x's: its left edge is below x even after rounding.
+        let mut i = self.bucket_vertex[(f as usize).saturating_sub(1)];
+        while i < self.xs.len() && self.xs[i] < x {
+            i += 1;
+        }
+        i
+    }
+
+    /// `true` when `p` is surely not inside the ground: at or above the
+    /// highest point of the profile in its bucket (or beyond the buckets,
+    /// where the profile is flat, at or above that flat height).
+    fn surely_above(&self, p: Vec2) -> bool {
+        if self.bucket_top.is_empty() {
+            return false;
+        }
+        let f = (p.x - self.bucket_from) * self.bucket_scale;
+        if f >= 0.0 && f < BUCKETS as f64 {
+            // Rounding can put x one bucket off near an edge: look at both neighbours.
+            let i = f as usize;
+            let lo = i.saturating_sub(1);
+            let hi = (i + 1).min(BUCKETS - 1);
+            let top = self.bucket_top[lo]
+                .max(self.bucket_top[i])
+                .max(self.bucket_top[hi]);
+            p.y >= top
+        } else if f < 0.0 {
+            // Left of every vertex the surface is the flat extension's.
+            p.y >= self.ys[0]
+        } else if f >= BUCKETS as f64 {
+            let n = self.ys.len();
+            p.y >= self.ys[n - 1].max(self.ys[n - 2])
+        } else {
+            // NaN.
+            false
+        }
     }
 
     /// The vertices, in order of x (vertical faces as two vertices at one x),
@@ -419,9 +524,15 @@ impl GroundProfile {
     /// The height of the surface at `x`, m; at a vertical face, its top.
     #[must_use]
     pub fn height_at(&self, x: f64) -> f64 {
+        self.height_and_edge(x).0
+    }
+
+    /// The height at `x` and the index of the first edge (counted by its
+    /// right vertex) that reaches `x`.
+    fn height_and_edge(&self, x: f64) -> (f64, usize) {
         let n = self.xs.len();
         // The first edge whose right end is at or past x.
-        let i = self.xs.partition_point(|&v| v < x).clamp(1, n - 1);
+        let i = self.first_vertex_from(x).clamp(1, n - 1);
         let mut top = f64::NEG_INFINITY;
         // Every edge touching x (more than one at a vertical face).
         let mut e = i;
@@ -439,20 +550,26 @@ impl GroundProfile {
             e += 1;
         }
         if top == f64::NEG_INFINITY {
-            self.ys[i]
+            (self.ys[i], i)
         } else {
-            top
+            (top, i)
         }
     }
 
     /// The nearest point of the profile to `p` among the edges that reach
-    /// into `[p.x − reach, p.x + reach]`, with its squared distance.
-    fn nearest(&self, p: Vec2, reach: f64) -> (Vec2, f64) {
+    /// into `[p.x − reach, p.x + reach]`, with its squared distance; `edge`
+    /// is the first edge reaching `p.x` ([`GroundProfile::height_and_edge`]).
+    fn nearest(&self, p: Vec2, reach: f64, edge: usize) -> (Vec2, f64) {
         let n = self.xs.len();
         let lo = p.x - reach;
         let hi = p.x + reach;
-        let mut best = (Vec2::new(p.x, self.height_at(p.x)), f64::INFINITY);
-        let mut e = self.xs.partition_point(|&v| v < lo).clamp(1, n - 1);
+        // Back from p's edge to the first edge whose right end reaches lo:
+        // the same edge a binary search for lo finds, found in a step or two.
+        let mut e = edge;
+        while e > 1 && self.xs[e - 1] >= lo {
+            e -= 1;
+        }
+        let mut best = (p, f64::INFINITY);
         while e < n && self.xs[e - 1] <= hi {
             let a = Vec2::new(self.xs[e - 1], self.ys[e - 1]);
             let b = Vec2::new(self.xs[e], self.ys[e]);
@@ -475,13 +592,16 @@ impl GroundProfile {
 
     /// `p` pushed out of the ground, or `None` when it is not inside.
     pub(crate) fn contact(&self, p: Vec2) -> Option<GroundContact> {
-        let surface = self.height_at(p.x);
+        if self.surely_above(p) {
+            return None;
+        }
+        let (surface, edge) = self.height_and_edge(p.x);
         if p.y >= surface {
             return None;
         }
         // The surface straight above is at most `surface − p.y` away, so no
         // nearer point lies outside that reach.
-        let (point, d2) = self.nearest(p, surface - p.y);
+        let (point, d2) = self.nearest(p, surface - p.y, edge);
         let depth = d2.sqrt();
         if depth > 0.0 {
             Some(GroundContact {
@@ -497,10 +617,11 @@ impl GroundProfile {
     /// `true` when `p` is inside the ground or within `distance` (m) of its surface.
     #[must_use]
     pub fn within(&self, p: Vec2, distance: f64) -> bool {
-        if p.y < self.height_at(p.x) {
+        let (surface, edge) = self.height_and_edge(p.x);
+        if p.y < surface {
             return true;
         }
-        self.nearest(p, distance).1 <= distance * distance
+        self.nearest(p, distance, edge).1 <= distance * distance
     }
 }
 

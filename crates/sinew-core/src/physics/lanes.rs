@@ -446,7 +446,13 @@ impl LaneBuffers {
             for j in &model.joints {
                 self.relax_joint(j, live);
             }
-            self.resolve_contacts(model);
+            // The terrain is decided once per pass, not per particle: the
+            // flat-floor step stays the vector code it was before terrain.
+            if model.terrain.is_some() {
+                self.resolve_contacts::<true>(model);
+            } else {
+                self.resolve_contacts::<false>(model);
+            }
         }
         self.apply_friction(model);
     }
@@ -640,9 +646,10 @@ impl LaneBuffers {
         }
     }
 
-    /// The lane form of `resolve_contacts` in `simulation.rs`.
+    /// The lane form of `resolve_contacts` in `simulation.rs`; `TERRAIN`:
+    /// whether the model has a terrain (then the floor is its profile).
     #[inline(always)]
-    fn resolve_contacts(&mut self, c: &Model) {
+    fn resolve_contacts<const TERRAIN: bool>(&mut self, c: &Model) {
         let ground = LaneF64::splat(c.ground);
         let floor_friction = LaneF64::splat(c.friction);
         let surfaces = c.surfaces.len();
@@ -653,7 +660,7 @@ impl LaneBuffers {
                 weight,
             } = self.particles[i];
             let free = weight.ne(LaneF64::ZERO);
-            if let Some(terrain) = &c.terrain {
+            if let Some(terrain) = c.terrain.as_ref().filter(|_| TERRAIN) {
                 // The terrain's contact is scalar per lane (a search along the
                 // profile); the same function as the scalar step, so the same bits.
                 let mut touched = false;
@@ -674,7 +681,7 @@ impl LaneBuffers {
                     (p.x, p.y) = (x, y);
                 }
             }
-            let below = if c.terrain.is_some() {
+            let below = if TERRAIN {
                 LaneMask::from_bools([false; LANE_WIDTH])
             } else {
                 y.lt(ground) & free
