@@ -235,7 +235,8 @@ fn opcode_timing_is_exact_over_long_runs() {
 }
 
 /// Every example creature, each with the path it was read from.
-fn examples() -> Vec<Creature> {
+/// The text of every example creature, in file name order.
+fn example_texts() -> Vec<String> {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/creatures");
     let mut paths: Vec<_> = std::fs::read_dir(dir)
         .expect("examples exist")
@@ -246,10 +247,14 @@ fn examples() -> Vec<Creature> {
     assert!(paths.len() >= 8, "found {} examples", paths.len());
     paths
         .iter()
-        .map(|p| {
-            Creature::from_toml(&std::fs::read_to_string(p).expect("readable"))
-                .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-        })
+        .map(|p| std::fs::read_to_string(p).expect("readable"))
+        .collect()
+}
+
+fn examples() -> Vec<Creature> {
+    example_texts()
+        .iter()
+        .map(|t| Creature::from_toml(t).unwrap_or_else(|e| panic!("{e}")))
         .collect()
 }
 
@@ -496,35 +501,55 @@ fn the_terrain_hash_is_pinned_and_the_course_changes_the_run() {
     );
 }
 
+/// Steps eight random programs of `creature` side by side and alone for
+/// 1,500 steps, asserting equal state hashes after every step; returns
+/// whether any lane touched a surface.
+fn assert_lanes_match_alone(creature: &Creature, label: &str) -> bool {
+    let mut buffers = sinew_core::LaneBuffers::new();
+    let make = |seed: u64| {
+        let mut rng = SinewRng::from_seed(seed);
+        let n = u64::from(creature.opcode_count()) * 3 / 2 + 1;
+        let opcodes: Vec<u32> = (0..40).map(|_| rng.below(n) as u32).collect();
+        Playback::new(creature, &Program::new(opcodes, true))
+    };
+    let mut together: Vec<Playback> = (0..8).map(make).collect();
+    let mut alone = together.clone();
+    let mut touched = false;
+    for step in 0..1500 {
+        Playback::step_together(&mut together, &mut buffers);
+        for a in alone.iter_mut() {
+            a.step();
+        }
+        for (lane, (t, a)) in together.iter().zip(&alone).enumerate() {
+            assert_eq!(
+                t.simulation().state_hash(),
+                a.simulation().state_hash(),
+                "{} {label}: lane {lane} differs after step {step}",
+                creature.name()
+            );
+            touched |= t.simulation().touches_a_surface();
+        }
+    }
+    touched
+}
+
 #[test]
 fn lanes_match_alone_on_terrain() {
-    let mut buffers = sinew_core::LaneBuffers::new();
     for creature in examples().iter().map(on_course) {
-        let make = |seed: u64| {
-            let mut rng = SinewRng::from_seed(seed);
-            let n = u64::from(creature.opcode_count()) * 3 / 2 + 1;
-            let opcodes: Vec<u32> = (0..40).map(|_| rng.below(n) as u32).collect();
-            Playback::new(&creature, &Program::new(opcodes, true))
-        };
-        let mut together: Vec<Playback> = (0..8).map(make).collect();
-        let mut alone = together.clone();
-        let mut touched = false;
-        for step in 0..1500 {
-            Playback::step_together(&mut together, &mut buffers);
-            for a in alone.iter_mut() {
-                a.step();
-            }
-            for (lane, (t, a)) in together.iter().zip(&alone).enumerate() {
-                assert_eq!(
-                    t.simulation().state_hash(),
-                    a.simulation().state_hash(),
-                    "{} on the course: lane {lane} differs after step {step}",
-                    creature.name()
-                );
-                touched |= t.simulation().touches_a_surface();
-            }
-        }
+        let touched = assert_lanes_match_alone(&creature, "on the course");
         assert!(touched, "{} never touched the course", creature.name());
+    }
+}
+
+#[test]
+fn sensing_programs_step_the_same_in_lanes_as_alone() {
+    for creature in example_texts()
+        .iter()
+        .map(|text| Creature::from_toml(&format!("{text}\n[senses]\n")).expect("valid with senses"))
+    {
+        let table = sinew_core::OpcodeTable::new(&creature);
+        assert!(table.len() > table.actuator_count(), "{}", creature.name());
+        assert_lanes_match_alone(&creature, "with senses");
     }
 }
 

@@ -1,11 +1,10 @@
 //! Senses: the conditional op-codes' table, their timing (a sense switches
-//! behaviour at the first op-code tick after it changes), and lanes that
-//! match the scalar step with sensing programs.
+//! behaviour at the first op-code tick after it changes) and their errors.
+//! (Lanes against the scalar step with sensing programs: `determinism.rs`.)
 
 use sinew_core::{
     Creature, Decoded, MuscleState, OpcodeTable, Playback, Program, Sense, Simulation,
 };
-use sinew_rng::SinewRng;
 
 /// A leg dropped from 0.3 m: a foot and a hip joined by a spring, a knee
 /// joint between them through a shin particle, a torsion spring at the knee.
@@ -179,54 +178,6 @@ fn several_conditions_in_a_row_must_all_hold_and_a_blind_op_code_clears_them() {
     let seen = watch(&c, &[7, 99, 0, 1], 2, Sense::Touch { particle: 0 });
     assert!(seen.iter().any(|(t, _)| *t));
     assert!(seen.iter().all(|(_, s)| *s == MuscleState::Contracted));
-}
-
-fn sensing_examples() -> Vec<Creature> {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/creatures");
-    let mut paths: Vec<_> = std::fs::read_dir(dir)
-        .expect("examples exist")
-        .map(|e| e.expect("readable").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    paths.sort();
-    paths
-        .iter()
-        .map(|p| {
-            let text = std::fs::read_to_string(p).expect("readable");
-            Creature::from_toml(&format!("{text}\n[senses]\n")).expect("valid with senses")
-        })
-        .collect()
-}
-
-#[test]
-fn sensing_programs_step_the_same_in_lanes_as_alone() {
-    let mut buffers = sinew_core::LaneBuffers::new();
-    for creature in sensing_examples() {
-        let table = OpcodeTable::new(&creature);
-        assert!(table.len() > table.actuator_count(), "{}", creature.name());
-        let make = |seed: u64| {
-            let mut rng = SinewRng::from_seed(seed);
-            let n = u64::from(creature.opcode_count()) * 3 / 2 + 1;
-            let opcodes: Vec<u32> = (0..40).map(|_| rng.below(n) as u32).collect();
-            Playback::new(&creature, &Program::new(opcodes, true))
-        };
-        let mut together: Vec<Playback> = (0..8).map(make).collect();
-        let mut alone = together.clone();
-        for step in 0..1500 {
-            Playback::step_together(&mut together, &mut buffers);
-            for a in alone.iter_mut() {
-                a.step();
-            }
-            for (lane, (t, a)) in together.iter().zip(&alone).enumerate() {
-                assert_eq!(
-                    t.simulation().state_hash(),
-                    a.simulation().state_hash(),
-                    "{} with senses: lane {lane} differs after step {step}",
-                    creature.name()
-                );
-            }
-        }
-    }
 }
 
 #[test]

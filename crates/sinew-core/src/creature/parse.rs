@@ -871,6 +871,10 @@ impl<'s> Validator<'s> {
         };
         let any = |_: f64| true;
         let positive = |v: f64| v > 0.0;
+        // A required length: greater than 0, in metres.
+        let metres = |v: &mut Self, n: Option<&Spanned<f64>>, key: &str| {
+            required(v, n, key, "greater than 0 (metres)", positive)
+        };
         let rise = |v: f64| v != 0.0 && v.abs() <= 10.0;
         let at = required(
             self,
@@ -888,13 +892,7 @@ impl<'s> Validator<'s> {
                     "non-zero, at most 10 m either way (negative goes down)",
                     rise,
                 );
-                let step_depth = required(
-                    self,
-                    t.step_depth.as_ref(),
-                    "step_depth",
-                    "greater than 0 (metres)",
-                    positive,
-                );
+                let step_depth = metres(self, t.step_depth.as_ref(), "step_depth");
                 let count = match &t.count {
                     Some(c) => {
                         let v = *c.get_ref();
@@ -946,13 +944,7 @@ impl<'s> Validator<'s> {
                 })
             }
             "slope" => {
-                let length = required(
-                    self,
-                    t.length.as_ref(),
-                    "length",
-                    "greater than 0 (metres)",
-                    positive,
-                );
+                let length = metres(self, t.length.as_ref(), "length");
                 let angle = required(
                     self,
                     t.angle.as_ref(),
@@ -967,13 +959,7 @@ impl<'s> Validator<'s> {
                 })
             }
             "rough" => {
-                let length = required(
-                    self,
-                    t.length.as_ref(),
-                    "length",
-                    "greater than 0 (metres)",
-                    positive,
-                );
+                let length = metres(self, t.length.as_ref(), "length");
                 let amplitude = required(
                     self,
                     t.amplitude.as_ref(),
@@ -1029,13 +1015,7 @@ impl<'s> Validator<'s> {
                 })
             }
             "gap" => {
-                let width = required(
-                    self,
-                    t.width.as_ref(),
-                    "width",
-                    "greater than 0 (metres)",
-                    positive,
-                );
+                let width = metres(self, t.width.as_ref(), "width");
                 let depth = self.optional(
                     t.depth.as_ref(),
                     1.0,
@@ -1050,13 +1030,7 @@ impl<'s> Validator<'s> {
                 })
             }
             _ => {
-                let height = required(
-                    self,
-                    t.height.as_ref(),
-                    "height",
-                    "greater than 0 (metres)",
-                    positive,
-                );
+                let height = metres(self, t.height.as_ref(), "height");
                 let thickness = self.optional(
                     t.thickness.as_ref(),
                     0.05,
