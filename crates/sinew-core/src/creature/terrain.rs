@@ -432,7 +432,7 @@ impl GroundProfile {
     /// is straight between vertices, so nothing in the bucket is higher).
     fn build_buckets(&mut self, first: f64, last: f64) {
         let span = last - first;
-        if !(span > 0.0) {
+        if span.is_nan() || span <= 0.0 {
             return;
         }
         self.bucket_scale = BUCKETS as f64 / span;
