@@ -577,3 +577,36 @@ fn the_server_only_reads() {
     assert_eq!(head.status, 200);
     assert!(head.body.is_empty());
 }
+
+#[test]
+fn a_creature_on_terrain_with_senses_is_described_with_its_ground_and_conditions() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("runs.db");
+    let mut store = Store::open(&path).expect("new store");
+    let text = format!(
+        "{INCHWORM}\n[senses]\n\n[[world.terrain]]\nkind = \"step\"\nat = 1.0\nheight = 0.05\n"
+    );
+    let run = create_run(&mut store, &text);
+    record(&mut store, run, 0, &program_for(0).to_json());
+    let addr = start(path);
+    let c = get(addr, &format!("/api/runs/{run}/creature")).json();
+    let terrain = c["world"]["terrain"].as_array().expect("terrain vertices");
+    let points: Vec<(f64, f64)> = terrain
+        .iter()
+        .map(|v| (v[0].as_f64().expect("x"), v[1].as_f64().expect("y")))
+        .collect();
+    assert_eq!(points.first(), Some(&(-1.0e4, 0.0)));
+    assert_eq!(points.last(), Some(&(1.0e4, 0.05)));
+    assert!(
+        points.contains(&(1.0, 0.0)) && points.contains(&(1.0, 0.05)),
+        "{points:?}"
+    );
+    // 7 actuator op-codes, then two per sense: two feet and one joint.
+    let ops = c["opcodes"].as_array().expect("opcodes");
+    assert_eq!(ops.len(), 7 + 2 * 3);
+    assert_eq!(ops[7]["text"], "if tail touches");
+    // The plain inchworm has no terrain to draw.
+    let (_dir2, addr2, _store2) = served_store();
+    let plain = get(addr2, "/api/runs/1/creature").json();
+    assert_eq!(plain["world"]["terrain"], serde_json::json!([]));
+}
