@@ -447,16 +447,19 @@ impl Simulation {
     /// For each particle (file order), `true` when in the last step a surface
     /// pushed it out or a claw held it there.
     pub fn contacts(&self) -> impl Iterator<Item = bool> + '_ {
-        let mut held = vec![false; self.pos.len()];
-        for (anchor, &p) in self.claw_anchor.iter().zip(&self.model.claw_particle) {
-            if anchor.is_some() {
-                held[p] = true;
-            }
-        }
-        self.push
-            .iter()
-            .zip(held)
-            .map(|(push, held)| *push > 0.0 || held)
+        (0..self.pos.len()).map(|i| self.in_contact(i))
+    }
+
+    /// `true` when in the last step a surface pushed particle `i` out or its
+    /// claw held it: what "touching" means for the motion measures and the
+    /// touch sense. `false` for a particle the creature does not have.
+    fn in_contact(&self, i: usize) -> bool {
+        self.push.get(i).is_some_and(|p| *p > 0.0)
+            || self
+                .claw_anchor
+                .iter()
+                .zip(&self.model.claw_particle)
+                .any(|(anchor, &p)| p == i && anchor.is_some())
     }
 
     /// Whether `sense` holds now, read from the state after the last step
@@ -465,14 +468,7 @@ impl Simulation {
     #[must_use]
     pub fn senses(&self, sense: Sense) -> bool {
         match sense {
-            Sense::Touch { particle } => {
-                self.push.get(particle).is_some_and(|p| *p > 0.0)
-                    || self
-                        .claw_anchor
-                        .iter()
-                        .zip(&self.model.claw_particle)
-                        .any(|(anchor, &p)| p == particle && anchor.is_some())
-            }
+            Sense::Touch { particle } => self.in_contact(particle),
             Sense::JointAbove { index } => self.model.joints.get(index).is_some_and(|j| {
                 let bend = bend_angle(self.pos[j.a], self.pos[j.b], self.pos[j.c]);
                 bend > 0.5 * (j.min + j.max)
