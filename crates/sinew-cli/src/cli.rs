@@ -116,6 +116,8 @@ pub enum Command {
   sinew evolve --resume 3            # continue run 3 after a crash or Ctrl-C
   sinew evolve examples/creatures/star.toml --max-tilt off     # a wheel may turn over
   sinew evolve examples/creatures/biped.toml --target-speed 0.2 --max-tilt 30   # a stately stroll
+  # every program on two grounds, the flat floor and rough ground (docs/terrain.md):
+  sinew evolve examples/creatures/biped.toml --terrain flat --terrain examples/terrains/rough.toml
 
 By default a walk must stay upright (60°), walk rather than run (Froude 0.5)
 and not waste effort (0.1); the end of the run prints how the best program
