@@ -86,8 +86,14 @@ fn problems_error(name: &str, text: &str, err: &sinew_core::CreatureError) -> Cl
 /// Reads a `--terrain` argument: `flat` (the flat floor) or a terrain file;
 /// returns the run's record of it (name and text).
 pub fn load_terrain(arg: &str) -> CliResult<TerrainSpec> {
+    read_terrain(arg).map(|(spec, _)| spec)
+}
+
+/// A `--terrain` argument read and validated once: the run's record of it
+/// and the terrain itself.
+fn read_terrain(arg: &str) -> CliResult<(TerrainSpec, Terrain)> {
     if arg == "flat" {
-        return Ok(TerrainSpec::flat());
+        return Ok((TerrainSpec::flat(), Terrain::flat()));
     }
     let path = Path::new(arg);
     let bytes = read_bytes(path, "terrain")?;
@@ -105,10 +111,11 @@ pub fn load_terrain(arg: &str) -> CliResult<TerrainSpec> {
         .file_stem()
         .map_or_else(|| name.clone(), |s| s.to_string_lossy().into_owned());
     let terrain = Terrain::from_toml(&text, &stem).map_err(|e| problems_error(&name, &text, &e))?;
-    Ok(TerrainSpec {
-        name: terrain.name,
+    let spec = TerrainSpec {
+        name: terrain.name.clone(),
         toml: text,
-    })
+    };
+    Ok((spec, terrain))
 }
 
 /// `creature` on the terrain of a `--terrain` argument, if one is given.
@@ -116,10 +123,7 @@ pub fn on_terrain(creature: Creature, terrain: Option<&str>) -> CliResult<Creatu
     let Some(arg) = terrain else {
         return Ok(creature);
     };
-    let spec = load_terrain(arg)?;
-    let terrain = spec
-        .terrain()
-        .map_err(|e| problems_error(arg, &spec.toml, &e))?;
+    let (spec, terrain) = read_terrain(arg)?;
     creature
         .with_terrain(&terrain)
         .map_err(|e| problems_error(arg, &spec.toml, &e))

@@ -334,8 +334,9 @@ impl Offset<'_> {
 /// beyond both ends; everything below it is solid.
 ///
 /// # Layout
-/// Vertices are two flat arrays (`xs`, `ys`) so the binary search over x
-/// walks one dense array; a contact looks at the few edges within its depth.
+/// Vertices are two flat arrays (`xs`, `ys`) so a search over x walks one
+/// dense array; a contact looks at the few edges within its depth, starting
+/// from the vertex its bucket of x records (`bucket_vertex`).
 ///
 /// Most particles of a body are well above the ground at any moment, so a
 /// contact first looks up the highest point of the profile in the particle's
