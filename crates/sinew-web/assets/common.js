@@ -214,3 +214,34 @@ export function runIdFromPath() {
   const match = /^\/runs\/(\d+)(?:\/|$)/.exec(window.location.pathname);
   return match ? match[1] : null;
 }
+
+/**
+ * POSTs `body` as JSON to an endpoint and returns the JSON answer. Throws ApiError with the
+ * server's `error` message on failure; the `problems` of a 422 answer are kept on the error.
+ */
+export async function postJson(path, body) {
+  let response;
+  try {
+    response = await fetch(path, {
+      method: "POST",
+      headers: { "Content-Type": "application/json", Accept: "application/json" },
+      body: JSON.stringify(body),
+      cache: "no-store",
+    });
+  } catch (e) {
+    throw new ApiError(0, "the sinew server cannot be reached; is `sinew serve` still running?");
+  }
+  let data = null;
+  try {
+    data = await response.json();
+  } catch (e) {
+    data = null;
+  }
+  if (!response.ok) {
+    const message = data && typeof data.error === "string" ? data.error : `HTTP ${response.status}`;
+    const error = new ApiError(response.status, message);
+    if (data && Array.isArray(data.problems)) error.problems = data.problems;
+    throw error;
+  }
+  return data;
+}
