@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
+use sinew_evolve::SettingsOptions;
 
 /// sinew animates any creature by evolution: a body of particles, bones,
 /// joints, springs and claws learns to move through an evolved program of
@@ -141,11 +142,19 @@ not depend on --threads. See docs/evolution.md for every setting.")]
   sinew serve --store runs.db --port 8080
   sinew serve --port 0                 # any free port; the URL is printed at start
 
+  sinew serve --allow-edit --creatures my-creatures
+                                       # the workshop: edit creatures, evolve them
+
 Open the printed URL in a browser. Runs in progress update live while another
-`sinew evolve` writes to the same store. The store is only read, never written.
+`sinew evolve` writes to the same store. Without --allow-edit the server only
+reads: the editor (/editor) checks and previews creatures and downloads them,
+but nothing is saved and no run starts. With --allow-edit the browser may save
+creature files into the --creatures folder (created if missing) and start,
+stop and resume evolutions into the store, each exactly as `sinew evolve`.
 The server listens on 127.0.0.1 (this machine only) unless --host says otherwise;
 there is no password, so a --host other than loopback shows your runs to anyone
-who can reach the machine. Stop with Ctrl-C. See docs/web.md.")]
+who can reach the machine (and --allow-edit with it lets them write). Stop
+with Ctrl-C. See docs/web.md.")]
     #[command(display_order = 5)]
     Serve {
         /// The run store (SQLite) to show; it need not exist yet.
@@ -157,6 +166,12 @@ who can reach the machine. Stop with Ctrl-C. See docs/web.md.")]
         /// The TCP port; 0 picks a free one.
         #[arg(long, default_value_t = 7878)]
         port: u16,
+        /// Let the browser write: save creature files into --creatures, and start, stop and resume evolutions into --store.
+        #[arg(long)]
+        allow_edit: bool,
+        /// The folder the editor opens creature files from and saves them into (created with --allow-edit if missing).
+        #[arg(long, value_name = "DIR")]
+        creatures: Option<PathBuf>,
     },
     /// Measure speed: physics steps per second per core and 5 s walk evaluations per second.
     #[command(after_help = "Examples:
@@ -305,6 +320,30 @@ pub struct SettingsArgs {
     pub config: Option<PathBuf>,
 }
 
+impl SettingsArgs {
+    /// The flags as options (terrains and `--config` aside: they name files).
+    #[must_use]
+    pub fn options(&self) -> SettingsOptions {
+        let mut options = SettingsOptions {
+            task: self.task.clone(),
+            population: self.population,
+            generations: self.generations,
+            target: self.target,
+            seconds: self.seconds,
+            seed: self.seed,
+            threads: self.threads,
+            crossover: self.crossover,
+            mutation: self.mutation,
+            selection: self.selection.clone(),
+            elitism: self.elitism,
+            terrain_score: self.terrain_score.clone(),
+            ..SettingsOptions::default()
+        };
+        self.scoring.add_to(&mut options);
+        options
+    }
+}
+
 /// How a task judges a run beyond distance or height (see docs/evolution.md, "Believable gaits").
 #[derive(Debug, Default, Clone, clap::Args)]
 pub struct ScoringArgs {
@@ -332,6 +371,17 @@ pub struct ScoringArgs {
     /// nothing, for a stroll or a trot instead of a sprint. Default none.
     #[arg(long, value_name = "V", allow_negative_numbers = true)]
     pub target_speed: Option<f64>,
+}
+
+impl ScoringArgs {
+    /// Puts the scoring flags given into `options`.
+    pub fn add_to(&self, options: &mut SettingsOptions) {
+        options.max_tilt.clone_from(&self.max_tilt);
+        options.max_froude.clone_from(&self.max_froude);
+        options.count_flight = self.count_flight.then_some(true);
+        options.effort = self.effort;
+        options.target_speed = self.target_speed;
+    }
 }
 
 /// `sinew bench ...`

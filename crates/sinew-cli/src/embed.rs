@@ -311,7 +311,10 @@ mod tests {
             ..SettingsArgs::default()
         };
         let err = evolve_settings(&args).unwrap_err();
-        assert!(err.to_string().contains("--generations is 0"), "{err}");
+        assert!(
+            err.to_string().contains("--generations: 0 generations"),
+            "{err}"
+        );
         let args = SettingsArgs {
             population: Some(4),
             ..SettingsArgs::default()

@@ -20,6 +20,7 @@ mod bench;
 mod error;
 mod evaluate;
 mod grounds;
+mod options;
 mod run;
 mod settings;
 
@@ -27,6 +28,7 @@ pub use bench::{BENCH_SECONDS, BenchReport, bench};
 pub use error::EvolveError;
 pub use evaluate::{evaluate_population, thread_pool};
 pub use grounds::Grounds;
+pub use options::{ApplyError, OptionError, SettingsOptions};
 pub use run::{
     Driver, GenerationReport, HistoryEntry, LocalEvaluator, Observer, Outcome, PopulationEvaluator,
     Told, best_generation, creature_hash, resume, resume_with, start, start_with,

@@ -31,6 +31,7 @@ async function main() {
   $("run-crumb").href = `/runs/${runId}`;
   $("run-crumb").textContent = `Run ${runId}`;
   $("run-link").href = `/runs/${runId}`;
+  $("edit-link").href = `/editor?run=${runId}`;
   let c;
   try {
     c = await api(`/api/runs/${runId}/creature`);

@@ -634,7 +634,7 @@ fn file_stem(name: &str) -> String {
 }
 
 /// A JSON response that is never cached (the store changes under it).
-fn json<T: Serialize>(value: &T) -> Response {
+pub(crate) fn json<T: Serialize>(value: &T) -> Response {
     let mut response = Json(value).into_response();
     crate::assets::no_store(&mut response);
     response

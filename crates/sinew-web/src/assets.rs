@@ -65,6 +65,41 @@ const ASSETS: &[Asset] = &[
         body: include_bytes!("../assets/creature.js"),
     },
     Asset {
+        name: "editor.css",
+        content_type: "text/css; charset=utf-8",
+        body: include_bytes!("../assets/editor.css"),
+    },
+    Asset {
+        name: "editor.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_bytes!("../assets/editor.js"),
+    },
+    Asset {
+        name: "editor-canvas.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_bytes!("../assets/editor-canvas.js"),
+    },
+    Asset {
+        name: "editor-model.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_bytes!("../assets/editor-model.js"),
+    },
+    Asset {
+        name: "editor-panels.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_bytes!("../assets/editor-panels.js"),
+    },
+    Asset {
+        name: "evolve.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_bytes!("../assets/evolve.js"),
+    },
+    Asset {
+        name: "run-control.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_bytes!("../assets/run-control.js"),
+    },
+    Asset {
         name: "favicon.svg",
         content_type: "image/svg+xml",
         body: include_bytes!("../assets/favicon.svg"),
@@ -77,6 +112,10 @@ const INDEX_HTML: &str = include_str!("../assets/index.html");
 const RUN_HTML: &str = include_str!("../assets/run.html");
 /// The creature page.
 const CREATURE_HTML: &str = include_str!("../assets/creature.html");
+/// The creature editor.
+const EDITOR_HTML: &str = include_str!("../assets/editor.html");
+/// The evolve page: a form for a new run, and the server's queue of runs.
+const EVOLVE_HTML: &str = include_str!("../assets/evolve.html");
 
 /// The Content-Security-Policy of every page: only this server's own scripts, styles and
 /// images run, nothing is framed, and no data goes anywhere else.
@@ -89,11 +128,21 @@ pub(crate) fn routes() -> Router<AppState> {
         .route("/", get(index))
         .route("/runs/{id}", get(run_page))
         .route("/runs/{id}/creature", get(creature_page))
+        .route("/editor", get(editor_page))
+        .route("/evolve", get(evolve_page))
         .route("/static/{name}", get(static_file))
 }
 
 async fn index() -> Response {
     page(StatusCode::OK, INDEX_HTML)
+}
+
+async fn editor_page() -> Response {
+    page(StatusCode::OK, EDITOR_HTML)
+}
+
+async fn evolve_page() -> Response {
+    page(StatusCode::OK, EVOLVE_HTML)
 }
 
 async fn run_page(
@@ -160,7 +209,8 @@ fn not_found_json() -> Response {
 /// Anything no route matches: 404, as a small page for browsers and as JSON otherwise.
 pub(crate) async fn fallback(headers: HeaderMap) -> Response {
     let e = ApiError::not_found(
-        "nothing here: the pages are `/`, `/runs/ID` and `/runs/ID/creature`, \
+        "nothing here: the pages are `/`, `/runs/ID`, `/runs/ID/creature`, `/editor` and \
+         `/evolve`, \
          and the API is under `/api/` (see docs/web.md)",
     );
     if wants_html(&headers) {
@@ -172,14 +222,15 @@ pub(crate) async fn fallback(headers: HeaderMap) -> Response {
 
 /// A method other than GET or HEAD: 405, with a JSON error.
 pub(crate) async fn method_not_allowed() -> Response {
-    let mut response = ApiError {
-        status: StatusCode::METHOD_NOT_ALLOWED,
-        message: "this server only reads: use GET".to_owned(),
-    }
+    let mut response = ApiError::with_status(
+        StatusCode::METHOD_NOT_ALLOWED,
+        "this method is not allowed here: pages and reads are GET, and the editor's and \
+         evolutions' requests are POST with a JSON body (see docs/web.md)",
+    )
     .into_response();
     response
         .headers_mut()
-        .insert(header::ALLOW, HeaderValue::from_static("GET, HEAD"));
+        .insert(header::ALLOW, HeaderValue::from_static("GET, HEAD, POST"));
     response
 }
 
@@ -271,6 +322,11 @@ pub(crate) async fn guard(State(state): State<AppState>, request: Request, next:
             add_security_headers(&mut response);
             return response;
         }
+    }
+    if let Err(e) = crate::write::check_origin(request.method(), request.headers()) {
+        let mut response = e.into_response();
+        add_security_headers(&mut response);
+        return response;
     }
     let mut response = next.run(request).await;
     add_security_headers(&mut response);

@@ -22,6 +22,11 @@ pub struct ServeConfig {
     pub host: IpAddr,
     /// The TCP port, `0..=65535`; 0 asks the system for a free one. Default [`DEFAULT_PORT`].
     pub port: u16,
+    /// `true` lets the browser write: save creature files (into [`creatures`](Self::creatures))
+    /// and start, stop and resume evolutions (into the store). Default `false`: read-only.
+    pub allow_edit: bool,
+    /// The folder the editor opens creature files from and saves them into. Default none.
+    pub creatures: Option<PathBuf>,
 }
 
 impl Default for ServeConfig {
@@ -30,6 +35,8 @@ impl Default for ServeConfig {
             store: PathBuf::from(sinew_store::DEFAULT_STORE_PATH),
             host: DEFAULT_HOST,
             port: DEFAULT_PORT,
+            allow_edit: false,
+            creatures: None,
         }
     }
 }

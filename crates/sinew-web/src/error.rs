@@ -61,44 +61,51 @@ pub struct ApiError {
     pub status: StatusCode,
     /// What went wrong and how to fix it, in one sentence for people.
     pub message: String,
+    /// Every problem of a creature that was refused (422), as the check endpoint lists them;
+    /// sent as `problems` beside `error`. Empty otherwise.
+    pub problems: Vec<serde_json::Value>,
 }
 
 #[derive(Serialize)]
 struct ErrorBody<'a> {
     error: &'a str,
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    problems: &'a [serde_json::Value],
 }
 
 impl ApiError {
+    /// An error answer with this status.
+    pub fn with_status(status: StatusCode, message: impl Into<String>) -> Self {
+        Self {
+            status,
+            message: message.into(),
+            problems: Vec::new(),
+        }
+    }
+
     /// A 400 Bad Request.
     pub fn bad_request(message: impl Into<String>) -> Self {
-        Self {
-            status: StatusCode::BAD_REQUEST,
-            message: message.into(),
-        }
+        Self::with_status(StatusCode::BAD_REQUEST, message)
+    }
+
+    /// A 403 Forbidden (a read-only server, a cross-origin write, a file outside the folder).
+    pub fn forbidden(message: impl Into<String>) -> Self {
+        Self::with_status(StatusCode::FORBIDDEN, message)
     }
 
     /// A 404 Not Found.
     pub fn not_found(message: impl Into<String>) -> Self {
-        Self {
-            status: StatusCode::NOT_FOUND,
-            message: message.into(),
-        }
+        Self::with_status(StatusCode::NOT_FOUND, message)
     }
 
     /// A 500 Internal Server Error.
     pub fn internal(message: impl Into<String>) -> Self {
-        Self {
-            status: StatusCode::INTERNAL_SERVER_ERROR,
-            message: message.into(),
-        }
+        Self::with_status(StatusCode::INTERNAL_SERVER_ERROR, message)
     }
 
     /// A 503 Service Unavailable (the store is busy or cannot be read right now).
     pub fn unavailable(message: impl Into<String>) -> Self {
-        Self {
-            status: StatusCode::SERVICE_UNAVAILABLE,
-            message: message.into(),
-        }
+        Self::with_status(StatusCode::SERVICE_UNAVAILABLE, message)
     }
 }
 
@@ -124,6 +131,7 @@ impl IntoResponse for ApiError {
             self.status,
             Json(ErrorBody {
                 error: &self.message,
+                problems: &self.problems,
             }),
         )
             .into_response();

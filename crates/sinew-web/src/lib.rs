@@ -24,14 +24,20 @@ mod api;
 mod assets;
 mod config;
 mod creature;
+mod document;
+mod editor;
 mod error;
+mod evolve;
+mod jobs;
 mod replay;
 mod server;
 mod state;
+mod write;
 
 use axum::Router;
 
 pub use config::{DEFAULT_HOST, DEFAULT_PORT, ServeConfig, parse_host};
+pub use editor::{DEFAULT_DROP_SECONDS, MAX_DROP_SECONDS};
 pub use error::{ApiError, WebError};
 pub use replay::{
     DEFAULT_FPS, Frame, FrameClaw, FrameMuscle, MAX_FPS, MAX_SECONDS, MAX_STEPS, Replay,
@@ -39,12 +45,16 @@ pub use replay::{
 };
 pub use server::{Server, serve};
 pub use state::AppState;
+pub use write::MAX_BODY_BYTES;
 
 /// The whole app: pages, static files and the JSON API, reading the store `state` names.
 pub fn router(state: AppState) -> Router {
     Router::new()
         .merge(assets::routes())
         .merge(api::routes())
+        .merge(editor::routes())
+        .merge(evolve::routes())
+        .layer(axum::extract::DefaultBodyLimit::max(MAX_BODY_BYTES))
         .fallback(assets::fallback)
         .method_not_allowed_fallback(assets::method_not_allowed)
         .layer(axum::middleware::from_fn_with_state(

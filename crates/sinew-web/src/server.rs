@@ -106,6 +106,11 @@ impl Server {
         } else {
             AppState::any_host(self.config.store.clone())
         };
+        let state = if self.config.allow_edit {
+            state.allowing_edits(self.config.creatures.clone())
+        } else {
+            state.with_creatures(self.config.creatures.clone())
+        };
         axum::serve(self.listener, router(state))
             .with_graceful_shutdown(shutdown)
             .await
@@ -131,6 +136,21 @@ fn banner(config: &ServeConfig, addr: SocketAddr, store_note: Option<&str>) -> V
         ));
     }
     lines.push(format!("showing runs from `{}`", config.store.display()));
+    if config.allow_edit {
+        lines.push(format!(
+            "editing allowed: the browser may start, stop and resume evolutions into `{}`{}",
+            config.store.display(),
+            config.creatures.as_ref().map_or_else(
+                || " (no --creatures folder: creatures can only be downloaded)".to_owned(),
+                |d| format!(" and save creature files into `{}`", d.display())
+            )
+        ));
+    } else {
+        lines.push(
+            "read-only: start with --allow-edit to save creatures and evolve from the browser"
+                .to_owned(),
+        );
+    }
     if let Some(note) = store_note {
         lines.push(format!("note: {note}"));
     }

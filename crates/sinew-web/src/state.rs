@@ -1,8 +1,10 @@
-//! The server's shared state: which store to read, and how requests reach it.
+//! The server's shared state: which store to read, whether it may write, and how requests
+//! reach it.
 //!
 //! The store is opened read-only afresh for every request, on a blocking thread: a request
-//! always sees every generation committed so far by any process, a store that appears after
-//! the server started is picked up, and the server never writes to it.
+//! always sees every generation committed so far by any process, and a store that appears after
+//! the server started is picked up. Only the evolution queue ([`Jobs`](crate::jobs)) writes to
+//! it, and only on a server started with `--allow-edit`.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -10,6 +12,7 @@ use std::sync::Arc;
 use sinew_store::{Store, StoreError};
 
 use crate::error::ApiError;
+use crate::jobs::Jobs;
 
 /// What every request handler shares: the store path and the host check.
 #[derive(Clone, Debug)]
@@ -21,6 +24,9 @@ pub struct AppState {
 struct Inner {
     store: PathBuf,
     loopback_only: bool,
+    allow_edit: bool,
+    creatures: Option<PathBuf>,
+    jobs: Jobs,
 }
 
 /// Whether the store can be read right now, and if not, what to tell the person.
@@ -49,24 +55,72 @@ impl AppState {
     /// loopback host name (`localhost`, `127.0.0.1`, `[::1]`), as a loopback server should.
     #[must_use]
     pub fn new(store: impl Into<PathBuf>) -> Self {
+        Self::build(store.into(), true, false, None)
+    }
+
+    fn build(
+        store: PathBuf,
+        loopback_only: bool,
+        allow_edit: bool,
+        creatures: Option<PathBuf>,
+    ) -> Self {
         Self {
             inner: Arc::new(Inner {
-                store: store.into(),
-                loopback_only: true,
+                jobs: Jobs::new(store.clone()),
+                store,
+                loopback_only,
+                allow_edit,
+                creatures,
             }),
         }
+    }
+
+    /// The same state, allowed to write (`sinew serve --allow-edit`): to save creature files
+    /// into `creatures` (if given) and to start, stop and resume evolutions into the store.
+    #[must_use]
+    pub fn allowing_edits(self, creatures: Option<PathBuf>) -> Self {
+        Self::build(
+            self.inner.store.clone(),
+            self.inner.loopback_only,
+            true,
+            creatures,
+        )
+    }
+
+    /// The same state with a creatures folder to open files from (and save into, if edits are
+    /// allowed).
+    #[must_use]
+    pub fn with_creatures(self, creatures: Option<PathBuf>) -> Self {
+        Self::build(
+            self.inner.store.clone(),
+            self.inner.loopback_only,
+            self.inner.allow_edit,
+            creatures,
+        )
+    }
+
+    /// `true` when the server may write (started with `--allow-edit`).
+    #[must_use]
+    pub fn allow_edit(&self) -> bool {
+        self.inner.allow_edit
+    }
+
+    /// The folder creature files are opened from and saved into (`--creatures`), if any.
+    #[must_use]
+    pub fn creatures_dir(&self) -> Option<&Path> {
+        self.inner.creatures.as_deref()
+    }
+
+    /// The evolution queue.
+    pub(crate) fn jobs(&self) -> &Jobs {
+        &self.inner.jobs
     }
 
     /// The same, but answering requests addressed to any host name: for a server listening on
     /// a non-loopback address, which other machines reach by its name or address.
     #[must_use]
     pub fn any_host(store: impl Into<PathBuf>) -> Self {
-        Self {
-            inner: Arc::new(Inner {
-                store: store.into(),
-                loopback_only: false,
-            }),
-        }
+        Self::build(store.into(), false, false, None)
     }
 
     /// The store file this server shows.

@@ -559,7 +559,7 @@ fn export_writes_what_sinew_export_writes() {
 }
 
 #[test]
-fn the_server_only_reads() {
+fn reads_refuse_other_methods() {
     let (_dir, addr, _store) = served_store();
     let host = addr.to_string();
     for method in ["POST", "PUT", "DELETE", "PATCH"] {
@@ -571,7 +571,12 @@ fn the_server_only_reads() {
         );
         let message = reply.expect_error(405);
         assert!(message.contains("GET"), "{message}");
-        assert_eq!(reply.header("allow"), Some("GET, HEAD"));
+        assert!(
+            reply
+                .header("allow")
+                .is_some_and(|a| a.starts_with("GET, HEAD")),
+            "{reply:?}"
+        );
     }
     let head = request_with("HEAD", addr, "/api/runs/1", &[("Host", host.as_str())]);
     assert_eq!(head.status, 200);

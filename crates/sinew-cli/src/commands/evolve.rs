@@ -8,12 +8,10 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
-use sinew_core::TaskKind;
 use sinew_evolve::{
-    EvolveError, EvolveSettings, GenerationReport, HistoryEntry, Observer, Outcome,
+    ApplyError, EvolveError, EvolveSettings, GenerationReport, HistoryEntry, Observer, Outcome,
     PopulationEvaluator, SettingsError,
 };
-use sinew_ga::SelectionKind;
 use sinew_store::{RunId, RunStatus};
 
 use super::runs::{open_store, parse_run_id, store_error};
@@ -113,57 +111,6 @@ pub fn settings_from_args(args: &SettingsArgs) -> CliResult<EvolveSettings> {
         }
         None => EvolveSettings::default(),
     };
-    if let Some(task) = &args.task {
-        s.task = task
-            .parse::<TaskKind>()
-            .map_err(|e| CliError::input(e.to_string(), None))?;
-    }
-    if let Some(n) = args.population {
-        s.ga.population_size = n;
-        if s.ga.elitism >= n && n >= 2 {
-            // Keep the default elitism valid for tiny populations.
-            s.ga.elitism = n / 2;
-        }
-    }
-    if let Some(g) = args.generations {
-        if g == 0 {
-            return Err(CliError::input(
-                "--generations is 0, but at least one generation must be evaluated",
-                Some("for example --generations 50".to_owned()),
-            ));
-        }
-        s.ga.termination.max_generations = Some(g - 1);
-    }
-    if let Some(t) = args.target {
-        s.ga.termination.target_fitness = Some(t);
-    }
-    if let Some(sec) = args.seconds {
-        s.seconds = Some(sec);
-    }
-    scoring::apply(&args.scoring, &mut s)?;
-    if let Some(seed) = args.seed {
-        s.seed = seed;
-    }
-    if let Some(t) = args.threads {
-        s.threads = t;
-    }
-    if let Some(p) = args.crossover {
-        s.ga.crossover_rate = p;
-    }
-    if let Some(p) = args.mutation {
-        s.ga.mutation.insert = p;
-        s.ga.mutation.remove = p;
-        s.ga.mutation.replace = p;
-        s.ga.mutation.swap = p;
-    }
-    if let Some(sel) = &args.selection {
-        s.ga.selection = sel
-            .parse::<SelectionKind>()
-            .map_err(|e| CliError::input(e.to_string(), None))?;
-    }
-    if let Some(k) = args.elitism {
-        s.ga.elitism = k;
-    }
     if !args.terrain.is_empty() {
         s.terrains = args
             .terrain
@@ -171,11 +118,19 @@ pub fn settings_from_args(args: &SettingsArgs) -> CliResult<EvolveSettings> {
             .map(|t| crate::input::load_terrain(t))
             .collect::<CliResult<_>>()?;
     }
-    if let Some(rule) = &args.terrain_score {
-        s.terrain_score = rule.parse().map_err(|e: String| CliError::input(e, None))?;
-    }
-    s.validate().map_err(|e| settings_error(&e, None))?;
+    args.options().apply(&mut s).map_err(|e| apply_error(&e))?;
     Ok(s)
+}
+
+/// An option's or a setting's problem as `sinew evolve` says it: options by their flags.
+pub fn apply_error(e: &ApplyError) -> CliError {
+    match e {
+        ApplyError::Option(o) => CliError::input(
+            format!("--{}: {}", o.option.replace('_', "-"), o.problem),
+            Some(format!("for --{}: {}", o.option.replace('_', "-"), o.help)),
+        ),
+        ApplyError::Settings(s) => settings_error(s, None),
+    }
 }
 
 fn settings_error(e: &SettingsError, file: Option<(&Path, &str)>) -> CliError {

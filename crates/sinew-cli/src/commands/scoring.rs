@@ -1,52 +1,25 @@
 //! The upright gate, Froude limit, flight, effort and speed target flags, and the motion measures as text: shared by `evolve`, `run` and `runs show`.
 
 use sinew_core::{Limit, Motion};
-use sinew_evolve::EvolveSettings;
+use sinew_evolve::{EvolveSettings, SettingsOptions};
 
 use crate::cli::ScoringArgs;
-use crate::error::{CliError, CliResult};
+use crate::error::CliResult;
 
-/// Puts the scoring flags given into `settings` (range checks come with `settings.validate()`).
+/// Puts the scoring flags given into `settings`, validated with them.
 pub fn apply(args: &ScoringArgs, settings: &mut EvolveSettings) -> CliResult {
-    if let Some(gate) = &args.max_tilt {
-        settings.max_tilt = Some(limit(
-            gate,
-            "--max-tilt",
-            "for example --max-tilt 60, or --max-tilt off for wheels and rollers",
-        )?);
-    }
-    if let Some(froude) = &args.max_froude {
-        settings.max_froude = Some(limit(
-            froude,
-            "--max-froude",
-            "for example --max-froude 0.5, or --max-froude off for runners",
-        )?);
-    }
-    if args.count_flight {
-        settings.count_flight = Some(true);
-    }
-    if let Some(w) = args.effort {
-        settings.effort = Some(w);
-    }
-    if let Some(v) = args.target_speed {
-        settings.target_speed = Some(v);
-    }
-    Ok(())
-}
-
-fn limit(text: &str, flag: &str, example: &str) -> CliResult<Limit> {
-    text.parse().map_err(|e: sinew_core::BadLimit| {
-        CliError::input(format!("{flag}: {e}"), Some(example.to_owned()))
-    })
+    let mut options = SettingsOptions::default();
+    args.add_to(&mut options);
+    options
+        .apply(settings)
+        .map_err(|e| super::evolve::apply_error(&e))
 }
 
 /// `true` when any scoring flag was given.
 pub fn any(args: &ScoringArgs) -> bool {
-    args.max_tilt.is_some()
-        || args.max_froude.is_some()
-        || args.count_flight
-        || args.effort.is_some()
-        || args.target_speed.is_some()
+    let mut options = SettingsOptions::default();
+    args.add_to(&mut options);
+    options.sets_scoring()
 }
 
 /// One line saying how a task scores: `upright gate 60°, effort 0, no speed target`.

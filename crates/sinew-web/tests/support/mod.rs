@@ -90,6 +90,15 @@ pub fn filled_store(path: &Path) -> Store {
 /// Starts a server for `store` on 127.0.0.1 with a free port, on a thread of its own that
 /// lives as long as the test process.
 pub fn start(store: PathBuf) -> SocketAddr {
+    start_config(ServeConfig {
+        store,
+        port: 0,
+        ..ServeConfig::default()
+    })
+}
+
+/// Starts a server of `config` (its port should be 0) as [`start`] does.
+pub fn start_config(config: ServeConfig) -> SocketAddr {
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
         let runtime = tokio::runtime::Builder::new_multi_thread()
@@ -98,11 +107,6 @@ pub fn start(store: PathBuf) -> SocketAddr {
             .build()
             .expect("runtime");
         runtime.block_on(async move {
-            let config = ServeConfig {
-                store,
-                port: 0,
-                ..ServeConfig::default()
-            };
             let server = Server::bind(config).await.expect("server binds");
             tx.send(server.local_addr()).expect("address sent");
             server
@@ -169,6 +173,34 @@ pub fn request(addr: SocketAddr, path: &str, headers: &[(&str, &str)]) -> Reply 
 
 /// Sends a request with `method` and no body.
 pub fn request_with(method: &str, addr: SocketAddr, path: &str, headers: &[(&str, &str)]) -> Reply {
+    send(method, addr, path, headers, b"")
+}
+
+/// POSTs `body` as JSON, as the app's own pages do (`Origin` of the server itself).
+pub fn post(addr: SocketAddr, path: &str, body: &serde_json::Value) -> Reply {
+    let host = addr.to_string();
+    let origin = format!("http://{host}");
+    send(
+        "POST",
+        addr,
+        path,
+        &[
+            ("Host", &host),
+            ("Origin", &origin),
+            ("Content-Type", "application/json"),
+        ],
+        body.to_string().as_bytes(),
+    )
+}
+
+/// Sends a request with `method`, `headers` and `body` (its length added).
+pub fn send(
+    method: &str,
+    addr: SocketAddr,
+    path: &str,
+    headers: &[(&str, &str)],
+    body: &[u8],
+) -> Reply {
     let mut stream = TcpStream::connect(addr).expect("connects");
     stream
         .set_read_timeout(Some(Duration::from_secs(60)))
@@ -177,8 +209,16 @@ pub fn request_with(method: &str, addr: SocketAddr, path: &str, headers: &[(&str
     for (name, value) in headers {
         head.push_str(&format!("{name}: {value}\r\n"));
     }
+    let has_length = headers
+        .iter()
+        .any(|(n, _)| n.eq_ignore_ascii_case("content-length"));
+    if !has_length && (!body.is_empty() || method == "POST") {
+        head.push_str(&format!("Content-Length: {}\r\n", body.len()));
+    }
     head.push_str("Connection: close\r\n\r\n");
     stream.write_all(head.as_bytes()).expect("request sent");
+    // A server may answer (413) before reading a large body, and close: that is not an error.
+    let _ = stream.write_all(body);
     let mut raw = Vec::new();
     stream.read_to_end(&mut raw).expect("response read");
     parse(&raw)
