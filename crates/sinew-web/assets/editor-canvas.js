@@ -261,7 +261,7 @@ export class Board {
       const a = finitePoint(s.from);
       const b = finitePoint(s.to);
       if (!a || !b) return;
-      if (isSel("world.segment", i) || isBad("world.segment", i)) halo(ctx, S(a), S(b), colour("world.segment", i), 9);
+      marks(ctx, S(a), S(b), isBad("world.segment", i), isSel("world.segment", i), 9);
       ctx.strokeStyle = COLORS.segment;
       ctx.lineWidth = 3;
       line(ctx, S(a), S(b));
@@ -298,7 +298,7 @@ export class Board {
     list(doc, "spring").forEach((s, i) => {
       const [a, b] = Array.isArray(s.between) ? s.between.map(P) : [];
       if (!a || !b) return;
-      if (isSel("spring", i) || isBad("spring", i)) halo(ctx, a, b, colour("spring", i), 12);
+      marks(ctx, a, b, isBad("spring", i), isSel("spring", i), 12);
       zigzag(ctx, a, b, COLORS.relaxed);
     });
     // Torsion springs.
@@ -311,7 +311,7 @@ export class Board {
     list(doc, "bone").forEach((bone, i) => {
       const [a, b] = Array.isArray(bone.between) ? bone.between.map(P) : [];
       if (!a || !b) return;
-      if (isSel("bone", i) || isBad("bone", i)) halo(ctx, a, b, colour("bone", i), 11);
+      marks(ctx, a, b, isBad("bone", i), isSel("bone", i), 11);
       ctx.strokeStyle = COLORS.bone;
       ctx.lineWidth = 5;
       line(ctx, a, b);
@@ -319,15 +319,22 @@ export class Board {
     // Particles and their names.
     ctx.font = "11px system-ui, sans-serif";
     const mass = (m) => (Number.isFinite(m) && m > 0 ? m : 1);
+    const labels = new Map();
     list(doc, "particle").forEach((p, i) => {
       const q = finitePoint(p.position);
       if (!q) return;
       const [x, y] = S(q);
       const r = PARTICLE_R * Math.max(0.8, Math.min(1.6, Math.sqrt(mass(p.mass))));
-      if (isSel("particle", i) || isBad("particle", i)) {
-        ctx.fillStyle = colour("particle", i);
+      if (isBad("particle", i)) {
+        ctx.fillStyle = BAD;
         ctx.beginPath();
-        ctx.arc(x, y, r + 5, 0, Math.PI * 2);
+        ctx.arc(x, y, r + (isSel("particle", i) ? 8 : 5), 0, Math.PI * 2);
+        ctx.fill();
+      }
+      if (isSel("particle", i)) {
+        ctx.fillStyle = SELECT;
+        ctx.beginPath();
+        ctx.arc(x, y, r + 4, 0, Math.PI * 2);
         ctx.fill();
       }
       ctx.fillStyle = "#ffffff";
@@ -337,16 +344,23 @@ export class Board {
       ctx.arc(x, y, r, 0, Math.PI * 2);
       ctx.fill();
       ctx.stroke();
-      if (ed.showNames) {
-        ctx.textAlign = "left";
-        ctx.textBaseline = "bottom";
-        ctx.lineWidth = 3;
-        ctx.strokeStyle = "rgba(255,255,255,0.9)";
-        ctx.strokeText(String(p.name), x + r + 3, y - 3);
-        ctx.fillStyle = COLORS.muted;
-        ctx.fillText(String(p.name), x + r + 3, y - 3);
-      }
+      // Particles at the same place (a pair of legs seen from the side) share one label.
+      const at = `${Math.round(x)},${Math.round(y)}`;
+      if (!labels.has(at)) labels.set(at, { x: x + r + 3, y: y - 3, names: [] });
+      labels.get(at).names.push(String(p.name));
     });
+    if (ed.showNames) {
+      ctx.textAlign = "left";
+      ctx.textBaseline = "bottom";
+      ctx.lineWidth = 3;
+      for (const { x, y, names } of labels.values()) {
+        const text = names.join(", ");
+        ctx.strokeStyle = "rgba(255,255,255,0.9)";
+        ctx.strokeText(text, x, y);
+        ctx.fillStyle = COLORS.muted;
+        ctx.fillText(text, x, y);
+      }
+    }
     // Claws: a red ring round the particle.
     list(doc, "claw").forEach((k, i) => {
       const q = P(k.particle);
@@ -524,6 +538,12 @@ function line(ctx, a, b) {
   ctx.moveTo(a[0], a[1]);
   ctx.lineTo(b[0], b[1]);
   ctx.stroke();
+}
+
+/** A wide translucent line under a part: red when it has a problem, and orange when selected. */
+function marks(ctx, a, b, bad, selected, width) {
+  if (bad) halo(ctx, a, b, BAD, selected ? width + 6 : width);
+  if (selected) halo(ctx, a, b, SELECT, width);
 }
 
 function halo(ctx, a, b, colour, width) {

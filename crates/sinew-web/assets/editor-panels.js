@@ -1,7 +1,9 @@
 // The creature editor's panels: the property panel of the selected part, the parts list, the
-// world / simulation / senses / terrain settings, and the problems of the live check.
+// world / simulation / senses / terrain settings, the problems of the live check, and the drop
+// preview (the body played with no program on the server, so it falls and settles).
 
-import { el, fill } from "./common.js";
+import { el, fill, num, postJson } from "./common.js";
+import { Scene } from "./scene.js";
 import {
   FIELDS,
   SECTIONS,
@@ -160,7 +162,7 @@ function field(spec, ctx) {
   return el(
     "div",
     { class: "prop", "data-key": spec.key },
-    el("label", { for: id }, spec.key, spec.unit ? el("span", { class: "unit" }, spec.unit) : null, spec.required ? el("span", { class: "req", title: "required" }, "*") : null),
+    el("label", { for: id }, spec.key, spec.required ? el("span", { class: "req", title: "required" }, "*") : null, spec.unit ? el("span", { class: "unit" }, spec.unit) : null),
     control,
     el("div", { class: "help" }, spec.help || ""),
     el("div", { class: "prop-problems" }),
@@ -256,7 +258,12 @@ export function renderParts(node, ed) {
 /** The settings: the creature's name, [world], [[world.terrain]], [simulation] and [senses]. */
 export function renderSettings(node, ed) {
   const doc = ed.doc;
-  const group = (title, ...children) => el("details", { class: "settings-group", open: true }, el("summary", {}, title), children);
+  // Which groups are open survives the rebuilds (Creature and World start open).
+  const group = (title, ...children) => {
+    const d = el("details", { class: "settings-group", open: ed.openGroups.has(title), "data-group": title }, el("summary", {}, title), children);
+    d.addEventListener("toggle", () => (d.open ? ed.openGroups.add(title) : ed.openGroups.delete(title)));
+    return d;
+  };
   const terrain = list(doc, "world.terrain").map((feature, i) => {
     const remove = el("button", { type: "button", class: "small danger", title: "remove this feature" }, "Remove");
     remove.addEventListener("click", () => ed.removeEntry("world.terrain", i));
@@ -344,5 +351,126 @@ export function renderMarks(root, problems) {
     const keys = new Set([...table.querySelectorAll(":scope > .prop")].map((p) => p.dataset.key));
     const rest = mine.filter((p) => !p.part.key || !keys.has(p.part.key));
     fill(table.querySelector(".table-problems"), rest.map((p) => el("div", {}, p.message, p.help ? el("span", { class: "muted" }, ` — ${p.help}`) : null)));
+  }
+}
+
+// --- the drop preview ---
+
+const SECONDS = 3;
+const FPS = 30;
+const IDLE = `Press Drop to see the body fall and settle (${SECONDS} s, no program).`;
+
+/** The preview card: `#drop`, `#preview-canvas`, `#preview-note`. */
+export class Preview {
+  /**
+   * `checked()` resolves with the CHECK of the current document; `current()` is the current
+   * document as JSON text (a drop is shown only while the document is the one dropped).
+   */
+  constructor(checked, current) {
+    this.checked = checked;
+    this.current = current;
+    this.scene = null;
+    this.frames = null;
+    this.json = null;
+    this.raf = 0;
+    this.note = document.getElementById("preview-note");
+    this.button = document.getElementById("drop");
+    this.button.addEventListener("click", () => this.drop());
+  }
+
+  async drop() {
+    this.stop(false);
+    const note = this.note;
+    note.textContent = "checking…";
+    let check;
+    try {
+      check = await this.checked();
+    } catch (e) {
+      note.textContent = e.message;
+      return;
+    }
+    if (!check.ok) {
+      const n = check.problems.length;
+      note.textContent = `The creature has ${n} problem${n === 1 ? "" : "s"}: fix ${n === 1 ? "it" : "them"} to drop it.`;
+      return;
+    }
+    const json = this.current();
+    note.textContent = "simulating…";
+    let result;
+    try {
+      result = await postJson("/api/editor/drop", { text: check.text, seconds: SECONDS, fps: FPS });
+    } catch (e) {
+      note.textContent = e.problems && e.problems.length ? e.problems.map((p) => p.message).join("; ") : e.message;
+      return;
+    }
+    if (json !== this.current()) {
+      note.textContent = "The creature changed while it was simulated: drop again.";
+      return;
+    }
+    if (!this.scene) this.scene = new Scene(document.getElementById("preview-canvas"), result.creature);
+    this.scene.creature = result.creature;
+    this.scene.setFrames(result.frames);
+    this.frames = result.frames;
+    this.summary = result.summary;
+    this.json = json;
+    this.play();
+  }
+
+  play() {
+    const frames = this.frames;
+    const start = performance.now();
+    this.button.textContent = "Drop again";
+    const tick = (now) => {
+      const t = (now - start) / 1000;
+      let i = 0;
+      while (i + 1 < frames.length && frames[i + 1].t <= t) i += 1;
+      this.scene.draw(i);
+      const f = frames[i];
+      this.note.textContent = `t = ${num(f.t, 2)} s · centre of mass at [${num(f.com[0], 3)}, ${num(f.com[1], 3)}] m`;
+      if (i + 1 < frames.length) this.raf = requestAnimationFrame(tick);
+      else {
+        this.raf = 0;
+        this.note.textContent = this.settled();
+      }
+    };
+    this.raf = requestAnimationFrame(tick);
+  }
+
+  settled() {
+    const frames = this.frames;
+    const s = this.summary;
+    if (s && s.unstable) {
+      return `The simulation became unstable at ${num(s.unstable_at, 2)} s: softer springs, heavier particles or more [simulation] iterations may help.`;
+    }
+    const first = frames[0].com;
+    const last = frames[frames.length - 1].com;
+    return (
+      `After ${num(frames[frames.length - 1].t, 1)} s the centre of mass is at [${num(last[0], 3)}, ${num(last[1], 3)}] m: ` +
+      `it fell ${num(first[1] - last[1], 3)} m and moved ${num(last[0] - first[0], 3)} m sideways.`
+    );
+  }
+
+  /** Stops playing; `stale` when called because the document changed. */
+  stop(stale) {
+    if (this.raf) cancelAnimationFrame(this.raf);
+    this.raf = 0;
+    if (stale && this.frames && this.json !== this.current()) {
+      this.note.textContent = "The creature changed since this drop: press Drop again.";
+    }
+  }
+
+  /** Back to the empty card (another creature was opened). */
+  reset() {
+    this.stop(false);
+    this.frames = null;
+    this.json = null;
+    this.button.textContent = "Drop";
+    this.note.textContent = IDLE;
+    if (this.scene) {
+      // A fresh canvas: the old Scene keeps observing the old one.
+      this.scene = null;
+      const old = document.getElementById("preview-canvas");
+      old.replaceWith(el("canvas", { id: "preview-canvas", "aria-label": old.getAttribute("aria-label") }));
+    }
   }
 }

@@ -25,7 +25,6 @@
 //   #dirty                   shown while there are unsaved changes
 
 import { ApiError, api, banner, el, fill, num, postJson } from "./common.js";
-import { Scene } from "./scene.js";
 import { Board } from "./editor-canvas.js";
 import {
   SECTION_NAMES,
@@ -42,7 +41,7 @@ import {
   round,
   TERRAIN,
 } from "./editor-model.js";
-import { renderMarks, renderParts, renderProblems, renderProps, renderSettings } from "./editor-panels.js";
+import { Preview, renderMarks, renderParts, renderProblems, renderProps, renderSettings } from "./editor-panels.js";
 
 const $ = (id) => document.getElementById(id);
 
@@ -57,8 +56,6 @@ const TOOLS = {
   segment: { key: "g", hint: "Segment: click its two ends (a static wall or ledge)." },
 };
 const TOOL_SECTION = { bone: "bone", spring: "spring", torsion: "torsion_spring", joint: "joint", claw: "claw" };
-const DROP_SECONDS = 3;
-const DROP_FPS = 30;
 const READ_ONLY = "the server is read-only: start `sinew serve --allow-edit --creatures DIR` to save into a folder";
 
 /** The editor: its state and the commands the board and panels call. */
@@ -74,6 +71,7 @@ const ed = {
   pending: [], // particle names picked (or points, for the segment tool)
   grid: { step: 0.05, snap: true },
   showNames: true,
+  openGroups: new Set(["Creature", "World"]),
   badParts: new Set(),
   terrainOutline: null,
   check: null,
@@ -86,8 +84,7 @@ const ed = {
 };
 
 let board;
-let scene = null;
-let preview = { frames: null, raf: 0, json: null };
+let preview;
 let sourceEdited = false;
 let saveNameTouched = false;
 let drag = null;
@@ -113,7 +110,7 @@ function changed() {
   const sel = ed.selection;
   if (sel && !entryOf(ed.doc, sel.section, sel.index)) ed.selection = null;
   ed.pending = ed.tool === "segment" ? ed.pending : ed.pending.filter((n) => positionOf(ed.doc, n));
-  stopPreview(true);
+  preview.stop(true);
   scheduleCheck();
   render();
 }
@@ -540,7 +537,10 @@ function focusField(root, section, index, key) {
   );
   if (!table) return;
   const details = table.closest("details");
-  if (details) details.open = true;
+  if (details) {
+    details.open = true;
+    ed.openGroups.add(details.dataset.group);
+  }
   const target = (key && table.querySelector(`.prop[data-key="${CSS.escape(key)}"] input, .prop[data-key="${CSS.escape(key)}"] select`)) || table;
   target.scrollIntoView({ block: "center", behavior: "smooth" });
   if (target.focus) target.focus({ preventScroll: true });
@@ -580,81 +580,6 @@ function revertSource() {
   $("apply-source").disabled = true;
   $("revert-source").disabled = true;
   fill($("source-problems"));
-}
-
-// --- drop ---
-
-async function drop() {
-  stopPreview(false);
-  const note = $("preview-note");
-  note.textContent = "checking…";
-  let check;
-  try {
-    check = await checked();
-  } catch (e) {
-    note.textContent = e.message;
-    return;
-  }
-  if (!check.ok) {
-    note.textContent = `The creature has ${check.problems.length} problem${check.problems.length === 1 ? "" : "s"}: fix ${check.problems.length === 1 ? "it" : "them"} to drop it.`;
-    return;
-  }
-  const json = JSON.stringify(ed.doc);
-  note.textContent = "simulating…";
-  let result;
-  try {
-    result = await postJson("/api/editor/drop", { text: check.text, seconds: DROP_SECONDS, fps: DROP_FPS });
-  } catch (e) {
-    note.textContent = e.problems && e.problems.length ? e.problems.map((p) => p.message).join("; ") : e.message;
-    return;
-  }
-  if (json !== JSON.stringify(ed.doc)) {
-    note.textContent = "The creature changed while it was simulated: drop again.";
-    return;
-  }
-  const canvas = $("preview-canvas");
-  if (!scene) scene = new Scene(canvas, result.creature);
-  scene.creature = result.creature;
-  scene.setFrames(result.frames);
-  preview = { frames: result.frames, summary: result.summary, json, raf: 0 };
-  play();
-}
-
-function play() {
-  const frames = preview.frames;
-  const start = performance.now();
-  const note = $("preview-note");
-  $("drop").textContent = "Drop again";
-  const tick = (now) => {
-    const t = (now - start) / 1000;
-    let i = 0;
-    while (i + 1 < frames.length && frames[i + 1].t <= t) i += 1;
-    scene.draw(i);
-    const f = frames[i];
-    note.textContent = `t = ${num(f.t, 2)} s · centre of mass at [${num(f.com[0], 3)}, ${num(f.com[1], 3)}] m`;
-    if (i + 1 < frames.length) preview.raf = requestAnimationFrame(tick);
-    else {
-      preview.raf = 0;
-      note.textContent = settled(preview.summary, frames);
-    }
-  };
-  preview.raf = requestAnimationFrame(tick);
-}
-
-function settled(summary, frames) {
-  const first = frames[0].com;
-  const last = frames[frames.length - 1].com;
-  if (summary && summary.unstable) return `The simulation became unstable at ${num(summary.unstable_at, 2)} s: stiffer bones (more iterations) or softer springs may help.`;
-  return `After ${num(frames[frames.length - 1].t, 1)} s the centre of mass is at [${num(last[0], 3)}, ${num(last[1], 3)}] m: it fell ${num(first[1] - last[1], 3)} m and moved ${num(last[0] - first[0], 3)} m sideways.`;
-}
-
-/** Stops the preview; `stale` when the creature changed since it was dropped. */
-function stopPreview(stale) {
-  if (preview.raf) cancelAnimationFrame(preview.raf);
-  preview.raf = 0;
-  if (stale && preview.frames && preview.json !== JSON.stringify(ed.doc)) {
-    $("preview-note").textContent = "The creature changed since this drop: press Drop again.";
-  }
 }
 
 // --- open and save ---
@@ -729,16 +654,7 @@ async function open(kind, name) {
   saveNameTouched = false;
   fill($("saved"));
   setEvolve(null);
-  stopPreview(false);
-  preview = { frames: null, raf: 0, json: null };
-  $("drop").textContent = "Drop";
-  $("preview-note").textContent = "Press Drop to see the body fall and settle (3 s, no program).";
-  if (scene) {
-    scene = null;
-    const old = $("preview-canvas");
-    const fresh = el("canvas", { id: "preview-canvas", "aria-label": old.getAttribute("aria-label") });
-    old.replaceWith(fresh);
-  }
+  preview.reset();
   if (check && fromServer) {
     ed.checkSeq += 1;
     applyCheck(check, JSON.stringify(ed.doc));
@@ -911,7 +827,7 @@ async function main() {
   $("fit").addEventListener("click", () => board.fit());
   $("zoom-in").addEventListener("click", () => board.zoom(1.25));
   $("zoom-out").addEventListener("click", () => board.zoom(0.8));
-  $("drop").addEventListener("click", drop);
+  preview = new Preview(checked, () => JSON.stringify(ed.doc));
   $("download").addEventListener("click", download);
   $("save").addEventListener("click", () => save(false));
   $("save-file").addEventListener("input", () => (saveNameTouched = true));
