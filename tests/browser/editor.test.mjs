@@ -5,7 +5,7 @@
 // particles, two bones and a spring, makes a problem appear beside its field and go again,
 // undoes and redoes, drops the body (the preview canvas moves), saves into the creatures folder
 // and checks the file with `sinew check`; then it saves an example unchanged and compares the
-// bytes, and opens the editor on a read-only server. No page may log a console error.
+// bytes, edits the TOML text itself, and opens a run's creature on a read-only server. No page may log a console error.
 // Screenshots go to target/browser/editor-*.png. Run with scripts/browser-test.
 
 import { test } from "node:test";
@@ -104,6 +104,22 @@ async function status(page, pattern) {
   return page.locator("#check-status").innerText();
 }
 
+/** How many elements match `selector`, once there are `n` (the panels render after the event), or after 5 s. */
+async function count(page, selector, n) {
+  await page
+    .waitForFunction(([sel, want]) => document.querySelectorAll(sel).length === want, [selector, n], { timeout: 5000 })
+    .catch(() => {});
+  return page.locator(selector).count();
+}
+
+/** The value of the first input matching `selector`, once it is `want`, or after 5 s. */
+async function valueOf(page, selector, want) {
+  await page
+    .waitForFunction(([sel, v]) => document.querySelector(sel)?.value === v, [selector, want], { timeout: 5000 })
+    .catch(() => {});
+  return page.locator(selector).first().inputValue();
+}
+
 /** The TOML the server made of the current document (the Source panel). */
 const source = (page) => page.locator("#source").inputValue();
 
@@ -113,6 +129,12 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
   mkdirSync(out, { recursive: true });
   for (const suffix of ["", "-wal", "-shm"]) rmSync(store + suffix, { force: true });
   const creatures = mkdtempSync(join(tmpdir(), "sinew-creatures-"));
+  // A run, so that the editor can open the creature recorded with it (?run=1).
+  execFileSync(
+    sinew,
+    ["evolve", "examples/creatures/inchworm.toml", "--population", "8", "--generations", "1", "--seconds", "1", "--seed", "1", "--store", store, "--quiet"],
+    { cwd: root, stdio: ["ignore", "ignore", "inherit"] },
+  );
 
   const server = serve(["--allow-edit", "--creatures", creatures]);
   const base = await server.url;
@@ -161,7 +183,7 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
     await t.test("three particles, two bones and a spring, drawn by clicks on the canvas", async () => {
       await page.locator("[data-tool=particle]").click();
       for (const [x, y] of [A, B, C]) await click(x, y);
-      assert.equal(await page.locator("#parts button.part[data-section=particle]").count(), 3);
+      assert.equal(await count(page, "#parts button.part[data-section=particle]", 3), 3);
       await page.keyboard.press("b");
       assert.equal(await page.locator("[data-tool=bone]").getAttribute("aria-pressed"), "true");
       await click(...A);
@@ -176,8 +198,8 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
       await click(...A);
       await click(...C);
       assert.equal(await status(page, /^ok$/), "ok");
-      assert.equal(await page.locator("#parts button.part[data-section=bone]").count(), 2);
-      assert.equal(await page.locator("#parts button.part[data-section=spring]").count(), 1);
+      assert.equal(await count(page, "#parts button.part[data-section=bone]", 2), 2);
+      assert.equal(await count(page, "#parts button.part[data-section=spring]", 1), 1);
       const summary = await page.locator("#summary").innerText();
       assert.match(summary, /mass 3\.000 kg/);
       assert.match(summary, /3 op-codes/);
@@ -195,7 +217,7 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
     await t.test("a problem shows beside its field and on the canvas, and goes when fixed", async () => {
       await page.keyboard.press("v");
       await click(...A);
-      assert.equal(await page.locator("#props input[name=name]").inputValue(), "p1");
+      assert.equal(await valueOf(page, "#props input[name=name]", "p1"), "p1");
       const before = await canvasStats(page, "#editor-canvas");
       await page.locator("#props input[name=mass]").fill("-1");
       await page.locator("#props input[name=mass]").press("Enter");
@@ -210,13 +232,13 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
       await page.screenshot({ path: join(out, "editor-problem.png") });
       // Clicking the problem selects its part.
       await page.locator("#parts button.part[data-section=spring]").click();
-      assert.equal(await page.locator("#props input[name=mass]").count(), 0);
+      assert.equal(await count(page, "#props input[name=mass]", 0), 0);
       await problem.click();
-      assert.equal(await page.locator("#props input[name=name]").inputValue(), "p1");
+      assert.equal(await valueOf(page, "#props input[name=name]", "p1"), "p1");
       await page.locator("#props input[name=mass]").fill("0.5");
       await page.locator("#props input[name=mass]").press("Enter");
       assert.equal(await status(page, /^ok$/), "ok");
-      assert.equal(await page.locator("#problems .problem").count(), 0);
+      assert.equal(await count(page, "#problems .problem", 0), 0);
       assert.match(await source(page), /^mass = 0\.5$/m);
       assert.match(await page.locator("#summary").innerText(), /mass 2\.500 kg/);
     });
@@ -247,7 +269,7 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
         page.evaluate(() => ["x", "y"].map((axis) => document.querySelector(`#props input[name=position][data-axis="${axis}"]`).value));
       const dragged = await xy();
       const start = dragged.slice();
-      assert.equal(await page.locator("#props input[name=name]").inputValue(), "p3");
+      assert.equal(await valueOf(page, "#props input[name=name]", "p3"), "p3");
       await page.keyboard.press("ArrowUp");
       const up = String(Math.round((Number(dragged[1]) + 0.05) * 1e6) / 1e6);
       await page.waitForFunction((y) => document.querySelector('#props input[name=position][data-axis="y"]').value === y, up);
@@ -267,10 +289,10 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
       await canvas.focus();
       await page.keyboard.press("Delete");
       assert.match(await page.locator("#hint").innerText(), /Deleted particle p3 with 1 bone, 1 spring/);
-      assert.equal(await page.locator("#parts button.part[data-section=spring]").count(), 0);
+      assert.equal(await count(page, "#parts button.part[data-section=spring]", 0), 0);
       await page.keyboard.press("Control+z");
-      assert.equal(await page.locator("#parts button.part[data-section=spring]").count(), 1);
-      assert.equal(await page.locator("#parts button.part[data-section=bone]").count(), 2);
+      assert.equal(await count(page, "#parts button.part[data-section=spring]", 1), 1);
+      assert.equal(await count(page, "#parts button.part[data-section=bone]", 2), 2);
       // Renaming a particle renames every reference to it.
       await page.locator("#parts button.part[data-section=particle][data-index='2']").click();
       await page.locator("#props input[name=name]").fill("foot");
@@ -280,16 +302,30 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
     });
 
     await t.test("drop: the body falls and settles in the preview", async () => {
-      const before = await canvasStats(page, "#preview-canvas");
+      // Every animation frame for 2 s: how many different pictures the preview shows.
+      const pictures = page.evaluate(
+        () =>
+          new Promise((resolvePictures) => {
+            const seen = new Set();
+            const start = performance.now();
+            const tick = () => {
+              const canvas = document.getElementById("preview-canvas");
+              const data = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
+              let sum = 0;
+              for (let i = 0; i < data.length; i += 4) sum = (sum * 31 + data[i] * 3 + data[i + 1] * 5 + data[i + 2] * 7) % 2147483647;
+              seen.add(sum);
+              if (performance.now() - start < 2000) requestAnimationFrame(tick);
+              else resolvePictures(seen.size);
+            };
+            tick();
+          }),
+      );
       await page.locator("#drop").click();
       await page.waitForFunction(() => /^t = /.test(document.getElementById("preview-note").textContent), null, { timeout: 15000 });
-      await page.waitForTimeout(300);
-      const during = await canvasStats(page, "#preview-canvas");
-      assert.ok(during.drawn > 1000, `the preview has ${during.drawn} drawn pixels`);
-      assert.notEqual(during.sum, before.sum);
-      await page.waitForTimeout(500);
-      const later = await canvasStats(page, "#preview-canvas");
-      assert.notEqual(later.sum, during.sum, "the preview canvas did not change while playing");
+      const shown = await pictures;
+      assert.ok(shown >= 5, `the preview showed ${shown} different pictures in 2 s`);
+      const drawn = await canvasStats(page, "#preview-canvas");
+      assert.ok(drawn.drawn > 1000, `the preview has ${drawn.drawn} drawn pixels`);
       await page.waitForFunction(() => /^After 3\.0 s/.test(document.getElementById("preview-note").textContent), null, { timeout: 10000 });
       assert.equal(await page.locator("#drop").innerText(), "Drop again");
       await page.screenshot({ path: join(out, "editor-drop.png"), fullPage: true });
@@ -340,7 +376,7 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
     await t.test("an example saved unchanged keeps every byte, comments included", async () => {
       await page.goto(`${base}/editor?example=quadruped`);
       assert.equal(await status(page, /^ok$/), "ok");
-      assert.equal(await page.locator("#parts button.part[data-section=particle]").count(), 12);
+      assert.equal(await count(page, "#parts button.part[data-section=particle]", 12), 12);
       assert.match(await page.locator("#summary").innerText(), /24 op-codes/);
       await page.screenshot({ path: join(out, "editor-quadruped.png") });
       await page.locator("#save-file").fill("quadruped_copy.toml");
@@ -390,6 +426,27 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
       await page.screenshot({ path: join(out, "editor-tools.png"), fullPage: true });
     });
 
+    await t.test("the Source panel: edit the TOML, apply it, undo it", async () => {
+      const text = await source(page);
+      await page.locator("#source").fill(text.replace('name = "creature"', 'name = "typed"'));
+      await page.locator("#apply-source").click();
+      await page.waitForFunction(() => document.getElementById("title").textContent === "typed");
+      assert.equal(await status(page, /^ok$/), "ok");
+      assert.equal(await valueOf(page, "#settings input[name=name]", "typed"), "typed");
+      // Text that is not TOML: its problem shows under the text, the document stays.
+      await page.locator("#source").fill('name = "typed"\n[[particle]\n');
+      await page.locator("#apply-source").click();
+      await page.locator("#source-problems .problem").first().waitFor({ timeout: 5000 });
+      assert.match(await page.locator("#source-problems").innerText(), /syntax/i);
+      assert.equal(await page.locator("#title").innerText(), "typed");
+      await page.locator("#revert-source").click();
+      assert.match(await source(page), /^name = "typed"$/m);
+      await canvas.focus();
+      await page.keyboard.press("Control+z");
+      await page.waitForFunction(() => document.getElementById("title").textContent === "creature");
+      assert.equal(await status(page, /^ok$/), "ok");
+    });
+
     await t.test("no console errors and no page errors", () => {
       assert.deepEqual(problems, []);
     });
@@ -415,8 +472,10 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
       const p = browser.pages()[0] || (await browser.newPage());
       p.on("console", (m) => m.type() === "error" && errors.push(m.text()));
       p.on("pageerror", (e) => errors.push(e.message));
-      await p.goto(`${url}/editor?example=inchworm`);
+      await p.goto(`${url}/editor?run=1`);
       assert.equal(await status(p, /^ok$/), "ok");
+      assert.equal(await p.locator("#title").innerText(), "inchworm");
+      assert.match(await p.locator("#doc-crumb").innerText(), /run 1/);
       assert.equal(await p.locator("#save").isDisabled(), true);
       assert.match(await p.locator("#save").getAttribute("title"), /sinew serve --allow-edit --creatures DIR/);
       assert.match(await p.locator("#evolve").getAttribute("title"), /--allow-edit/);

@@ -387,7 +387,15 @@ function hint(text, warn = false) {
 
 function render() {
   board.draw();
-  renderSoon();
+  // A change committed from a field (Enter, Tab, leaving it) rebuilds the panels after the
+  // event, so that focus can move on first; anything else shows at once.
+  const active = document.activeElement;
+  if (active && active.closest && active.closest("#props, #settings")) renderSoon();
+  else {
+    clearTimeout(panelsTimer);
+    panelsTimer = 0;
+    renderPanels();
+  }
 }
 
 /** The panels are rebuilt after the event that changed them, keeping the focused field. */
