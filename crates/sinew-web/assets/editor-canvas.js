@@ -58,12 +58,14 @@ export class Board {
     return [round(Math.round(x / step) * step), round(Math.round(y / step) * step)];
   }
 
-  /** Fits the view to the document's particles and segments. */
+  /** Fits the view to the body (or to the segments, when there is no particle yet). */
   fit() {
     const r = this.canvas.getBoundingClientRect();
     const pts = [];
     for (const p of list(this.ed.doc, "particle")) if (finitePoint(p.position)) pts.push(p.position);
-    for (const s of list(this.ed.doc, "world.segment")) for (const q of [s.from, s.to]) if (finitePoint(q)) pts.push(q);
+    if (pts.length === 0) {
+      for (const s of list(this.ed.doc, "world.segment")) for (const q of [s.from, s.to]) if (finitePoint(q)) pts.push(q);
+    }
     const ground = this.ground();
     if (pts.length === 0) {
       this.scale = 500;

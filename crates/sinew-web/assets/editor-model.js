@@ -277,13 +277,15 @@ export function freshParticleName(doc) {
 
 /**
  * Renames particle `index` to `name` in `doc` (in place), and every reference to it, when
- * its old name was unique (a duplicated name is ambiguous: only the particle is renamed).
+ * both names are its own alone (a name another particle has is ambiguous: then only the
+ * particle is renamed, and renaming it back undoes it).
  */
 export function renameParticle(doc, index, name) {
   const particles = list(doc, "particle");
   const old = particles[index].name;
+  const taken = (n) => particles.some((p, i) => i !== index && p.name === n);
   particles[index].name = name;
-  if (typeof old !== "string" || particles.filter((p, i) => i !== index && p.name === old).length > 0) return;
+  if (typeof old !== "string" || taken(old) || taken(name)) return;
   const swap = (n) => (n === old ? name : n);
   for (const e of list(doc, "bone")) if (Array.isArray(e.between)) e.between = e.between.map(swap);
   for (const e of list(doc, "spring")) if (Array.isArray(e.between)) e.between = e.between.map(swap);

@@ -444,9 +444,10 @@ export class Preview {
     }
     const first = frames[0].com;
     const last = frames[frames.length - 1].com;
+    const m = (v) => num(Math.abs(v) < 0.0005 ? 0 : v, 3);
     return (
       `After ${num(frames[frames.length - 1].t, 1)} s the centre of mass is at [${num(last[0], 3)}, ${num(last[1], 3)}] m: ` +
-      `it fell ${num(first[1] - last[1], 3)} m and moved ${num(last[0] - first[0], 3)} m sideways.`
+      `it fell ${m(first[1] - last[1])} m and moved ${m(last[0] - first[0])} m sideways.`
     );
   }
 

@@ -358,6 +358,7 @@ function undo() {
   if (ed.undo.length === 0) return;
   ed.redo.push({ doc: ed.doc, base: ed.base });
   ({ doc: ed.doc, base: ed.base } = ed.undo.pop());
+  hint(`Undone (${ed.undo.length} more to undo). Ctrl+Shift+Z or Ctrl+Y redoes it.`);
   changed();
 }
 
@@ -365,6 +366,7 @@ function redo() {
   if (ed.redo.length === 0) return;
   ed.undo.push({ doc: ed.doc, base: ed.base });
   ({ doc: ed.doc, base: ed.base } = ed.redo.pop());
+  hint(`Redone (${ed.redo.length} more to redo).`);
   changed();
 }
 
