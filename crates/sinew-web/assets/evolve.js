@@ -93,7 +93,7 @@ function updateCommand() {
   const node = document.getElementById("command");
   try {
     const [kind, name] = document.getElementById("creature").value.split(/:(.*)/s);
-    const path = kind === "example" ? `examples/creatures/${name}.toml` : name;
+    const path = kind === "example" ? `examples/creatures/${name}.toml` : `${server.creatures_dir}/${name}`;
     const parts = ["sinew evolve", path];
     for (const [key, value] of Object.entries(options())) {
       if (key === "task" && value === "walk") continue;

@@ -65,6 +65,11 @@ const ASSETS: &[Asset] = &[
         body: include_bytes!("../assets/creature.js"),
     },
     Asset {
+        name: "evolve.css",
+        content_type: "text/css; charset=utf-8",
+        body: include_bytes!("../assets/evolve.css"),
+    },
+    Asset {
         name: "editor.css",
         content_type: "text/css; charset=utf-8",
         body: include_bytes!("../assets/editor.css"),
