@@ -177,3 +177,63 @@ fn a_run_started_in_the_browser_is_the_run_sinew_evolve_makes() {
     assert_eq!(from_web.len(), 6);
     assert_eq!(from_web, generations(&cli, RunId(1)));
 }
+
+#[test]
+fn stopping_the_server_interrupts_its_run_which_resumes_to_the_same_end() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let creatures = dir.path().join("creatures");
+    let store = dir.path().join("web.db");
+    let mut served = serve(&store, &creatures);
+    // Enough work (several seconds) that SIGTERM lands mid-run.
+    let options = json!({"population": 60, "generations": 300, "seconds": 5, "seed": 3});
+    let job = http(
+        &served.host,
+        "POST",
+        "/api/jobs",
+        Some(&json!({"creature": {"example": "inchworm"}, "options": options})),
+    );
+    let id = job["id"].as_u64().expect("job id");
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let run = loop {
+        let jobs = http(&served.host, "GET", "/api/jobs", None);
+        let mine = jobs["jobs"][0].clone();
+        assert_eq!(mine["id"], id);
+        if mine["generations_done"].as_u64().unwrap_or(0) >= 2 {
+            break mine["run_id"].as_i64().expect("run id");
+        }
+        assert!(Instant::now() < deadline, "{mine}");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let pid = served.child.id().to_string();
+    let killed = Command::new("kill")
+        .args(["-TERM", &pid])
+        .status()
+        .expect("kill runs");
+    assert!(killed.success());
+    let status = served.child.wait().expect("server exits");
+    assert_eq!(status.code(), Some(0), "a clean stop");
+    let detail = Store::open_read_only(&store)
+        .expect("store")
+        .run(RunId(run))
+        .expect("run");
+    assert_eq!(detail.summary.status, sinew_store::RunStatus::Interrupted);
+    let done = detail.summary.generations_done;
+    assert!(done >= 2 && done < 300, "stopped mid-run at {done}");
+    // `sinew evolve --resume` continues it; the CLI sees the browser's run.
+    let out = Command::new(env!("CARGO_BIN_EXE_sinew"))
+        .args(["evolve", "--resume", &run.to_string(), "--quiet", "--store"])
+        .arg(&store)
+        .output()
+        .expect("resume runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let detail = Store::open_read_only(&store)
+        .expect("store")
+        .run(RunId(run))
+        .expect("run");
+    assert_eq!(detail.summary.status, sinew_store::RunStatus::Finished);
+    assert_eq!(detail.summary.generations_done, 300);
+}

@@ -264,7 +264,45 @@ impl Jobs {
                     view.error = Some(e);
                 }
             });
+            self.shared.1.notify_all();
         }
+    }
+
+    /// Stops every job (queued ones never start; the running one finishes its generation and
+    /// is marked interrupted, so `sinew evolve --resume` or a later server continues it) and
+    /// waits at most `timeout` for that. Returns the runs that were stopped mid-way.
+    pub(crate) fn shutdown(&self, timeout: std::time::Duration) -> Vec<i64> {
+        let deadline = std::time::Instant::now() + timeout;
+        let mut queue = self.lock();
+        let mut stopped = Vec::new();
+        for job in &mut queue.jobs {
+            match job.view.state {
+                JobState::Queued => job.view.state = JobState::Stopped,
+                JobState::Running | JobState::Stopping => {
+                    job.stop.store(true, Ordering::SeqCst);
+                    job.view.state = JobState::Stopping;
+                    stopped.extend(job.view.run_id);
+                }
+                _ => {}
+            }
+        }
+        while queue
+            .jobs
+            .iter()
+            .any(|j| j.view.state == JobState::Stopping)
+        {
+            let now = std::time::Instant::now();
+            if now >= deadline {
+                break;
+            }
+            queue = self
+                .shared
+                .1
+                .wait_timeout(queue, deadline - now)
+                .map(|(q, _)| q)
+                .unwrap_or_else(|e| e.into_inner().0);
+        }
+        stopped
     }
 
     fn run(

@@ -11,6 +11,9 @@ use crate::error::WebError;
 use crate::router;
 use crate::state::AppState;
 
+/// How long a stopping server waits for a run evolving in it to finish its generation: 120 s.
+const SHUTDOWN_WAIT: std::time::Duration = std::time::Duration::from_secs(120);
+
 /// A server bound to its address, ready to [`run`](Server::run).
 #[derive(Debug)]
 pub struct Server {
@@ -111,10 +114,24 @@ impl Server {
         } else {
             state.with_creatures(self.config.creatures.clone())
         };
-        axum::serve(self.listener, router(state))
+        let jobs = state.jobs().clone();
+        let served = axum::serve(self.listener, router(state))
             .with_graceful_shutdown(shutdown)
             .await
-            .map_err(WebError::Serve)
+            .map_err(WebError::Serve);
+        // A run evolving here finishes its generation and is marked interrupted, so nothing
+        // is lost and it can be resumed.
+        let stopped = tokio::task::spawn_blocking(move || jobs.shutdown(SHUTDOWN_WAIT))
+            .await
+            .unwrap_or_default();
+        for run in stopped {
+            eprintln!(
+                "stopped run {run} after its current generation; continue it with \
+                 `sinew evolve --resume {run} --store {}` or Resume in the browser",
+                self.config.store.display()
+            );
+        }
+        served
     }
 }
 

@@ -382,3 +382,31 @@ fn bad_evolve_requests_are_refused_before_anything_runs() {
             .contains(&json!("stairs_up"))
     );
 }
+
+#[test]
+fn a_run_that_cannot_open_its_store_fails_and_leaves_the_file_alone() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let addr = server(dir.path(), true);
+    // After the server started, something else puts a file that is not a store there.
+    let path = dir.path().join("runs.db");
+    std::fs::write(&path, "not a store\n").expect("written");
+    let reply = post(
+        addr,
+        "/api/jobs",
+        &json!({"creature": {"example": "inchworm"}, "options": {"generations": 2}}),
+    );
+    assert_eq!(reply.status, 202, "{}", reply.text());
+    let id = reply.json()["id"].as_u64().expect("id");
+    let job = wait_for(addr, id, &["failed", "finished"]);
+    assert_eq!(job["state"], "failed", "{job}");
+    assert!(
+        job["error"]
+            .as_str()
+            .is_some_and(|e| e.contains("not a sinew")),
+        "{job}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&path).expect("kept"),
+        "not a store\n"
+    );
+}
