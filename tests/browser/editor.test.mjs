@@ -10,69 +10,13 @@
 
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { spawn, execFileSync } from "node:child_process";
+import { execFileSync } from "node:child_process";
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
-import { dirname, join, resolve } from "node:path";
-import { fileURLToPath } from "node:url";
-import { chromium } from "playwright-core";
+import { join } from "node:path";
+import { chromiumPath, launch, out, root, serve, sinew, stop } from "./support.mjs";
 
-const root = resolve(dirname(fileURLToPath(import.meta.url)), "..", "..");
-const sinew = process.env.SINEW_BIN || join(root, "target", "debug", "sinew");
-const out = join(root, "target", "browser");
 const store = join(out, "editor.db");
-const chromiumPath = process.env.CHROMIUM || "/usr/bin/chromium";
-const CHROMIUM_ARGS = [
-  "--headless",
-  "--no-sandbox",
-  "--disable-gpu",
-  "--disable-background-networking",
-  "--disable-component-update",
-  "--disable-quic",
-  "--no-first-run",
-  "--disable-sync",
-];
-
-/** Starts `sinew serve --port 0` with `args` and resolves with its URL, read from its first line. */
-function serve(args) {
-  const child = spawn(sinew, ["serve", "--store", store, "--port", "0", ...args], {
-    cwd: root,
-    stdio: ["ignore", "pipe", "pipe"],
-  });
-  let stderr = "";
-  const url = new Promise((resolveUrl, reject) => {
-    const timer = setTimeout(() => reject(new Error(`sinew serve printed no URL:\n${stderr}`)), 30000);
-    child.stderr.on("data", (chunk) => {
-      stderr += chunk;
-      const match = /^serving (http:\/\/127\.0\.0\.1:\d+) /m.exec(stderr);
-      if (match) {
-        clearTimeout(timer);
-        resolveUrl(match[1]);
-      }
-    });
-    child.on("exit", (code) => {
-      clearTimeout(timer);
-      reject(new Error(`sinew serve exited with ${code}:\n${stderr}`));
-    });
-  });
-  return { child, url, log: () => stderr };
-}
-
-/** Stops the server with SIGTERM and resolves with its exit code. */
-function stop(child) {
-  return new Promise((resolveCode) => {
-    if (child.exitCode !== null) {
-      resolveCode(child.exitCode);
-      return;
-    }
-    const timer = setTimeout(() => child.kill("SIGKILL"), 10000);
-    child.once("exit", (code, signal) => {
-      clearTimeout(timer);
-      resolveCode(code === null ? signal : code);
-    });
-    child.kill("SIGTERM");
-  });
-}
 
 /** Pixels of a canvas: how many are drawn (not white), how many are red (a problem), a checksum. */
 async function canvasStats(page, selector) {
@@ -136,16 +80,9 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
     { cwd: root, stdio: ["ignore", "ignore", "inherit"] },
   );
 
-  const server = serve(["--allow-edit", "--creatures", creatures]);
+  const server = serve(store, ["--allow-edit", "--creatures", creatures]);
   const base = await server.url;
-  const profile = mkdtempSync(join(tmpdir(), "sinew-chromium-"));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: chromiumPath,
-    headless: true,
-    args: CHROMIUM_ARGS,
-    viewport: { width: 1280, height: 800 },
-    acceptDownloads: true,
-  });
+  const { context, profile } = await launch({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
   const problems = [];
   const page = context.pages()[0] || (await context.newPage());
   page.on("console", (message) => {
@@ -458,15 +395,9 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
   }
 
   await t.test("a read-only server: check, drop and download work, saving says how to allow it", async () => {
-    const readOnly = serve([]);
+    const readOnly = serve(store);
     const url = await readOnly.url;
-    const profile2 = mkdtempSync(join(tmpdir(), "sinew-chromium-"));
-    const browser = await chromium.launchPersistentContext(profile2, {
-      executablePath: chromiumPath,
-      headless: true,
-      args: CHROMIUM_ARGS,
-      viewport: { width: 1280, height: 800 },
-    });
+    const { context: browser, profile: profile2 } = await launch({ viewport: { width: 1280, height: 800 } });
     const errors = [];
     try {
       const p = browser.pages()[0] || (await browser.newPage());

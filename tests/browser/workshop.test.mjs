@@ -8,53 +8,13 @@
 
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { spawn, execFileSync } from "node:child_process";
+import { execFileSync } from "node:child_process";
 import { copyFileSync, existsSync, mkdirSync, mkdtempSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
-import { dirname, join, resolve } from "node:path";
-import { fileURLToPath } from "node:url";
-import { chromium } from "playwright-core";
+import { join } from "node:path";
+import { chromiumPath, launch, out, root, serve, sinew, stop } from "./support.mjs";
 
-const root = resolve(dirname(fileURLToPath(import.meta.url)), "..", "..");
-const sinew = process.env.SINEW_BIN || join(root, "target", "debug", "sinew");
-const out = join(root, "target", "browser");
 const store = join(out, "workshop.db");
-const chromiumPath = process.env.CHROMIUM || "/usr/bin/chromium";
-const CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-  "--disable-component-update", "--disable-quic", "--no-first-run", "--disable-sync"];
-
-function serve(args) {
-  const child = spawn(sinew, ["serve", "--store", store, "--port", "0", ...args], { cwd: root, stdio: ["ignore", "pipe", "pipe"] });
-  let stderr = "";
-  const url = new Promise((resolveUrl, reject) => {
-    const timer = setTimeout(() => reject(new Error(`sinew serve printed no URL:\n${stderr}`)), 30000);
-    child.stderr.on("data", (chunk) => {
-      stderr += chunk;
-      const match = /^serving (http:\/\/127\.0\.0\.1:\d+) /m.exec(stderr);
-      if (match) {
-        clearTimeout(timer);
-        resolveUrl(match[1]);
-      }
-    });
-    child.on("exit", (code) => {
-      clearTimeout(timer);
-      reject(new Error(`sinew serve exited with ${code}:\n${stderr}`));
-    });
-  });
-  return { child, url };
-}
-
-function stop(child) {
-  return new Promise((done) => {
-    if (child.exitCode !== null) return done(child.exitCode);
-    const timer = setTimeout(() => child.kill("SIGKILL"), 10000);
-    child.once("exit", (code, signal) => {
-      clearTimeout(timer);
-      done(code === null ? signal : code);
-    });
-    child.kill("SIGTERM");
-  });
-}
 
 /** Number of drawn (not white, not transparent) pixels of a canvas. */
 const drawn = (page, selector) =>
@@ -72,10 +32,9 @@ test("evolving from the browser: start, watch, stop, resume, replay", { timeout:
   for (const suffix of ["", "-wal", "-shm"]) rmSync(store + suffix, { force: true });
   const creatures = mkdtempSync(join(tmpdir(), "sinew-workshop-"));
   copyFileSync(join(root, "examples/creatures/inchworm.toml"), join(creatures, "worm.toml"));
-  const server = serve(["--allow-edit", "--creatures", creatures]);
+  const server = serve(store, ["--allow-edit", "--creatures", creatures]);
   const base = await server.url;
-  const profile = mkdtempSync(join(tmpdir(), "sinew-chromium-"));
-  const context = await chromium.launchPersistentContext(profile, { executablePath: chromiumPath, headless: true, args: CHROMIUM_ARGS, viewport: { width: 1280, height: 900 } });
+  const { context, profile } = await launch({ viewport: { width: 1280, height: 900 } });
   const problems = [];
   const page = context.pages()[0] || (await context.newPage());
   page.on("console", (m) => { if (m.type() === "error") problems.push(`console error: ${m.text()}`); });

@@ -3,6 +3,7 @@
 
 import { COLORS, fitCanvas, niceStep, stepDecimals } from "./common.js";
 import { bendOf, finitePoint, list, positionOf, round } from "./editor-model.js";
+import { zigzag } from "./scene.js";
 
 const SELECT = "#f59f00";
 const BAD = "#e03131";
@@ -571,31 +572,6 @@ function distToSegment(p, a, b) {
   const len2 = dx * dx + dy * dy;
   const t = len2 === 0 ? 0 : Math.max(0, Math.min(1, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2));
   return Math.hypot(p[0] - (a[0] + t * dx), p[1] - (a[1] + t * dy));
-}
-
-function zigzag(ctx, a, b, color) {
-  const dx = b[0] - a[0];
-  const dy = b[1] - a[1];
-  const len = Math.hypot(dx, dy);
-  ctx.strokeStyle = color;
-  ctx.lineWidth = 2;
-  ctx.lineJoin = "round";
-  ctx.beginPath();
-  ctx.moveTo(a[0], a[1]);
-  if (len > 24) {
-    const nx = -dy / len;
-    const ny = dx / len;
-    const zigs = Math.max(4, Math.min(14, Math.round(len / 14)));
-    ctx.lineTo(a[0] + dx * 0.15, a[1] + dy * 0.15);
-    for (let i = 1; i < zigs * 2; i += 1) {
-      const t = 0.15 + (0.7 * i) / (zigs * 2);
-      const side = i % 2 === 1 ? 5 : -5;
-      ctx.lineTo(a[0] + dx * t + nx * side, a[1] + dy * t + ny * side);
-    }
-    ctx.lineTo(a[0] + dx * 0.85, a[1] + dy * 0.85);
-  }
-  ctx.lineTo(b[0], b[1]);
-  ctx.stroke();
 }
 
 function torsionArc(ctx, a, b, c, color, width) {

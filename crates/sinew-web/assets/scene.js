@@ -396,7 +396,8 @@ function label(ctx, text, x, y, color, placed, dir) {
   ctx.fillText(text, left, top + 8);
 }
 
-function zigzag(ctx, a, b, color) {
+/** A spring drawn as a zigzag from `a` to `b` (canvas pixels), in `color`. */
+export function zigzag(ctx, a, b, color) {
   const dx = b[0] - a[0];
   const dy = b[1] - a[1];
   const len = Math.hypot(dx, dy);
