@@ -47,6 +47,7 @@ test("evolving from the browser: start, watch, stop, resume, replay", { timeout:
       assert.equal(await page.locator("#creature").inputValue(), "file:worm.toml");
       const defaults = await (await page.request.get(`${base}/api/evolve/defaults?task=walk`)).json();
       assert.equal(await page.locator('#fields input[name="population"]').getAttribute("placeholder"), String(defaults.population));
+      assert.equal(await page.locator('#fields select[name="selection"] option[value=""]').innerText(), `default (${defaults.selection})`);
       // A bad value is refused by the server, in its words, and nothing starts.
       await page.fill('#fields input[name="generations"]', "0");
       await page.click("#start");

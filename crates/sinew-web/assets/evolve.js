@@ -17,10 +17,17 @@ const FIELDS = [
   ["max_froude", "Froude limit", "or off", "walk: no distance earned faster than this"],
   ["effort", "Effort weight", "", "fitness lost per metre of muscle work per body weight"],
   ["target_speed", "Speed target", "m/s", "progress beyond it earns nothing (blank: none)"],
+  ["target", "Target fitness", "", "stop early once the best fitness reaches this (blank: none)"],
   ["crossover", "Crossover", "0..1", "crossover probability per pair"],
+  ["mutation", "Mutation", "0..1", "probability of each of the four mutators per child (sets all four)"],
   ["elitism", "Elitism", "programs", "best programs copied unchanged"],
 ];
-const NUMERIC = new Set(["population", "generations", "seconds", "seed", "effort", "target_speed", "crossover", "elitism"]);
+/** The option menus: name, label, choices, help. */
+const MENUS = [
+  ["selection", "Selection", ["tournament", "roulette", "rank"], "how parents are chosen"],
+  ["terrain_score", "Several terrains", ["mean", "min"], "a program's fitness: the mean over the terrains, or its worst"],
+];
+const NUMERIC = new Set(["population", "generations", "seconds", "seed", "effort", "target_speed", "target", "crossover", "mutation", "elitism"]);
 const INTEGER = new Set(["population", "generations", "seed", "elitism"]);
 
 const params = new URLSearchParams(location.search);
@@ -32,9 +39,16 @@ async function loadDefaults() {
   defaults = await api(`/api/evolve/defaults?task=${encodeURIComponent(task)}`);
   for (const [name] of FIELDS) {
     const input = document.querySelector(`#fields input[name="${name}"]`);
-    const value = defaults[name];
+    const value = name === "mutation" ? "0.05 to 0.1" : defaults[name];
     input.placeholder = value === null || value === undefined ? "none" : String(value);
   }
+  for (const [name] of MENUS) {
+    const first = document.querySelector(`#fields select[name="${name}"] option[value=""]`);
+    first.textContent = `default (${defaults[name]})`;
+  }
+  const flight = document.querySelector('#fields input[name="count_flight"]');
+  flight.disabled = defaults.task !== "walk";
+  if (flight.disabled) flight.checked = false;
   updateCommand();
 }
 
@@ -60,7 +74,16 @@ function buildForm(files) {
         el("small", { class: "muted" }, help)),
     );
   }
+  for (const [name, label, choices, help] of MENUS) {
+    const select = el("select", { name }, el("option", { value: "" }, "default"), ...choices.map((c) => el("option", { value: c }, c)));
+    fields.append(el("label", { title: help }, label, select, el("small", { class: "muted" }, help)));
+  }
+  fields.append(
+    el("label", { class: "check", title: "walk: count the distance covered in flight (for hoppers and runners)" },
+      el("input", { type: "checkbox", name: "count_flight" }), "count flight (walk)"),
+  );
   fields.addEventListener("input", updateCommand);
+  fields.addEventListener("change", updateCommand);
   select.addEventListener("change", updateCommand);
   document.getElementById("task").addEventListener("change", () => loadDefaults().catch(showError));
 }
@@ -85,6 +108,11 @@ function options() {
       out[name] = raw;
     }
   }
+  for (const [name] of MENUS) {
+    const value = document.querySelector(`#fields select[name="${name}"]`).value;
+    if (value !== "") out[name] = value;
+  }
+  if (document.querySelector('#fields input[name="count_flight"]').checked) out.count_flight = true;
   return out;
 }
 
@@ -97,7 +125,7 @@ function updateCommand() {
     const parts = ["sinew evolve", path];
     for (const [key, value] of Object.entries(options())) {
       if (key === "task" && value === "walk") continue;
-      parts.push(`--${key.replace(/_/g, "-")} ${value}`);
+      parts.push(value === true ? `--${key.replace(/_/g, "-")}` : `--${key.replace(/_/g, "-")} ${value}`);
     }
     for (const t of terrainsChosen()) parts.push(`--terrain ${t === "flat" ? "flat" : `examples/terrains/${t}.toml`}`);
     node.textContent = `same as: ${parts.join(" ")}`;
