@@ -17,7 +17,7 @@ use sinew_ga::{
     Checkpoint as GaCheckpoint, Evolution, GenerationStats, OpcodeGenome, OpcodeSampler,
 };
 use sinew_rng::SinewRng;
-use sinew_store::{Checkpoint, GenerationRecord, NewRun, RunId, RunStatus, Store};
+use sinew_store::{Checkpoint, Distribution, GenerationRecord, NewRun, RunId, RunStatus, Store};
 
 use crate::error::EvolveError;
 use crate::evaluate::thread_pool;
@@ -490,6 +490,14 @@ impl<S: BorrowMut<Store>> Driver<S> {
             wall_seconds: stats.wall_seconds,
             best_fitness: stats.best,
             best_program_json: Program::new(best.clone(), self.task.looped()).to_json(),
+            // An output only: nothing reads it back into evolution (a resume reads the checkpoint).
+            distribution: Some(Distribution::from_population(
+                fitness,
+                &evaluated
+                    .iter()
+                    .map(|p| u32::try_from(p.len()).unwrap_or(u32::MAX))
+                    .collect::<Vec<_>>(),
+            )),
         };
         let data = serde_json::to_vec(&self.evolution.checkpoint()).map_err(|e| {
             EvolveError::NotResumable {

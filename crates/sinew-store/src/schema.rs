@@ -65,7 +65,22 @@ pub(crate) const MIGRATIONS: &[&str] = &[
     );
     INSERT INTO store_info (id, change_counter) VALUES (1, 0);
     ",
+    // Version 2: the whole population of each generation, for histograms and percentiles.
+    // NULL in rows recorded before (they kept only the summary statistics).
+    "
+    -- The finite fitness of every individual, sorted ascending, as a JSON array of numbers
+    -- in Rust's shortest round-trip form (read back bit for bit).
+    ALTER TABLE generations ADD COLUMN fitness_json TEXT;
+    -- How many individuals had a non-finite fitness (unstable), left out of fitness_json.
+    ALTER TABLE generations ADD COLUMN unstable INTEGER CHECK (unstable >= 0);
+    -- Every individual's program length in op-codes, sorted ascending, as a JSON array.
+    ALTER TABLE generations ADD COLUMN lengths_json TEXT;
+    ",
 ];
+
+/// The oldest schema version a read-only open can read as it is (the columns added since then
+/// read as absent). Older stores must be upgraded by a read-write open first.
+pub(crate) const READABLE_FROM: u32 = 1;
 
 /// The schema version this build writes and reads: the number of migrations.
 pub const SCHEMA_VERSION: u32 = MIGRATIONS.len() as u32;
@@ -226,7 +241,7 @@ mod tests {
     fn initial_schema_marks_the_database() -> rusqlite::Result<()> {
         let conn = fresh(MIGRATIONS)?;
         assert_eq!(identify(&conn)?, Identity::Sinew(SCHEMA_VERSION));
-        assert_eq!(SCHEMA_VERSION, 1);
+        assert_eq!(SCHEMA_VERSION, 2);
         Ok(())
     }
 

@@ -7,8 +7,10 @@ use std::time::Duration;
 use rusqlite::{Connection, OpenFlags, OptionalExtension, Row, TransactionBehavior, params};
 
 use crate::error::StoreError;
-use crate::schema::{self, FileKind, Identity, MIGRATIONS, SCHEMA_VERSION};
-use crate::types::{Checkpoint, GenerationRecord, NewRun, RunDetail, RunId, RunStatus, RunSummary};
+use crate::schema::{self, FileKind, Identity, MIGRATIONS, READABLE_FROM, SCHEMA_VERSION};
+use crate::types::{
+    Checkpoint, Distribution, GenerationRecord, NewRun, RunDetail, RunId, RunStatus, RunSummary,
+};
 
 /// The store file used when no `--store PATH` is given: `sinew.db` in the current directory.
 pub const DEFAULT_STORE_PATH: &str = "sinew.db";
@@ -27,9 +29,15 @@ const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 const SUMMARY_COLUMNS: &str = "run_id, status, creature_name, task, seed, generations_done, \
                                best_fitness, created_at, updated_at";
 
-/// The columns of `generations` that make a [`GenerationRecord`], in [`record_from_row`]'s order.
+/// The columns of `generations` that make a [`GenerationRecord`], in [`raw_record`]'s order.
 const RECORD_COLUMNS: &str = "generation, best, mean, median, worst, std_dev, mean_length, \
-                              diversity, evaluations, wall_seconds, best_fitness, best_program_json";
+                              diversity, evaluations, wall_seconds, best_fitness, best_program_json, \
+                              fitness_json, unstable, lengths_json";
+
+/// [`RECORD_COLUMNS`] for a store of schema version 1, which has no distribution columns.
+const RECORD_COLUMNS_V1: &str = "generation, best, mean, median, worst, std_dev, mean_length, \
+                                 diversity, evaluations, wall_seconds, best_fitness, \
+                                 best_program_json, NULL, NULL, NULL";
 
 /// An open run store: one SQLite file holding runs, their histories and their checkpoints.
 ///
@@ -43,6 +51,8 @@ pub struct Store {
     conn: Connection,
     path: PathBuf,
     read_only: bool,
+    /// The schema version of the file: [`SCHEMA_VERSION`], or older for a read-only open.
+    version: u32,
 }
 
 impl Store {
@@ -103,6 +113,7 @@ impl Store {
             conn,
             path: path.to_owned(),
             read_only: false,
+            version: SCHEMA_VERSION,
         })
     }
 
@@ -121,16 +132,19 @@ impl Store {
             conn,
             path: path.to_owned(),
             read_only: false,
+            version: SCHEMA_VERSION,
         })
     }
 
     /// Opens the existing run store at `path` for reading only; nothing is ever written to it.
     ///
     /// Reads see every generation committed by a writer in another connection or process, up
-    /// to the moment of each call. Fails with [`StoreError::NotFound`] if there is no file,
-    /// [`StoreError::Uninitialized`] if it is empty or has no schema yet,
-    /// [`StoreError::NeedsUpgrade`] if its schema is older than this build's, and otherwise
-    /// like [`Store::open`].
+    /// to the moment of each call. A store of an older schema version (from schema version 1
+    /// on) is read as it is, without upgrading it: what it did not record reads as absent
+    /// (a [`GenerationRecord::distribution`] of `None`). Fails with [`StoreError::NotFound`]
+    /// if there is no file, [`StoreError::Uninitialized`] if it is empty or has no schema yet,
+    /// [`StoreError::NeedsUpgrade`] if its schema is too old to be read as it is, and
+    /// otherwise like [`Store::open`].
     pub fn open_read_only(path: impl AsRef<Path>) -> Result<Store, StoreError> {
         let path = path.as_ref();
         match schema::inspect_file(path)? {
@@ -154,7 +168,7 @@ impl Store {
             });
         }
         let found = schema::accept(path, identity)?;
-        if found < SCHEMA_VERSION {
+        if found < READABLE_FROM {
             return Err(StoreError::NeedsUpgrade {
                 path: path.to_owned(),
                 found,
@@ -167,6 +181,7 @@ impl Store {
             conn,
             path: path.to_owned(),
             read_only: true,
+            version: found,
         })
     }
 
@@ -180,6 +195,13 @@ impl Store {
     #[must_use]
     pub fn is_read_only(&self) -> bool {
         self.read_only
+    }
+
+    /// The schema version of the file as opened: [`SCHEMA_VERSION`] after [`Store::open`]
+    /// (which upgrades), possibly older after [`Store::open_read_only`] (which never writes).
+    #[must_use]
+    pub fn schema_version(&self) -> u32 {
+        self.version
     }
 
     /// Records a new run with status [`RunStatus::Running`] and no generations; returns its id.
@@ -222,8 +244,10 @@ impl Store {
     /// from its checkpoint after a crash), so the history always ends at the checkpoint.
     ///
     /// Refused with [`StoreError::InvalidRecord`] before anything is written if a statistic is
-    /// NaN or infinite, `evaluations` exceeds `i64::MAX`, or `checkpoint.generation` differs
-    /// from `record.generation`.
+    /// NaN or infinite, `evaluations` exceeds `i64::MAX`, `checkpoint.generation` differs
+    /// from `record.generation`, or the [`Distribution`] is not sorted, holds a non-finite
+    /// fitness or has a different number of lengths than of individuals. A record without a
+    /// distribution is stored without one (as generations before schema version 2 were).
     pub fn record_generation(
         &mut self,
         run_id: RunId,
@@ -246,11 +270,13 @@ impl Store {
             params![run_id.0, record.generation],
         )
         .map_err(&err)?;
+        let distribution = record.distribution.as_ref();
         tx.execute(
             "INSERT OR REPLACE INTO generations
                  (run_id, generation, best, mean, median, worst, std_dev, mean_length,
-                  diversity, evaluations, wall_seconds, best_fitness, best_program_json)
-             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)",
+                  diversity, evaluations, wall_seconds, best_fitness, best_program_json,
+                  fitness_json, unstable, lengths_json)
+             VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)",
             params![
                 run_id.0,
                 record.generation,
@@ -265,6 +291,9 @@ impl Store {
                 record.wall_seconds,
                 record.best_fitness,
                 record.best_program_json,
+                distribution.map(|d| json_array(&d.fitness, |v| format!("{v:?}"))),
+                distribution.map(|d| d.unstable),
+                distribution.map(|d| json_array(&d.lengths, u32::to_string)),
             ],
         )
         .map_err(&err)?;
@@ -376,7 +405,8 @@ impl Store {
         }
         let mut stmt = tx
             .prepare(&format!(
-                "SELECT {RECORD_COLUMNS} FROM generations WHERE run_id = ?1 ORDER BY generation"
+                "SELECT {} FROM generations WHERE run_id = ?1 ORDER BY generation",
+                self.record_columns()
             ))
             .map_err(&err)?;
         let rows = stmt.query_map([run_id.0], raw_record).map_err(&err)?;
@@ -402,7 +432,8 @@ impl Store {
         let found = tx
             .query_row(
                 &format!(
-                    "SELECT {RECORD_COLUMNS} FROM generations WHERE run_id = ?1 AND generation = ?2"
+                    "SELECT {} FROM generations WHERE run_id = ?1 AND generation = ?2",
+                    self.record_columns()
                 ),
                 params![run_id.0, generation],
                 raw_record,
@@ -500,6 +531,15 @@ impl Store {
         Ok(csv)
     }
 
+    /// The columns that make a [`GenerationRecord`] in this store's schema version.
+    fn record_columns(&self) -> &'static str {
+        if self.version >= 2 {
+            RECORD_COLUMNS
+        } else {
+            RECORD_COLUMNS_V1
+        }
+    }
+
     fn check_writable(&self) -> Result<(), StoreError> {
         if self.read_only {
             return Err(StoreError::ReadOnly {
@@ -539,6 +579,9 @@ impl Store {
                      replace non-finite fitness values before recording"
                 )));
             }
+        }
+        if let Some(d) = &record.distribution {
+            check_distribution(d).map_err(invalid)?;
         }
         if checkpoint.generation != record.generation {
             return Err(invalid(format!(
@@ -617,9 +660,101 @@ impl Store {
             })?,
             wall_seconds: raw.wall_seconds,
             best_fitness: raw.best_fitness,
+            distribution: self.distribution(&raw)?,
             best_program_json: raw.best_program_json,
         })
     }
+
+    /// The distribution of a row: `None` when it was recorded without one.
+    fn distribution(&self, raw: &RawRecord) -> Result<Option<Distribution>, StoreError> {
+        let (Some(fitness), Some(unstable), Some(lengths)) =
+            (&raw.fitness_json, raw.unstable, &raw.lengths_json)
+        else {
+            return Ok(None);
+        };
+        let damaged = |what: &str| {
+            self.corrupt(format!(
+                "generation {}'s {what} is not what sinew writes",
+                raw.generation
+            ))
+        };
+        let distribution = Distribution {
+            fitness: parse_json_array(fitness, |t| t.parse::<f64>().ok().filter(|v| v.is_finite()))
+                .ok_or_else(|| damaged("fitness_json"))?,
+            unstable: u32::try_from(unstable).map_err(|_| damaged("unstable count"))?,
+            lengths: parse_json_array(lengths, |t| t.parse::<u32>().ok())
+                .ok_or_else(|| damaged("lengths_json"))?,
+        };
+        check_distribution(&distribution).map_err(|reason| {
+            self.corrupt(format!(
+                "generation {}'s distribution is damaged: {reason}",
+                raw.generation
+            ))
+        })?;
+        Ok(Some(distribution))
+    }
+}
+
+/// Checks what [`Store::record_generation`] promises of a [`Distribution`]; the reason if not.
+fn check_distribution(d: &Distribution) -> Result<(), String> {
+    if let Some(bad) = d.fitness.iter().find(|v| !v.is_finite()) {
+        return Err(format!(
+            "the distribution lists the fitness {bad}; list finite values only and count the \
+             others in `unstable` (Distribution::from_population does)"
+        ));
+    }
+    if d.fitness.windows(2).any(|w| w[0] > w[1]) {
+        return Err(
+            "the distribution's fitness is not sorted ascending (Distribution::from_population \
+             sorts it)"
+                .to_owned(),
+        );
+    }
+    if d.lengths.windows(2).any(|w| w[0] > w[1]) {
+        return Err(
+            "the distribution's lengths are not sorted ascending (Distribution::from_population \
+             sorts them)"
+                .to_owned(),
+        );
+    }
+    if d.lengths.len() != d.population() {
+        return Err(format!(
+            "the distribution has {} lengths for {} individuals ({} fitness values and {} \
+             unstable); give one length per individual",
+            d.lengths.len(),
+            d.population(),
+            d.fitness.len(),
+            d.unstable
+        ));
+    }
+    Ok(())
+}
+
+/// `values` as a JSON array, each written by `write` (which must give a JSON number).
+fn json_array<T>(values: &[T], write: impl Fn(&T) -> String) -> String {
+    let mut out = String::with_capacity(values.len() * 8 + 2);
+    out.push('[');
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        out.push_str(&write(v));
+    }
+    out.push(']');
+    out
+}
+
+/// A JSON array of numbers as [`json_array`] writes it, each read by `read`; `None` if the
+/// text is not such an array or `read` refuses an element.
+///
+/// Read here rather than with serde_json because its default float parser may be one unit in
+/// the last place off, and Rust's `f64` parser is exact: a stored fitness reads back bit for bit.
+fn parse_json_array<T>(text: &str, read: impl Fn(&str) -> Option<T>) -> Option<Vec<T>> {
+    let inner = text.trim().strip_prefix('[')?.strip_suffix(']')?.trim();
+    if inner.is_empty() {
+        return Some(Vec::new());
+    }
+    inner.split(',').map(|t| read(t.trim())).collect()
 }
 
 /// Opens a connection with `flags` and the busy timeout; never interprets `path` as a URI.
@@ -698,6 +833,9 @@ struct RawRecord {
     wall_seconds: f64,
     best_fitness: f64,
     best_program_json: String,
+    fitness_json: Option<String>,
+    unstable: Option<i64>,
+    lengths_json: Option<String>,
 }
 
 fn raw_record(row: &Row<'_>) -> rusqlite::Result<RawRecord> {
@@ -714,5 +852,8 @@ fn raw_record(row: &Row<'_>) -> rusqlite::Result<RawRecord> {
         wall_seconds: row.get(9)?,
         best_fitness: row.get(10)?,
         best_program_json: row.get(11)?,
+        fitness_json: row.get(12)?,
+        unstable: row.get(13)?,
+        lengths_json: row.get(14)?,
     })
 }

@@ -165,7 +165,7 @@ pub struct RunDetail {
 /// Every `f64` must be finite: NaN and ±infinity are refused by
 /// [`Store::record_generation`](crate::Store::record_generation) (SQLite cannot store NaN, and
 /// infinities have no CSV or JSON form). Finite values, including `-0.0`,
-/// read back bit for bit.
+/// read back bit for bit, those of the [`Distribution`] included.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GenerationRecord {
     /// The generation's number (the first generation's number is the caller's choice, usually 0).
@@ -192,6 +192,52 @@ pub struct GenerationRecord {
     pub best_fitness: f64,
     /// The best program of this generation, as a JSON document (opaque to the store).
     pub best_program_json: String,
+    /// The whole population's fitness and program lengths, for histograms and percentiles;
+    /// `None` for generations recorded by a sinew before schema version 2, which kept only the
+    /// statistics above.
+    pub distribution: Option<Distribution>,
+}
+
+/// The whole population of one generation, sorted: what a histogram or a percentile needs.
+///
+/// Recorded with every generation since schema version 2. The values are outputs of a run,
+/// never read back into evolution (a resume reads only the [`Checkpoint`]).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Distribution {
+    /// The finite fitness of every individual, sorted ascending. Non-finite values (an
+    /// unstable simulation scores −∞) are not in the list but counted in `unstable`.
+    pub fitness: Vec<f64>,
+    /// How many individuals had a non-finite fitness (NaN or ±∞), `>= 0`.
+    pub unstable: u32,
+    /// Every individual's program length, in op-codes, sorted ascending; as many as there are
+    /// individuals (`fitness.len() + unstable`).
+    pub lengths: Vec<u32>,
+}
+
+impl Distribution {
+    /// The distribution of a population whose individual `i` scored `fitness[i]` and has a
+    /// program of `lengths[i]` op-codes (the two may be in any order: both are sorted here).
+    ///
+    /// Non-finite fitness values are counted in [`Distribution::unstable`], not listed.
+    #[must_use]
+    pub fn from_population(fitness: &[f64], lengths: &[u32]) -> Self {
+        let mut finite: Vec<f64> = fitness.iter().copied().filter(|f| f.is_finite()).collect();
+        finite.sort_by(f64::total_cmp);
+        let unstable = u32::try_from(fitness.len() - finite.len()).unwrap_or(u32::MAX);
+        let mut lengths = lengths.to_vec();
+        lengths.sort_unstable();
+        Self {
+            fitness: finite,
+            unstable,
+            lengths,
+        }
+    }
+
+    /// How many individuals the generation had: the listed fitness values and the unstable ones.
+    #[must_use]
+    pub fn population(&self) -> usize {
+        self.fitness.len() + self.unstable as usize
+    }
 }
 
 /// The saved state of a run after one generation (population and RNG state), as opaque bytes.

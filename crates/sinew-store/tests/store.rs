@@ -8,8 +8,8 @@ use std::thread;
 
 use rusqlite::Connection;
 use sinew_store::{
-    APPLICATION_ID, Checkpoint, GenerationRecord, HISTORY_CSV_HEADER, NewRun, RunId, RunStatus,
-    SCHEMA_VERSION, Store, StoreError,
+    APPLICATION_ID, Checkpoint, Distribution, GenerationRecord, HISTORY_CSV_HEADER, NewRun, RunId,
+    RunStatus, SCHEMA_VERSION, Store, StoreError,
 };
 use tempfile::TempDir;
 
@@ -46,6 +46,11 @@ fn record(g: u32) -> GenerationRecord {
         wall_seconds: 0.25,
         best_fitness: 10.0 + x * 0.1,
         best_program_json: format!(r#"{{"ops":[{g}]}}"#),
+        distribution: Some(Distribution {
+            fitness: vec![-1.25, 0.5, 4.5 + x * 0.1, 10.0 + x * 0.1],
+            unstable: 1,
+            lengths: vec![3, 12, 12, 20, 21],
+        }),
     }
 }
 
@@ -456,6 +461,252 @@ fn floats_round_trip_bit_for_bit() -> TestResult {
 }
 
 #[test]
+fn a_distribution_round_trips_bit_for_bit_and_none_stays_none() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    let fitness = [
+        -f64::MAX,
+        -1e300,
+        -0.0,
+        5e-324,
+        1e-7,
+        0.1 + 0.2,
+        1.0 / 3.0,
+        1e21,
+        f64::MAX,
+    ];
+    let mut r = record(0);
+    r.distribution = Some(Distribution {
+        fitness: fitness.to_vec(),
+        unstable: 2,
+        lengths: vec![0, 1, 1, 7, 8, 9, 10, 11, 12, 13, u32::MAX],
+    });
+    store.record_generation(run, &r, &checkpoint(0))?;
+    let back = store.generation(run, 0)?;
+    let d = back
+        .distribution
+        .clone()
+        .ok_or("the distribution was lost")?;
+    assert_eq!(d.fitness.len(), fitness.len());
+    for (a, b) in fitness.iter().zip(&d.fitness) {
+        assert_eq!(a.to_bits(), b.to_bits(), "{a} read back as {b}");
+    }
+    assert_eq!(back, r);
+
+    let mut empty = record(1);
+    empty.distribution = None;
+    store.record_generation(run, &empty, &checkpoint(1))?;
+    assert_eq!(store.generation(run, 1)?.distribution, None);
+    assert_eq!(store.history(run)?, vec![r, empty]);
+    Ok(())
+}
+
+#[test]
+fn a_population_becomes_a_sorted_distribution() {
+    let d = Distribution::from_population(
+        &[3.0, f64::NEG_INFINITY, -1.0, f64::NAN, 2.0],
+        &[9, 4, 7, 4, 1],
+    );
+    assert_eq!(d.fitness, vec![-1.0, 2.0, 3.0]);
+    assert_eq!(d.unstable, 2);
+    assert_eq!(d.lengths, vec![1, 4, 4, 7, 9]);
+    assert_eq!(d.population(), 5);
+}
+
+#[test]
+fn a_bad_distribution_is_refused_before_anything_is_written() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    let change = store.latest_change()?;
+    let cases = [
+        (vec![2.0, 1.0], 0, vec![1, 2], "not sorted"),
+        (
+            vec![1.0, f64::INFINITY],
+            0,
+            vec![1, 2],
+            "finite values only",
+        ),
+        (vec![f64::NAN], 0, vec![1], "finite values only"),
+        (vec![1.0, 2.0], 1, vec![1, 2], "2 lengths for 3 individuals"),
+        (vec![1.0, 2.0], 0, vec![3, 2], "lengths are not sorted"),
+    ];
+    for (fitness, unstable, lengths, says) in cases {
+        let mut r = record(0);
+        r.distribution = Some(Distribution {
+            fitness,
+            unstable,
+            lengths,
+        });
+        let err = store.record_generation(run, &r, &checkpoint(0)).err();
+        let message = err.as_ref().map(ToString::to_string).unwrap_or_default();
+        assert!(
+            matches!(err, Some(StoreError::InvalidRecord { generation: 0, .. })),
+            "{err:?}"
+        );
+        assert!(message.contains(says), "{says:?} in {message}");
+    }
+    assert!(store.history(run)?.is_empty());
+    assert_eq!(store.latest_change()?, change);
+    Ok(())
+}
+
+#[test]
+fn a_damaged_distribution_is_reported_not_misread() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    let mut store = Store::open(&path)?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    record_n(&mut store, run, 1)?;
+    let raw = Connection::open(&path)?;
+    for (column, value) in [
+        ("fitness_json", "[1.0, oops]"),
+        ("fitness_json", "[1.0, inf]"),
+        ("fitness_json", "1.0"),
+        ("lengths_json", "[-1]"),
+        ("fitness_json", "[2.0, 1.0]"),
+    ] {
+        let before: String = raw.query_row(
+            &format!("SELECT {column} FROM generations WHERE run_id = ?1"),
+            [run.0],
+            |r| r.get(0),
+        )?;
+        raw.execute(
+            &format!("UPDATE generations SET {column} = ?1 WHERE run_id = ?2"),
+            rusqlite::params![value, run.0],
+        )?;
+        let err = store.history(run).err();
+        assert!(
+            matches!(err, Some(StoreError::Corrupt { .. })),
+            "{column} = {value}: {err:?}"
+        );
+        raw.execute(
+            &format!("UPDATE generations SET {column} = ?1 WHERE run_id = ?2"),
+            rusqlite::params![before, run.0],
+        )?;
+    }
+    assert_eq!(store.history(run)?, vec![record(0)]);
+    Ok(())
+}
+
+/// The schema of version 1 exactly as sinew 0.1 created it (before the distribution columns),
+/// with a run of two generations in it.
+fn version_1_store(path: &Path) -> TestResult {
+    let raw = Connection::open(path)?;
+    raw.execute_batch(
+        "
+        CREATE TABLE runs (
+            run_id            INTEGER PRIMARY KEY AUTOINCREMENT,
+            status            TEXT    NOT NULL
+                              CHECK (status IN ('running', 'finished', 'interrupted')),
+            creature_name     TEXT    NOT NULL,
+            creature_text     TEXT    NOT NULL,
+            creature_hash     TEXT    NOT NULL,
+            task              TEXT    NOT NULL,
+            seed              TEXT    NOT NULL,
+            sinew_version     TEXT    NOT NULL,
+            settings_json     TEXT    NOT NULL,
+            generations_done  INTEGER NOT NULL DEFAULT 0,
+            best_fitness      REAL,
+            created_at        TEXT    NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+            updated_at        TEXT    NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+        );
+        CREATE TABLE generations (
+            run_id            INTEGER NOT NULL REFERENCES runs (run_id) ON DELETE CASCADE,
+            generation        INTEGER NOT NULL CHECK (generation >= 0),
+            best              REAL    NOT NULL,
+            mean              REAL    NOT NULL,
+            median            REAL    NOT NULL,
+            worst             REAL    NOT NULL,
+            std_dev           REAL    NOT NULL,
+            mean_length       REAL    NOT NULL,
+            diversity         INTEGER NOT NULL CHECK (diversity >= 0),
+            evaluations       INTEGER NOT NULL CHECK (evaluations >= 0),
+            wall_seconds      REAL    NOT NULL,
+            best_fitness      REAL    NOT NULL,
+            best_program_json TEXT    NOT NULL,
+            PRIMARY KEY (run_id, generation)
+        );
+        CREATE TABLE checkpoints (
+            run_id            INTEGER PRIMARY KEY REFERENCES runs (run_id) ON DELETE CASCADE,
+            generation        INTEGER NOT NULL CHECK (generation >= 0),
+            data              BLOB    NOT NULL
+        );
+        CREATE TABLE store_info (
+            id                INTEGER PRIMARY KEY CHECK (id = 1),
+            change_counter    INTEGER NOT NULL
+        );
+        INSERT INTO store_info (id, change_counter) VALUES (1, 3);
+        INSERT INTO runs (status, creature_name, creature_text, creature_hash, task, seed,
+                          sinew_version, settings_json, generations_done, best_fitness)
+        VALUES ('interrupted', 'worm', 'creature worm { legs 4 }', '0123456789abcdef', 'walk',
+                '7', '0.1.0', '{}', 2, 10.1);
+        INSERT INTO generations VALUES (1, 0, 10.0, 5.0, 4.5, -1.25, 0.1, 12.5, 90, 100, 0.25,
+                                        10.0, '{\"ops\":[0]}');
+        INSERT INTO generations VALUES (1, 1, 10.1, 5.5, 5.5, -1.25, 0.1, 12.5, 89, 200, 0.25,
+                                        10.1, '{\"ops\":[1]}');
+        INSERT INTO checkpoints VALUES (1, 1, x'01');
+        PRAGMA application_id = 1397313111;
+        PRAGMA user_version = 1;
+        ",
+    )?;
+    Ok(())
+}
+
+#[test]
+fn a_version_1_store_is_read_as_it_is_and_upgraded_by_a_write_open() -> TestResult {
+    let dir = TempDir::new()?;
+    let path = db(&dir);
+    version_1_store(&path)?;
+    let run = RunId(1);
+
+    // Reading commands (the web app, `sinew plot`) read it without changing a byte.
+    let before = bytes(&path)?;
+    {
+        let reader = Store::open_read_only(&path)?;
+        assert_eq!(reader.schema_version(), 1);
+        let history = reader.history(run)?;
+        assert_eq!(history.len(), 2);
+        assert_eq!(history[1].best, 10.1);
+        assert_eq!(history[1].best_program_json, r#"{"ops":[1]}"#);
+        assert!(history.iter().all(|g| g.distribution.is_none()));
+        assert_eq!(reader.generation(run, 0)?.distribution, None);
+    }
+    assert_eq!(bytes(&path)?, before);
+
+    // A writer upgrades it; the old rows keep their statistics and have no distribution.
+    let mut store = Store::open(&path)?;
+    assert_eq!(store.schema_version(), SCHEMA_VERSION);
+    let old = store.history(run)?;
+    assert_eq!(old.len(), 2);
+    assert_eq!(
+        (old[0].generation, old[0].best, old[0].diversity),
+        (0, 10.0, 90)
+    );
+    assert!(old.iter().all(|g| g.distribution.is_none()));
+    let raw = Connection::open(&path)?;
+    let version: u32 = raw.query_row("PRAGMA user_version", [], |r| r.get(0))?;
+    assert_eq!(version, SCHEMA_VERSION);
+    let columns: i64 = raw.query_row(
+        "SELECT count(*) FROM pragma_table_info('generations')
+         WHERE name IN ('fitness_json', 'unstable', 'lengths_json')",
+        [],
+        |r| r.get(0),
+    )?;
+    assert_eq!(columns, 3);
+
+    // The run goes on (as a resume would): the new generation has its distribution.
+    store.record_generation(run, &record(2), &checkpoint(2))?;
+    let history = Store::open_read_only(&path)?.history(run)?;
+    assert_eq!(history.len(), 3);
+    assert_eq!(history[2], record(2));
+    assert!(history[2].distribution.is_some());
+    assert!(history[..2].iter().all(|g| g.distribution.is_none()));
+    Ok(())
+}
+
+#[test]
 fn non_finite_statistics_and_mismatched_checkpoints_are_refused() -> TestResult {
     let dir = TempDir::new()?;
     let mut store = Store::open(db(&dir))?;
@@ -790,7 +1041,8 @@ fn crash_child() -> TestResult {
     raw.execute_batch("BEGIN IMMEDIATE")?;
     raw.execute(
         "INSERT INTO generations SELECT run_id, 5, best, mean, median, worst, std_dev,
-             mean_length, diversity, evaluations, wall_seconds, best_fitness, best_program_json
+             mean_length, diversity, evaluations, wall_seconds, best_fitness, best_program_json,
+             fitness_json, unstable, lengths_json
          FROM generations WHERE generation = 4",
         [],
     )?;
@@ -814,6 +1066,18 @@ fn a_killed_process_loses_at_most_the_generation_in_flight() -> TestResult {
         output.status,
         String::from_utf8_lossy(&output.stdout)
     );
+    // Aborted mid-write, not failed early with an error (a schema change can do that).
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        assert_eq!(
+            output.status.signal(),
+            Some(6),
+            "the child did not abort: {}\n{}",
+            output.status,
+            String::from_utf8_lossy(&output.stdout)
+        );
+    }
     let mut store = Store::open(&path)?;
     let runs = store.list_runs()?;
     assert_eq!(runs.len(), 1);

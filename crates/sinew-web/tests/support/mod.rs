@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use sinew_core::Program;
 use sinew_evolve::EvolveSettings;
-use sinew_store::{Checkpoint, GenerationRecord, NewRun, RunId, Store};
+use sinew_store::{Checkpoint, Distribution, GenerationRecord, NewRun, RunId, Store};
 use sinew_web::{ServeConfig, Server};
 
 /// The example inchworm's creature file.
@@ -49,6 +49,28 @@ pub fn create_run(store: &mut Store, creature_text: &str) -> RunId {
         .expect("run created")
 }
 
+/// The population recorded for generation `g` (8 individuals, as the settings say): fitness
+/// from `worst` (−0.05) to `best` (0.1 · (g + 1)), one of them unstable from generation 1 on,
+/// and program lengths 12 to 19.
+pub fn distribution_for(g: u32) -> Distribution {
+    let best = 0.1 * f64::from(g + 1);
+    let mut fitness = vec![
+        -0.05,
+        0.0,
+        0.01,
+        0.02,
+        best / 3.0,
+        best / 2.0,
+        best,
+        f64::NAN,
+    ];
+    if g == 0 {
+        fitness[7] = 0.03;
+    }
+    let lengths: Vec<u32> = (12..20).collect();
+    Distribution::from_population(&fitness, &lengths)
+}
+
 /// Records generation `g` of `run` with `program_json` as its best program.
 pub fn record(store: &mut Store, run: RunId, g: u32, program_json: &str) {
     let best = 0.1 * f64::from(g + 1);
@@ -68,6 +90,7 @@ pub fn record(store: &mut Store, run: RunId, g: u32, program_json: &str) {
                 wall_seconds: 0.01,
                 best_fitness: best,
                 best_program_json: program_json.to_owned(),
+                distribution: Some(distribution_for(g)),
             },
             &Checkpoint {
                 generation: g,
