@@ -14,6 +14,10 @@
 //!   [`PopulationEvaluator`] (a cluster) with the same result.
 //! - [`Driver`]: the same run one generation at a time, `ask` then `tell`,
 //!   for callers that evaluate programs themselves (the Python package).
+//! - [`RunStats`], [`percentile`], [`Bins`] and [`measure_generations`]: the
+//!   statistics of a stored run's populations (percentiles, histograms on one
+//!   set of bins per run, program length, the motion measures of each
+//!   generation's best), shared by the web app and `sinew plot`.
 #![warn(missing_docs)]
 
 mod bench;
@@ -22,6 +26,7 @@ mod evaluate;
 mod grounds;
 mod run;
 mod settings;
+mod stats;
 
 pub use bench::{BENCH_SECONDS, BenchReport, bench};
 pub use error::EvolveError;
@@ -32,3 +37,8 @@ pub use run::{
     Told, best_generation, creature_hash, resume, resume_with, start, start_with,
 };
 pub use settings::{EvolveSettings, MAX_TERRAINS, SettingsError, TerrainScore, TerrainSpec};
+pub use stats::{
+    Bins, Counts, FENCE_IQR, GenerationMeasures, MAX_BINS, MAX_MEASURED, MAX_MEASURED_STEPS,
+    MIN_BINS, PERCENTILES, PopulationStats, RunStats, StatsError, measure_generations, percentile,
+    pick_generations, steps_per_replay, stored_creature, stored_task,
+};

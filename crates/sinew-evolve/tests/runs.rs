@@ -74,6 +74,7 @@ fn results_do_not_depend_on_the_thread_count() {
                         g.mean.to_bits(),
                         g.worst.to_bits(),
                         g.best_program_json.clone(),
+                        g.distribution.clone(),
                     )
                 })
                 .collect::<Vec<_>>()
@@ -127,6 +128,9 @@ fn an_interrupted_run_resumes_to_the_identical_result() {
             (b.generation, b.best.to_bits(), b.mean.to_bits())
         );
         assert_eq!(a.best_program_json, b.best_program_json);
+        // The recorded populations too, bit for bit: recording them changes nothing.
+        assert_eq!(a.distribution, b.distribution);
+        assert!(a.distribution.is_some());
     }
     // A finished run cannot be resumed.
     assert!(matches!(
