@@ -10,6 +10,9 @@
 //! - [`render_png`] and [`render_svg`]: one strobe picture of the motion, older poses fading, with
 //!   a title and a legend; the PNG and the SVG are drawn by the same code.
 //! - [`chart_svg`] and [`chart_png`]: best, mean and worst fitness per generation ([`ChartData`]).
+//! - [`stats_chart_svg`] and [`stats_chart_png`]: the statistics charts of a run
+//!   ([`StatsChart`]): shaded bands and lines over generations, a histogram of one
+//!   generation, and small multiples over one generation axis.
 //!
 //! Text in GIFs and PNGs uses a built-in 5×7 bitmap font (no system fonts needed); SVGs use
 //! `<text>`. Sizes and the frame rate are [`RenderOptions`] (default 640 × 360 pixels, 30 fps,
@@ -26,6 +29,7 @@ mod options;
 mod palette;
 mod raster;
 mod scene;
+mod stats_chart;
 mod strobe;
 mod style;
 mod svg;
@@ -38,8 +42,14 @@ pub use options::{
     MAX_FRAMES, MAX_POSES, MAX_SECONDS, MAX_SIDE, MIN_SIDE, RenderOptions,
 };
 pub use scene::{Pose, Scene, frame_count, steps_per_frame};
+pub use stats_chart::{
+    Band, HistogramChart, Line, LineChart, PanelsChart, StatsChart, band_fill, stats_chart_png,
+    stats_chart_svg,
+};
 pub use strobe::{render_png, render_svg, scene_png, scene_svg};
-pub use style::{CHART_BEST, CHART_MEAN, CHART_WORST, Rgb};
+pub use style::{
+    CHART_BAR, CHART_BELOW, CHART_BEST, CHART_LENGTH, CHART_MEAN, CHART_MEDIAN, CHART_WORST, Rgb,
+};
 
 /// Every string the renderer draws itself (labels, legend words, units), for the font test.
 #[cfg(test)]
@@ -55,6 +65,13 @@ pub(crate) const FIXED_TEXT: &[&str] = &[
     "mean",
     "worst",
     "no generations recorded yet",
+    "no fitness distribution to show",
+    "no values",
+    "individuals",
+    "below the bins",
+    "in the bins",
+    "less",
+    "...",
     "moved -0.00 m, peak height +0.00 m (unstable at t = 0.000 s)",
     "0123456789",
 ];

@@ -67,6 +67,14 @@ pub const CHART_BEST: Rgb = Rgb(0x2e, 0x9e, 0x44);
 pub const CHART_MEAN: Rgb = Rgb(0x2f, 0x6f, 0xd6);
 /// The chart's worst-fitness line (grey).
 pub const CHART_WORST: Rgb = Rgb(0x9a, 0x9a, 0x9a);
+/// The statistics charts' median line and 10-90% band (purple).
+pub const CHART_MEDIAN: Rgb = Rgb(0x7c, 0x3a, 0xed);
+/// The program-length chart's lines and band (teal).
+pub const CHART_LENGTH: Rgb = Rgb(0x0f, 0x76, 0x6e);
+/// The histogram's bars (blue, as the mean).
+pub const CHART_BAR: Rgb = Rgb(0x2f, 0x6f, 0xd6);
+/// The histogram's bar of values below its bins (grey, as the worst).
+pub const CHART_BELOW: Rgb = Rgb(0x9a, 0x9a, 0x9a);
 /// The chart's axes.
 pub const CHART_AXIS: Rgb = Rgb(0x55, 0x5d, 0x66);
 /// The chart's grid lines.

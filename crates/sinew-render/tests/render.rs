@@ -5,8 +5,10 @@ use std::path::PathBuf;
 
 use sinew_core::{Creature, Playback, Program, play, steps_for_seconds};
 use sinew_render::{
-    ChartData, RenderError, RenderOptions, Scene, chart_png, chart_svg, chart_svg_sized,
-    frame_count, render_gif, render_png, render_svg, scene_gif, steps_per_frame,
+    Band, CHART_BAR, CHART_BEST, CHART_MEDIAN, CHART_WORST, ChartData, HistogramChart, Line,
+    LineChart, PanelsChart, RenderError, RenderOptions, Rgb, Scene, StatsChart, band_fill,
+    chart_png, chart_svg, chart_svg_sized, frame_count, render_gif, render_png, render_svg,
+    scene_gif, stats_chart_png, stats_chart_svg, steps_per_frame,
 };
 
 fn example(kind: &str, name: &str) -> PathBuf {
@@ -432,4 +434,212 @@ fn charts_of_odd_data_still_draw() {
     }
     assert!(chart_svg(&ChartData::default()).contains("no generations recorded yet"));
     assert!(chart_svg(&ChartData::new("<&>", vec![])).contains("&lt;&amp;&gt;"));
+}
+
+fn percentile_chart(note: Option<&str>) -> StatsChart {
+    let gens = 0..12_u32;
+    let p = |g: u32, k: f64| f64::from(g) * 0.1 * k;
+    StatsChart::Lines(LineChart {
+        title: "run 7: inchworm (walk): fitness percentiles".to_owned(),
+        y_label: "fitness (m)".to_owned(),
+        bands: vec![Band {
+            label: "10-90%".to_owned(),
+            color: CHART_MEDIAN,
+            // Generation 5 has no distribution: the band breaks there.
+            points: gens
+                .clone()
+                .map(|g| {
+                    if g == 5 {
+                        (g, f64::NAN, f64::NAN)
+                    } else {
+                        (g, p(g, 0.2), p(g, 0.8))
+                    }
+                })
+                .collect(),
+        }],
+        lines: vec![
+            Line {
+                label: "worst".to_owned(),
+                color: CHART_WORST,
+                points: gens.clone().map(|g| (g, -0.3)).collect(),
+            },
+            Line {
+                label: "median".to_owned(),
+                color: CHART_MEDIAN,
+                points: gens
+                    .clone()
+                    .map(|g| (g, if g == 5 { f64::NAN } else { p(g, 0.5) }))
+                    .collect(),
+            },
+            Line {
+                label: "best".to_owned(),
+                color: CHART_BEST,
+                points: gens.map(|g| (g, p(g, 1.0))).collect(),
+            },
+        ],
+        note: note.map(str::to_owned),
+    })
+}
+
+#[test]
+fn a_band_chart_has_a_shaded_band_under_its_lines_and_breaks_at_gaps() {
+    let svg = stats_chart_svg(&percentile_chart(None), (640, 360)).expect("svg");
+    // Two runs of generations with a band: 0-4 and 6-11.
+    assert_eq!(svg.matches("<polygon class=\"10-90\"").count(), 2);
+    assert_eq!(svg.matches("<polyline class=\"median\"").count(), 2);
+    assert_eq!(svg.matches("<polyline class=\"best\"").count(), 1);
+    assert_eq!(svg.matches("<polyline class=\"worst\"").count(), 1);
+    let band = band_fill(CHART_MEDIAN).hex();
+    assert!(
+        svg.contains(&format!("fill=\"{band}\"")),
+        "the band is light: {band}"
+    );
+    let first_band = svg.find("<polygon").expect("band");
+    let first_line = svg.find("<polyline").expect("line");
+    assert!(first_band < first_line, "the band is drawn under the lines");
+    for word in [
+        "10-90%",
+        "best",
+        "median",
+        "worst",
+        "fitness (m)",
+        "generation",
+    ] {
+        assert!(svg.contains(&format!(">{word}</text>")), "{word}");
+    }
+    assert!(!svg.contains("NaN") && !svg.contains("inf"));
+    let bytes = stats_chart_png(&percentile_chart(None), (480, 270)).expect("png");
+    let (w, h, rgb) = decode_png(&bytes);
+    assert_eq!((w, h), (480, 270));
+    let has = |c: Rgb| rgb.chunks(3).any(|p| p == [c.0, c.1, c.2]);
+    assert!(has(band_fill(CHART_MEDIAN)) && has(CHART_MEDIAN) && has(CHART_BEST));
+}
+
+#[test]
+fn a_chart_of_a_run_without_distributions_keeps_its_lines_and_says_why() {
+    let chart = StatsChart::Lines(LineChart {
+        title: "old run".to_owned(),
+        y_label: "fitness (m)".to_owned(),
+        bands: vec![Band {
+            label: "10-90%".to_owned(),
+            color: CHART_MEDIAN,
+            points: (0..3).map(|g| (g, f64::NAN, f64::NAN)).collect(),
+        }],
+        lines: vec![Line {
+            label: "best".to_owned(),
+            color: CHART_BEST,
+            points: (0..3).map(|g| (g, f64::from(g))).collect(),
+        }],
+        note: Some("per-individual fitness not recorded for this run".to_owned()),
+    });
+    let svg = stats_chart_svg(&chart, (640, 360)).expect("svg");
+    assert!(svg.contains(">per-individual fitness not recorded for this run</text>"));
+    assert_eq!(svg.matches("<polygon").count(), 0);
+    assert!(
+        !svg.contains(">10-90%</text>"),
+        "no legend for what is not drawn"
+    );
+    assert!(svg.contains(">best</text>"));
+}
+
+fn histogram(below: Option<u32>) -> StatsChart {
+    StatsChart::Histogram(HistogramChart {
+        title: "run 7: inchworm (walk), generation 3".to_owned(),
+        x_label: "fitness (m)".to_owned(),
+        edges: vec![-0.5, 0.0, 0.5, 1.0, 1.5],
+        counts: vec![2, 0, 5, 1],
+        below,
+        y_max: 0,
+        note: Some("9 individuals, 1 unstable (not shown)".to_owned()),
+    })
+}
+
+#[test]
+fn a_histogram_has_a_bar_per_filled_bin_and_one_for_values_below() {
+    let svg = stats_chart_svg(&histogram(None), (640, 360)).expect("svg");
+    assert_eq!(
+        svg.matches("<rect class=\"bar\"").count(),
+        3,
+        "empty bins draw nothing"
+    );
+    assert!(!svg.contains("class=\"bar below\""));
+    assert!(svg.contains(">individuals</text>") && svg.contains(">fitness (m)</text>"));
+    assert!(svg.contains(">9 individuals, 1 unstable (not shown)</text>"));
+    assert!(
+        svg.contains(">0.5</text>") && svg.contains(">-0.5</text>"),
+        "bin edges as ticks"
+    );
+    assert!(
+        svg.contains(">5</text>"),
+        "the count axis reaches the tallest bar"
+    );
+    let cut = stats_chart_svg(&histogram(Some(3)), (640, 360)).expect("svg");
+    assert_eq!(cut.matches("<rect class=\"bar below\"").count(), 1);
+    assert!(cut.contains(">less</text>") && cut.contains(">below the bins</text>"));
+    // Heights are counts on one axis: the 3 below are 3/2 the height of the first bin's 2.
+    let height = |svg: &str, class: &str| -> f64 {
+        let at = svg
+            .find(&format!("<rect class=\"{class}\""))
+            .expect("a bar");
+        let rest = &svg[at..];
+        let h = rest.find("height=\"").expect("a height") + 8;
+        rest[h..rest[h..].find('"').map_or(h, |e| h + e)]
+            .parse()
+            .expect("a number")
+    };
+    let ratio = height(&cut, "bar below") / height(&cut, "bar");
+    assert!((ratio - 1.5).abs() < 0.02, "{ratio}");
+    let bytes = stats_chart_png(&histogram(Some(3)), (320, 180)).expect("png");
+    let (_, _, rgb) = decode_png(&bytes);
+    assert!(
+        rgb.chunks(3)
+            .any(|p| p == [CHART_BAR.0, CHART_BAR.1, CHART_BAR.2])
+    );
+    let empty = StatsChart::Histogram(HistogramChart::default());
+    let svg = stats_chart_svg(&empty, (640, 360)).expect("svg");
+    assert!(svg.contains(">no fitness distribution to show</text>"));
+}
+
+#[test]
+fn small_multiples_share_one_generation_axis() {
+    let panel = |title: &str, f: fn(u32) -> f64| LineChart {
+        title: title.to_owned(),
+        y_label: String::new(),
+        bands: Vec::new(),
+        lines: vec![Line {
+            label: "best".to_owned(),
+            color: CHART_BEST,
+            points: (0..20).map(|g| (g, f(g))).collect(),
+        }],
+        note: None,
+    };
+    let chart = StatsChart::Panels(PanelsChart {
+        title: "motion".to_owned(),
+        panels: vec![
+            panel("max tilt", |g| f64::from(g) * 3.0),
+            panel("turns", |_| 0.0),
+            panel("Froude number", |_| f64::NAN),
+        ],
+        note: None,
+    });
+    let svg = stats_chart_svg(&chart, (640, 720)).expect("svg");
+    assert_eq!(svg.matches("<g class=\"panel ").count(), 3);
+    assert_eq!(svg.matches(">generation</text>").count(), 1);
+    assert_eq!(
+        svg.matches("<polyline class=\"best\"").count(),
+        2,
+        "no line without values"
+    );
+    assert!(svg.contains(">no values</text>"));
+    assert!(svg.contains(">max tilt</text>") && svg.contains(">Froude number</text>"));
+    // x tick labels only under the last panel: "15" appears once.
+    assert_eq!(svg.matches(">15</text>").count(), 1);
+    stats_chart_png(&chart, (320, 360)).expect("png");
+    assert!(stats_chart_png(&chart, (10, 10)).is_err());
+    let none = StatsChart::Panels(PanelsChart::default());
+    assert!(
+        stats_chart_svg(&none, (640, 360))
+            .expect("svg")
+            .contains("no generations recorded yet")
+    );
 }
