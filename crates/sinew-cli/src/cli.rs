@@ -198,12 +198,27 @@ the root node's own track, and prints the loop error in metres. See
 docs/export.md.")]
     #[command(display_order = 4)]
     Export(Box<ExportArgs>),
-    /// Chart a run's best, mean and worst fitness per generation (SVG or PNG).
+    /// Chart a run's statistics (SVG or PNG): fitness, its histogram and percentiles, program length, motion.
     #[command(after_help = "Examples:
-  sinew plot 1 -o fitness.svg
+  sinew plot 1 -o fitness.svg                              # best, mean, worst (the default kind)
   sinew plot 3 --store runs.db -o fitness.png --size 960x540
+  sinew plot 3 --kind percentiles -o bands.svg             # 10-90% band, median, best, mean, worst
+  sinew plot 3 --kind histogram -o last.png                # the latest generation's fitness
+  sinew plot 3 --kind histogram --generation 0 -o first.png
+  sinew plot 3 --kind length -o length.svg                 # program length: mean, median, min-max
+  sinew plot 3 --kind measures --every 5 -o motion.png     # motion of every 5th generation's best
 
-The format is the output's extension. See docs/rendering.md.")]
+Kinds: fitness (best, mean and worst per generation), percentiles (the 10th to
+90th percentile band of the population's fitness, its median, and best, mean,
+worst), histogram (one generation's fitness on bins shared by the whole run,
+so generations compare like with like; --generation, default the latest),
+length (program length in op-codes: mean, median and the min-max band), and
+measures (max tilt, turns, airborne share, Froude number and cost of transport
+of each generation's best program, replayed as the run's task scores it;
+--every N replays every Nth generation and the last). Runs recorded by an
+older sinew have no per-individual fitness: their histogram, percentile and
+length charts say so. The format is the output's extension. See
+docs/rendering.md.")]
     #[command(display_order = 4)]
     Plot {
         /// The run's id (from `sinew runs list`).
@@ -214,9 +229,19 @@ The format is the output's extension. See docs/rendering.md.")]
         /// The chart to write: .svg or .png.
         #[arg(long, short = 'o', value_name = "OUT.svg|png")]
         output: PathBuf,
-        /// Chart size in pixels, WIDTHxHEIGHT, each 16 to 4096.
-        #[arg(long, default_value = "640x360", value_name = "WxH")]
-        size: String,
+        /// Which chart.
+        #[arg(long, default_value = "fitness", value_parser = ["fitness", "histogram", "percentiles", "length", "measures"])]
+        kind: String,
+        /// The generation of the histogram (--kind histogram); default: the latest.
+        #[arg(long, short = 'g', value_name = "G")]
+        generation: Option<u32>,
+        /// Replay every Nth generation's best and the last (--kind measures); default 1.
+        #[arg(long, value_name = "N")]
+        every: Option<u32>,
+        /// Chart size in pixels, WIDTHxHEIGHT, each 16 to 4096 (default 640x360; 640x720
+        /// for --kind measures).
+        #[arg(long, value_name = "WxH")]
+        size: Option<String>,
     },
 }
 

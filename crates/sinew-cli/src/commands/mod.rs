@@ -130,8 +130,19 @@ pub fn run(argv: Vec<OsString>, host: Option<&mut dyn EvolveHost>) -> CliResult 
             run_id,
             store,
             output,
+            kind,
+            generation,
+            every,
             size,
-        } => plot::run(&run_id, &store, &output, &size),
+        } => plot::run(&plot::PlotArgs {
+            run_id: &run_id,
+            store: &store,
+            output: &output,
+            kind: &kind,
+            generation,
+            every,
+            size: size.as_deref(),
+        }),
     }
 }
 
