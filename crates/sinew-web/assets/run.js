@@ -3,6 +3,7 @@
 import { ago, api, badge, banner, el, fill, num, runIdFromPath, watchChanges } from "./common.js";
 import { FitnessChart } from "./chart.js";
 import { Scene } from "./scene.js";
+import { RunStatistics } from "./stats.js";
 
 const runId = runIdFromPath();
 const $ = (id) => document.getElementById(id);
@@ -46,6 +47,22 @@ const chart = new FitnessChart($("chart"), $("tip"), (g) => {
   chooseGeneration(g);
 });
 
+const statistics = new RunStatistics(runId, {
+  percentiles: $("chart-percentiles"),
+  histogram: $("chart-histogram"),
+  scrubber: $("histogram-generation"),
+  histogramLabel: $("histogram-label"),
+  histogramReadout: $("histogram-readout"),
+  length: $("chart-length"),
+  measuresChart: $("chart-measures"),
+  measureKind: $("measures-kind"),
+  measuresTable: $("measures-table"),
+  measuresMeta: $("measures-meta"),
+  measuresError: $("measures-error"),
+  note: $("stats-note"),
+  error: $("stats-error"),
+});
+
 let detail = null;
 let history = [];
 let creature = null;
@@ -82,6 +99,7 @@ async function refresh() {
   ui.distanceLabel.textContent = detail.task === "jump" ? "distance moved" : "distance walked";
   renderSettings();
   chart.setHistory(history);
+  statistics.refresh();
   renderGenerations();
   if (!creature) {
     try {

@@ -35,11 +35,11 @@ type OneId = Result<Path<String>, PathRejection>;
 /// A path with a run id and a generation.
 type TwoIds = Result<Path<(String, String)>, PathRejection>;
 
-fn path_error(e: &PathRejection) -> ApiError {
+pub(crate) fn path_error(e: &PathRejection) -> ApiError {
     ApiError::bad_request(format!("malformed path: {}", e.body_text()))
 }
 
-fn query_error(e: &QueryRejection, example: &str) -> ApiError {
+pub(crate) fn query_error(e: &QueryRejection, example: &str) -> ApiError {
     ApiError::bad_request(format!(
         "malformed query parameters: {}; for example `{example}`",
         e.body_text()
@@ -634,7 +634,7 @@ fn file_stem(name: &str) -> String {
 }
 
 /// A JSON response that is never cached (the store changes under it).
-fn json<T: Serialize>(value: &T) -> Response {
+pub(crate) fn json<T: Serialize>(value: &T) -> Response {
     let mut response = Json(value).into_response();
     crate::assets::no_store(&mut response);
     response

@@ -55,6 +55,11 @@ const ASSETS: &[Asset] = &[
         body: include_bytes!("../assets/runs.js"),
     },
     Asset {
+        name: "stats.js",
+        content_type: "text/javascript; charset=utf-8",
+        body: include_bytes!("../assets/stats.js"),
+    },
+    Asset {
         name: "run.js",
         content_type: "text/javascript; charset=utf-8",
         body: include_bytes!("../assets/run.js"),

@@ -4,6 +4,9 @@
 //! - [`serve`]: run the app until Ctrl-C, on a runtime of its own (what `sinew serve` calls);
 //!   [`Server`] to bind, announce and run it step by step (e.g. on port 0 in tests).
 //! - [`router`]: the whole app as an [`axum::Router`], to drive without a socket.
+//! - The run page's statistics (percentile bands, a histogram per generation, program length,
+//!   the motion measures of each generation's best) come from sinew-evolve's statistics, the
+//!   ones `sinew plot` draws.
 //! - The JSON API is documented in `docs/web.md`; replays are computed by sinew-core's
 //!   deterministic [`Playback`](sinew_core::Playback) ([`replay()`]), so the browser draws
 //!   exactly the states `sinew run` computes.
@@ -28,6 +31,7 @@ mod error;
 mod replay;
 mod server;
 mod state;
+mod stats;
 
 use axum::Router;
 
@@ -45,6 +49,7 @@ pub fn router(state: AppState) -> Router {
     Router::new()
         .merge(assets::routes())
         .merge(api::routes())
+        .merge(stats::routes())
         .fallback(assets::fallback)
         .method_not_allowed_fallback(assets::method_not_allowed)
         .layer(axum::middleware::from_fn_with_state(
