@@ -3,7 +3,9 @@
 //
 // It evolves a small run with the real binary, serves it on 127.0.0.1 with a free port, and
 // checks as a person would: the runs page lists the run and picks up a second run live, the
-// run page draws its fitness chart, the replay plays (the canvas changes), the creature page
+// run page draws its fitness chart and its statistics (percentile bands, a histogram whose
+// scrubber picks the generation, program length, the motion of each generation's best), the
+// replay plays (the canvas changes), the creature page
 // draws the body, the downloads answer, and no page logs a console error or throws.
 // Screenshots go to target/browser/. Run with scripts/browser-test.
 
@@ -91,23 +93,32 @@ function stop(child) {
   });
 }
 
-/** Pixels of a canvas: how many are drawn (not transparent, not white), how many are green-ish, a checksum. */
-async function canvasStats(page, selector) {
-  return page.$eval(selector, (canvas) => {
-    const { width, height } = canvas;
-    const data = canvas.getContext("2d").getImageData(0, 0, width, height).data;
-    let drawn = 0;
-    let green = 0;
-    let sum = 0;
-    for (let i = 0; i < data.length; i += 4) {
-      const [r, g, b, a] = [data[i], data[i + 1], data[i + 2], data[i + 3]];
-      if (a > 0 && !(r > 245 && g > 245 && b > 245)) drawn += 1;
-      // The best line, #16a34a.
-      if (a > 200 && Math.abs(r - 22) < 30 && Math.abs(g - 163) < 30 && Math.abs(b - 74) < 30) green += 1;
-      sum = (sum * 31 + r * 3 + g * 5 + b * 7 + a) % 2147483647;
-    }
-    return { width, height, drawn, green, sum };
-  });
+/**
+ * Pixels of a canvas: how many are drawn (not transparent, not white), how many are green-ish,
+ * how many are close to the colour `rgb` (if given), a checksum.
+ */
+async function canvasStats(page, selector, rgb = null) {
+  return page.$eval(
+    selector,
+    (canvas, rgb) => {
+      const { width, height } = canvas;
+      const data = canvas.getContext("2d").getImageData(0, 0, width, height).data;
+      let drawn = 0;
+      let green = 0;
+      let match = 0;
+      let sum = 0;
+      for (let i = 0; i < data.length; i += 4) {
+        const [r, g, b, a] = [data[i], data[i + 1], data[i + 2], data[i + 3]];
+        if (a > 0 && !(r > 245 && g > 245 && b > 245)) drawn += 1;
+        // The best line, #16a34a.
+        if (a > 200 && Math.abs(r - 22) < 30 && Math.abs(g - 163) < 30 && Math.abs(b - 74) < 30) green += 1;
+        if (rgb && a > 200 && Math.abs(r - rgb[0]) < 8 && Math.abs(g - rgb[1]) < 8 && Math.abs(b - rgb[2]) < 8) match += 1;
+        sum = (sum * 31 + r * 3 + g * 5 + b * 7 + a) % 2147483647;
+      }
+      return { width, height, drawn, green, match, sum };
+    },
+    rgb,
+  );
 }
 
 test("sinew serve in a real browser", { timeout: 180000 }, async (t) => {
@@ -174,6 +185,60 @@ test("sinew serve in a real browser", { timeout: 180000 }, async (t) => {
       assert.ok(chart.green > 50, `chart has ${chart.green} pixels of the best line`);
       const settings = await page.locator("#ga-settings").innerText();
       assert.match(settings, /population size\s+8/);
+    });
+
+    await t.test("the run page draws the statistics: percentiles, histogram, length, measures", async () => {
+      // The measures are replayed on the server: their table fills last.
+      await page.locator("#measures-table tbody tr").nth(2).waitFor({ state: "attached", timeout: 15000 });
+      for (const id of ["#chart-percentiles", "#chart-histogram", "#chart-length", "#chart-measures"]) {
+        const stats = await canvasStats(page, id);
+        assert.ok(stats.width > 100 && stats.height > 100, `${id}: ${JSON.stringify(stats)}`);
+        assert.ok(stats.drawn > 1000, `${id} has ${stats.drawn} drawn pixels`);
+      }
+      // The 10-90 % band (#e5d8fb) and the best line are in the percentile chart.
+      const band = await canvasStats(page, "#chart-percentiles", [0xe5, 0xd8, 0xfb]);
+      assert.ok(band.match > 100, `the percentile band has ${band.match} pixels`);
+      assert.ok(band.green > 20, `the percentile chart has ${band.green} pixels of the best line`);
+      // Bars of the histogram (#2f6fd6).
+      const bars = await canvasStats(page, "#chart-histogram", [0x2f, 0x6f, 0xd6]);
+      assert.ok(bars.match > 200, `the histogram has ${bars.match} bar pixels`);
+
+      // The histogram shows the latest generation; the scrubber picks another.
+      const scrubber = page.locator("#histogram-generation");
+      assert.equal(await scrubber.getAttribute("max"), "2");
+      assert.equal(await scrubber.inputValue(), "2");
+      assert.equal(await page.locator("#histogram-label").innerText(), "generation 2");
+      assert.equal(await page.locator("#chart-histogram").getAttribute("data-generation"), "2");
+      const readoutBefore = await page.locator("#histogram-readout").innerText();
+      assert.match(readoutBefore, /^8 individuals · p10 -?\d+\.\d{3} · median/);
+      const before = await canvasStats(page, "#chart-histogram");
+      await page.$eval("#histogram-generation", (input) => {
+        input.value = "0";
+        input.dispatchEvent(new Event("input", { bubbles: true }));
+      });
+      assert.equal(await page.locator("#histogram-label").innerText(), "generation 0");
+      assert.equal(await page.locator("#chart-histogram").getAttribute("data-generation"), "0");
+      const after = await canvasStats(page, "#chart-histogram");
+      const readoutAfter = await page.locator("#histogram-readout").innerText();
+      assert.ok(after.sum !== before.sum || readoutAfter !== readoutBefore, "the histogram did not change with the generation");
+
+      // The motion measures of each generation's best, newest first.
+      const table = page.locator("#measures-table");
+      const head = await table.locator("thead").textContent();
+      for (const label of ["gen", "fitness", "max tilt", "turns", "airborne share", "Froude", "cost of transport"]) {
+        assert.ok(head.includes(label), `the measures table has a ${label} column: ${head}`);
+      }
+      assert.equal(await table.locator("tbody tr").count(), 3);
+      assert.equal(await table.locator("tbody tr").first().getAttribute("data-generation"), "2");
+      assert.match(await table.locator("tbody tr").first().innerText(), /\d+\.\d{4} m/);
+      assert.match(await page.locator("#measures-meta").innerText(), /^3 replays of 1\.00 s \(every generation\)$/);
+      // Another measure in the chart.
+      const tilt = await canvasStats(page, "#chart-measures");
+      await page.locator("#measures-kind").selectOption("airborne_share");
+      const airborne = await canvasStats(page, "#chart-measures");
+      assert.notEqual(airborne.sum, tilt.sum, "the measures chart did not change with the measure");
+      assert.ok(await page.locator("#stats-note").isHidden(), "no note: every generation recorded its population");
+      await page.locator("#stats-card").screenshot({ path: join(out, "stats.png") });
     });
 
     await t.test("the replay plays: the canvas changes and the listing follows", async () => {
