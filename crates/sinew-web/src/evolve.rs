@@ -264,17 +264,14 @@ async fn start(
     .await?;
     let (creature_text, settings) = settings;
     let planned = settings.ga.termination.max_generations.map(|g| g + 1);
-    let job = state
-        .jobs()
-        .submit(
-            Work::Start {
-                creature_text,
-                settings: Box::new(settings),
-            },
-            name,
-            planned,
-        )
-        .map_err(ApiError::unavailable)?;
+    let job = state.jobs().submit(
+        Work::Start {
+            creature_text,
+            settings: Box::new(settings),
+        },
+        name,
+        planned,
+    )?;
     Ok((StatusCode::ACCEPTED, json(&job)).into_response())
 }
 
@@ -344,7 +341,6 @@ async fn resume(
         .and_then(|s| s.ga.termination.max_generations.map(|g| g + 1));
     let job = state
         .jobs()
-        .submit(Work::Resume(run_id), detail.summary.creature_name, planned)
-        .map_err(ApiError::unavailable)?;
+        .submit(Work::Resume(run_id), detail.summary.creature_name, planned)?;
     Ok((StatusCode::ACCEPTED, json(&job)).into_response())
 }

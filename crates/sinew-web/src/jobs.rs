@@ -19,6 +19,12 @@ use serde::Serialize;
 use sinew_evolve::{EvolveSettings, GenerationReport, Observer};
 use sinew_store::{RunId, Store};
 
+/// Most jobs waiting in the queue at once: 64. One more is refused (503) until one starts.
+pub(crate) const MAX_QUEUED: usize = 64;
+/// Most ended jobs the server remembers (for `GET /api/jobs`): 500; older ones are forgotten
+/// (their runs stay in the store).
+const MAX_REMEMBERED: usize = 500;
+
 /// How far a job has come.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -131,14 +137,40 @@ impl Jobs {
     /// Queues `work` and returns the job as it stands.
     ///
     /// # Errors
-    /// The OS refused the worker thread.
+    /// 503 when [`MAX_QUEUED`] jobs wait already, or the OS refused the worker thread.
     pub(crate) fn submit(
         &self,
         work: Work,
         creature: String,
         planned: Option<u32>,
-    ) -> Result<JobJson, String> {
+    ) -> Result<JobJson, crate::error::ApiError> {
         let mut queue = self.lock();
+        let waiting = queue
+            .jobs
+            .iter()
+            .filter(|j| j.view.state == JobState::Queued)
+            .count();
+        if waiting >= MAX_QUEUED {
+            return Err(crate::error::ApiError::unavailable(format!(
+                "{waiting} runs are waiting already, the most this server queues; start this \
+                 one when one of them has started, or stop some"
+            )));
+        }
+        // Forget the oldest ended jobs beyond the memory's bound (their runs stay stored).
+        let ended = |j: &Job| {
+            matches!(
+                j.view.state,
+                JobState::Finished | JobState::Stopped | JobState::Failed
+            )
+        };
+        while queue.jobs.len() >= MAX_REMEMBERED {
+            match queue.jobs.iter().position(ended) {
+                Some(i) => {
+                    queue.jobs.remove(i);
+                }
+                None => break,
+            }
+        }
         let id = queue.next_id;
         queue.next_id += 1;
         let view = JobJson {
@@ -171,7 +203,11 @@ impl Jobs {
             std::thread::Builder::new()
                 .name("sinew-evolve".to_owned())
                 .spawn(move || jobs.work())
-                .map_err(|e| format!("could not start the evolution thread: {e}"))?;
+                .map_err(|e| {
+                    crate::error::ApiError::unavailable(format!(
+                        "could not start the evolution thread: {e}"
+                    ))
+                })?;
             queue.worker = true;
         }
         self.shared.1.notify_all();

@@ -410,3 +410,31 @@ fn a_run_that_cannot_open_its_store_fails_and_leaves_the_file_alone() {
         "not a store\n"
     );
 }
+
+#[test]
+fn the_queue_is_bounded() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let addr = server(dir.path(), true);
+    let long = json!({"creature": {"example": "inchworm"},
+                      "options": {"population": 60, "generations": 100000, "seconds": 5}});
+    let mut ids = Vec::new();
+    let mut refused = None;
+    for _ in 0..80 {
+        let reply = post(addr, "/api/jobs", &long);
+        if reply.status == 202 {
+            ids.push(reply.json()["id"].as_u64().expect("id"));
+        } else {
+            refused = Some(reply);
+            break;
+        }
+    }
+    let refused = refused.expect("the queue filled up");
+    assert!(refused.expect_error(503).contains("waiting already"));
+    // One is running and 64 wait: 65 accepted.
+    assert_eq!(ids.len(), 65);
+    for id in ids.iter().rev() {
+        post(addr, &format!("/api/jobs/{id}/stop"), &json!({}));
+    }
+    let first = wait_for(addr, ids[0], &["stopped", "finished", "failed"]);
+    assert_eq!(first["state"], "stopped", "{first}");
+}
