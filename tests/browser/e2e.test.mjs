@@ -11,28 +11,12 @@
 
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { spawn, execFileSync } from "node:child_process";
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
-import { tmpdir } from "node:os";
-import { dirname, join, resolve } from "node:path";
-import { fileURLToPath } from "node:url";
-import { chromium } from "playwright-core";
+import { execFileSync } from "node:child_process";
+import { existsSync, mkdirSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { join } from "node:path";
+import { chromiumPath, launch, out, root, serve as serveStore, sinew, stop } from "./support.mjs";
 
-const root = resolve(dirname(fileURLToPath(import.meta.url)), "..", "..");
-const sinew = process.env.SINEW_BIN || join(root, "target", "debug", "sinew");
-const out = join(root, "target", "browser");
 const store = join(out, "e2e.db");
-const chromiumPath = process.env.CHROMIUM || "/usr/bin/chromium";
-const CHROMIUM_ARGS = [
-  "--headless",
-  "--no-sandbox",
-  "--disable-gpu",
-  "--disable-background-networking",
-  "--disable-component-update",
-  "--disable-quic",
-  "--no-first-run",
-  "--disable-sync",
-];
 
 /** `sinew evolve` of the example inchworm into the test store (a few tenths of a second). */
 function evolve(seed) {
@@ -52,46 +36,8 @@ function evolve(seed) {
   );
 }
 
-/** Starts `sinew serve --port 0` and resolves with its URL, read from its first line. */
-function serve() {
-  const child = spawn(sinew, ["serve", "--store", store, "--port", "0"], {
-    cwd: root,
-    stdio: ["ignore", "pipe", "pipe"],
-  });
-  let stderr = "";
-  const url = new Promise((resolveUrl, reject) => {
-    const timer = setTimeout(() => reject(new Error(`sinew serve printed no URL:\n${stderr}`)), 30000);
-    child.stderr.on("data", (chunk) => {
-      stderr += chunk;
-      const match = /^serving (http:\/\/127\.0\.0\.1:\d+) \(local only\)$/m.exec(stderr);
-      if (match) {
-        clearTimeout(timer);
-        resolveUrl(match[1]);
-      }
-    });
-    child.on("exit", (code) => {
-      clearTimeout(timer);
-      reject(new Error(`sinew serve exited with ${code}:\n${stderr}`));
-    });
-  });
-  return { child, url, log: () => stderr };
-}
-
-/** Stops the server with SIGTERM and resolves with its exit code. */
-function stop(child) {
-  return new Promise((resolveCode) => {
-    if (child.exitCode !== null) {
-      resolveCode(child.exitCode);
-      return;
-    }
-    const timer = setTimeout(() => child.kill("SIGKILL"), 10000);
-    child.once("exit", (code, signal) => {
-      clearTimeout(timer);
-      resolveCode(code === null ? signal : code);
-    });
-    child.kill("SIGTERM");
-  });
-}
+/** Starts `sinew serve` on the test store. */
+const serve = () => serveStore(store);
 
 /**
  * Pixels of a canvas: how many are drawn (not transparent, not white), how many are green-ish,
@@ -130,13 +76,7 @@ test("sinew serve in a real browser", { timeout: 180000 }, async (t) => {
 
   const server = serve();
   const base = await server.url;
-  const profile = mkdtempSync(join(tmpdir(), "sinew-chromium-"));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: chromiumPath,
-    headless: true,
-    args: CHROMIUM_ARGS,
-    viewport: { width: 1400, height: 1000 },
-  });
+  const { context, profile } = await launch({ viewport: { width: 1400, height: 1000 } });
   const problems = [];
   const page = context.pages()[0] || (await context.newPage());
   page.on("console", (message) => {
