@@ -218,7 +218,7 @@ fn stopping_the_server_interrupts_its_run_which_resumes_to_the_same_end() {
         .expect("run");
     assert_eq!(detail.summary.status, sinew_store::RunStatus::Interrupted);
     let done = detail.summary.generations_done;
-    assert!(done >= 2 && done < 300, "stopped mid-run at {done}");
+    assert!((2..300).contains(&done), "stopped mid-run at {done}");
     // `sinew evolve --resume` continues it; the CLI sees the browser's run.
     let out = Command::new(env!("CARGO_BIN_EXE_sinew"))
         .args(["evolve", "--resume", &run.to_string(), "--quiet", "--store"])

@@ -179,8 +179,7 @@ fn settings_for(
     options: &SettingsOptions,
     terrains: &[String],
 ) -> Result<EvolveSettings, ApiError> {
-    let mut s = EvolveSettings::default();
-    s.terrains = terrains
+    let terrains = terrains
         .iter()
         .map(|name| {
             if name == "flat" {
@@ -205,6 +204,10 @@ fn settings_for(
                 })
         })
         .collect::<Result<_, _>>()?;
+    let mut s = EvolveSettings {
+        terrains,
+        ..EvolveSettings::default()
+    };
     options.apply(&mut s).map_err(|e| option_error(&e))?;
     Ok(s)
 }
