@@ -326,6 +326,34 @@ mod tests {
     use super::*;
 
     #[test]
+    fn stored_settings_read_back_to_the_same_bits() {
+        // A run resumes from the settings it stored as JSON: every float must come back exact
+        // (serde_json's `float_roundtrip`; its default parser may be one ulp off).
+        let mut rng_state: u64 = 0x2545_f491_4f6c_dd1d;
+        for _ in 0..2000 {
+            rng_state ^= rng_state << 13;
+            rng_state ^= rng_state >> 7;
+            rng_state ^= rng_state << 17;
+            let awkward = f64::from_bits(rng_state >> 12 | 0x3fe0_0000_0000_0000) - 0.5;
+            let mut s = EvolveSettings::default();
+            s.ga.crossover_rate = awkward;
+            s.ga.nothing_ratio = awkward / 3.0;
+            s.effort = Some(awkward * 1e-7);
+            let back: EvolveSettings =
+                serde_json::from_str(&serde_json::to_string(&s).expect("writes")).expect("reads");
+            assert_eq!(
+                back.ga.crossover_rate.to_bits(),
+                s.ga.crossover_rate.to_bits()
+            );
+            assert_eq!(
+                back.ga.nothing_ratio.to_bits(),
+                s.ga.nothing_ratio.to_bits()
+            );
+            assert_eq!(back.effort.map(f64::to_bits), s.effort.map(f64::to_bits));
+        }
+    }
+
+    #[test]
     fn defaults_are_valid() {
         let s = EvolveSettings::default();
         s.validate().expect("defaults validate");

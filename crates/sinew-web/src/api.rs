@@ -7,7 +7,7 @@ use axum::response::{IntoResponse, Response};
 use axum::routing::get;
 use axum::{Json, Router};
 use serde::{Deserialize, Serialize};
-use sinew_core::{Creature, OpcodeTable, Program, Task, TaskKind};
+use sinew_core::{Creature, OpcodeTable, Program, Task};
 use sinew_evolve::{EvolveSettings, HistoryEntry, best_generation};
 use sinew_store::{GenerationRecord, RunDetail, RunId, RunSummary, Store};
 
@@ -595,22 +595,10 @@ fn program_of(detail: &RunDetail, record: &GenerationRecord) -> Result<Program, 
     })
 }
 
-/// The run's task with its evaluation time and scoring, from its recorded settings (or its task name).
-fn task_of(detail: &RunDetail) -> Result<Box<dyn Task>, ApiError> {
-    if let Some(settings) = settings_of(detail) {
-        return Ok(settings.build_task());
-    }
-    detail
-        .summary
-        .task
-        .parse::<TaskKind>()
-        .map(|kind| kind.build(None))
-        .map_err(|_| {
-            ApiError::internal(format!(
-                "run {} has the task `{}`, which this sinew does not know",
-                detail.summary.run_id, detail.summary.task
-            ))
-        })
+/// The run's task with its evaluation time and scoring, from its recorded settings (or its task
+/// name): [`sinew_evolve::stored_task`], the one home of that rule.
+pub(crate) fn task_of(detail: &RunDetail) -> Result<Box<dyn Task>, ApiError> {
+    sinew_evolve::stored_task(detail).map_err(|e| ApiError::internal(e.to_string()))
 }
 
 /// A creature name reduced to characters safe in a file name.
