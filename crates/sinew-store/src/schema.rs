@@ -138,22 +138,18 @@ pub(crate) fn inspect_file(path: &Path) -> Result<FileKind, StoreError> {
     if meta.len() == 0 {
         return Ok(FileKind::Empty);
     }
-    let mut head = [0_u8; 16];
-    let mut file = File::open(path).map_err(io)?;
-    let mut filled = 0;
-    while filled < head.len() {
-        match file.read(&mut head[filled..]) {
-            Ok(0) => break,
-            Ok(n) => filled += n,
-            Err(e) if e.kind() == ErrorKind::Interrupted => {}
-            Err(e) => return Err(io(e)),
-        }
-    }
-    if filled == 0 {
+    // The first 16 bytes, or all there are (read_to_end retries interrupted reads).
+    let mut head = Vec::with_capacity(SQLITE_HEADER.len());
+    File::open(path)
+        .map_err(io)?
+        .take(SQLITE_HEADER.len() as u64)
+        .read_to_end(&mut head)
+        .map_err(io)?;
+    if head.is_empty() {
         // The file was emptied between the metadata and the read.
         return Ok(FileKind::Empty);
     }
-    if filled < head.len() || &head != SQLITE_HEADER {
+    if head.as_slice() != SQLITE_HEADER.as_slice() {
         return Err(not_a_store(
             "it does not begin with the SQLite database header",
         ));

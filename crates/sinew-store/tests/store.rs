@@ -799,6 +799,17 @@ fn unknown_runs_and_generations_are_reported() -> TestResult {
         Err(StoreError::UnknownGeneration { available, .. }) => assert_eq!(available, None),
         other => panic!("expected UnknownGeneration, got {other:?}"),
     }
+    record_n(&mut store, run, 1)?;
+    match store.generation(run, 5) {
+        Err(e @ StoreError::UnknownGeneration { .. }) => {
+            let message = e.to_string();
+            assert!(
+                message.contains("only generation 0 is recorded"),
+                "{message}"
+            );
+        }
+        other => panic!("expected UnknownGeneration, got {other:?}"),
+    }
     record_n(&mut store, run, 4)?;
     match store.generation(run, 7) {
         Err(e @ StoreError::UnknownGeneration { .. }) => {
@@ -1089,5 +1100,25 @@ fn a_killed_process_loses_at_most_the_generation_in_flight() -> TestResult {
     // Resuming re-records the lost generation.
     store.record_generation(run, &record(5), &checkpoint(5))?;
     assert_eq!(store.history(run)?.len(), 6);
+    Ok(())
+}
+
+#[test]
+fn a_path_through_a_file_is_an_io_error_not_a_missing_store() -> TestResult {
+    // `file.txt/runs.db`: the parent is a file, so the store can neither exist nor be made.
+    let dir = TempDir::new()?;
+    let file = dir.path().join("file.txt");
+    std::fs::write(&file, "not a folder")?;
+    let path = file.join("runs.db");
+    for result in [
+        Store::open_read_only(&path).map(|_| ()),
+        Store::open(&path).map(|_| ()),
+    ] {
+        match result {
+            Err(StoreError::Io { .. }) => {}
+            other => panic!("expected an I/O error, got {other:?}"),
+        }
+    }
+    assert_eq!(std::fs::read_to_string(&file)?, "not a folder");
     Ok(())
 }
