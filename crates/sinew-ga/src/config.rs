@@ -319,6 +319,24 @@ mod tests {
 
     use super::*;
 
+    #[test]
+    fn kinds_are_named_as_they_are_read() {
+        for kind in [ScalingKind::Linear, ScalingKind::None] {
+            assert_eq!(kind.to_string(), kind.name());
+            assert_eq!(kind.name().parse::<ScalingKind>().ok(), Some(kind));
+        }
+        assert_eq!(ScalingKind::Linear.name(), "linear");
+        assert_eq!(ScalingKind::None.name(), "none");
+        for kind in [
+            SelectionKind::Roulette,
+            SelectionKind::Tournament,
+            SelectionKind::Rank,
+        ] {
+            assert_eq!(kind.to_string(), kind.name());
+            assert_eq!(kind.name().parse::<SelectionKind>().ok(), Some(kind));
+        }
+    }
+
     fn field_of(err: &GaConfigError) -> &'static str {
         match err {
             GaConfigError::OutOfRange { field, .. } => field,
