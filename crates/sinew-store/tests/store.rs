@@ -1122,3 +1122,20 @@ fn a_path_through_a_file_is_an_io_error_not_a_missing_store() -> TestResult {
     assert_eq!(std::fs::read_to_string(&file)?, "not a folder");
     Ok(())
 }
+
+#[test]
+fn equal_fitness_values_are_sorted_too() -> TestResult {
+    // Many individuals of a generation often score the same; ties are in order.
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("ties", 1))?;
+    let mut r = record(0);
+    r.distribution = Some(Distribution {
+        fitness: vec![-1.0, 0.5, 0.5, 0.5, 2.0],
+        unstable: 0,
+        lengths: vec![3, 3, 4, 9, 9],
+    });
+    store.record_generation(run, &r, &checkpoint(0))?;
+    assert_eq!(store.generation(run, 0)?, r);
+    Ok(())
+}
