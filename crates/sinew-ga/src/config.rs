@@ -320,6 +320,21 @@ mod tests {
     use super::*;
 
     #[test]
+    fn initial_lengths_may_touch_their_bounds() {
+        // Every boundary is inclusive: a fixed initial length, and initial lengths equal to
+        // the overall bounds, are valid.
+        let mut c = GaConfig::default();
+        c.initial_min_length = 10;
+        c.initial_max_length = 10;
+        assert!(c.validate().is_ok());
+        c.min_length = 10;
+        c.max_length = 10;
+        assert!(c.validate().is_ok());
+        c.initial_max_length = 11;
+        assert!(c.validate().is_err());
+    }
+
+    #[test]
     fn kinds_are_named_as_they_are_read() {
         for kind in [ScalingKind::Linear, ScalingKind::None] {
             assert_eq!(kind.to_string(), kind.name());
