@@ -125,4 +125,18 @@ mod tests {
         assert_eq!(rng.state(), before.state(), "no draws when in bounds");
         assert!(b.contains(4) && !b.contains(2) && !b.contains(6));
     }
+
+    #[test]
+    fn lengths_on_a_bound_are_not_repaired() {
+        let b = LengthBounds::new(3, 5).unwrap();
+        let mut rng = SinewRng::from_seed(1);
+        for genes in [vec![1u32, 2, 3], vec![1u32, 2, 3, 4, 5]] {
+            let mut g = genes.clone();
+            assert!(
+                !b.repair(&mut g, &counter, &mut rng),
+                "{genes:?} is in bounds"
+            );
+            assert_eq!(g, genes);
+        }
+    }
 }
