@@ -1007,15 +1007,17 @@ fn two_writers_and_a_reader_share_one_store() -> TestResult {
             }
             Ok(reads)
         });
+        // Every writer is joined and the reader told to stop before any error is returned:
+        // the scope joins the reader, so returning early would wait for it forever.
+        let joined: Vec<_> = writers.into_iter().map(|w| w.join()).collect();
+        done.store(true, Ordering::SeqCst);
         let mut runs = Vec::new();
-        for w in writers {
+        for w in joined {
             runs.push(
-                w.join()
-                    .map_err(|_| "a writer panicked".to_owned())?
+                w.map_err(|_| "a writer panicked".to_owned())?
                     .map_err(|e| e.to_string())?,
             );
         }
-        done.store(true, Ordering::SeqCst);
         let reads = polling
             .join()
             .map_err(|_| "the reader panicked".to_owned())?
