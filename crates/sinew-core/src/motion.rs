@@ -365,6 +365,39 @@ mod tests {
     }
 
     #[test]
+    fn the_largest_tilt_is_kept_when_the_body_rights_itself() {
+        let creature = body();
+        let sim = Simulation::new(&creature);
+        let c0 = sim.center_of_mass();
+        for (peak, end) in [(40.0, 10.0), (-75.0, -5.0), (120.0, -30.0), (15.0, 0.0)] {
+            let mut tracker = MotionTracker::new(&creature, &sim);
+            // Out to the peak in 40 steps, then back to the end in 60 while the body folds to a
+            // fifth of its size (the measure must not mistake a smaller body for a tilt).
+            let out = (1..=40).map(|k| (f64::from(k) / 40.0 * peak, 1.0));
+            let back = (1..=60).map(|k| {
+                let f = f64::from(k) / 60.0;
+                (peak + (end - peak) * f, 1.0 - 0.8 * f)
+            });
+            for (degrees, scale) in out.chain(back) {
+                let posed: Vec<Vec2> = turned(&creature, f64::to_radians(degrees), Vec2::ZERO)
+                    .into_iter()
+                    .map(|p| c0 + (p - c0) * scale)
+                    .collect();
+                tracker.track_rotation(&posed);
+            }
+            let (max, now) = (
+                tracker.max_tilt().to_degrees(),
+                tracker.rotation().to_degrees(),
+            );
+            assert!(
+                (max - f64::abs(peak)).abs() < 1e-9,
+                "peak {peak}: max tilt {max}"
+            );
+            assert!((now - end).abs() < 1e-9, "end {end}: rotation {now}");
+        }
+    }
+
+    #[test]
     fn a_cartwheel_is_one_turn_and_back_again_is_none() {
         let creature = body();
         let sim = Simulation::new(&creature);
