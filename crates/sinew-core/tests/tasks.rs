@@ -124,3 +124,19 @@ fn task_names_round_trip() {
     let e = "swim".parse::<TaskKind>().expect_err("unknown");
     assert!(e.to_string().contains("walk, jump, climb"));
 }
+
+#[test]
+fn each_task_has_its_documented_default_gate() {
+    // docs/evolution.md: the upright gate is 60° for walk and jump and off for climb.
+    use sinew_core::{DEFAULT_MAX_TILT_DEG, Limit, TaskKind};
+    for (kind, gate) in [
+        (TaskKind::Walk, Some(DEFAULT_MAX_TILT_DEG)),
+        (TaskKind::Jump, Some(DEFAULT_MAX_TILT_DEG)),
+        (TaskKind::Climb, None),
+    ] {
+        assert_eq!(kind.build(None).tilt_gate(), gate, "{kind:?}");
+        let expected = gate.map_or(Limit::Off, Limit::At);
+        assert_eq!(kind.default_scoring().max_tilt, expected, "{kind:?}");
+    }
+    assert_eq!(DEFAULT_MAX_TILT_DEG, 60.0);
+}
