@@ -323,9 +323,11 @@ mod tests {
     fn initial_lengths_may_touch_their_bounds() {
         // Every boundary is inclusive: a fixed initial length, and initial lengths equal to
         // the overall bounds, are valid.
-        let mut c = GaConfig::default();
-        c.initial_min_length = 10;
-        c.initial_max_length = 10;
+        let mut c = GaConfig {
+            initial_min_length: 10,
+            initial_max_length: 10,
+            ..GaConfig::default()
+        };
         assert!(c.validate().is_ok());
         c.min_length = 10;
         c.max_length = 10;
