@@ -204,6 +204,16 @@ mod tests {
     }
 
     #[test]
+    fn an_evolution_reports_its_config_and_a_full_population() {
+        let evo: Evolution<Vec<u32>, _> =
+            Evolution::new(config(), sampler(), SinewRng::from_seed(1)).unwrap();
+        assert_eq!(evo.config(), &config());
+        assert_eq!(evo.population().len(), 12);
+        assert!(!evo.population().is_empty());
+        assert!(Population::<Vec<u32>>::new(Vec::new(), 0).is_empty());
+    }
+
+    #[test]
     fn runs_max_generations_plus_one_evaluations() {
         let mut evo = Evolution::new(config(), sampler(), SinewRng::from_seed(1)).unwrap();
         let mut generations = Vec::new();

@@ -142,6 +142,25 @@ mod tests {
     }
 
     #[test]
+    fn a_quotient_a_hair_above_an_integer_is_that_integer() {
+        // 21 / (1 - 0.3) is 30.000000000000004 and 1 / (1 - 0.9) is 10.000000000000002 in
+        // binary: the range is [0, 30) and [0, 10), not one wider.
+        assert_eq!(OpcodeSampler::new(21, 0.3).unwrap().bound(), 30);
+        assert_eq!(OpcodeSampler::new(1, 0.9).unwrap().bound(), 10);
+        // The tolerance grows with the quotient: 2513 / 0.7 is 3590.0000000000005.
+        assert_eq!(OpcodeSampler::new(2513, 0.3).unwrap().bound(), 3590);
+        assert_eq!(OpcodeSampler::new(1000, 0.9).unwrap().bound(), 10000);
+    }
+
+    #[test]
+    fn a_sampler_reports_what_it_was_made_with() {
+        let s = OpcodeSampler::new(12, 0.25).unwrap();
+        assert_eq!(s.valid(), 12);
+        assert_eq!(s.nothing_ratio().to_bits(), 0.25f64.to_bits());
+        assert_eq!(OpcodeSampler::new(3, 0.0).unwrap().valid(), 3);
+    }
+
+    #[test]
     fn rejects_bad_ratio() {
         for bad in [1.0, 1.5, -0.1, f64::NAN, f64::INFINITY] {
             let err = OpcodeSampler::new(12, bad).unwrap_err();
