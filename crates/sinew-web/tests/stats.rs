@@ -7,7 +7,7 @@ mod support;
 use serde_json::Value;
 use sinew_core::{Creature, evaluate};
 use sinew_evolve::{EvolveSettings, percentile};
-use sinew_store::{Checkpoint, GenerationRecord, RunId, Store};
+use sinew_store::{RunId, Store};
 use support::{
     INCHWORM, create_run, distribution_for, filled_store, get, program_for, record, settings_json,
     start,
@@ -102,31 +102,7 @@ fn stats_are_the_recorded_populations_percentiles_histograms_and_lengths() {
 
 /// Records generation `g` of `run` without a distribution, as sinew did before schema version 2.
 fn record_without_distribution(store: &mut Store, run: RunId, g: u32) {
-    let best = 0.1 * f64::from(g + 1);
-    store
-        .record_generation(
-            run,
-            &GenerationRecord {
-                generation: g,
-                best,
-                mean: best / 2.0,
-                median: best / 3.0,
-                worst: -0.05,
-                std_dev: 0.01,
-                mean_length: 15.0,
-                diversity: 8,
-                evaluations: u64::from(8 * (g + 1)),
-                wall_seconds: 0.01,
-                best_fitness: best,
-                best_program_json: program_for(g).to_json(),
-                distribution: None,
-            },
-            &Checkpoint {
-                generation: g,
-                data: vec![1],
-            },
-        )
-        .expect("generation recorded");
+    support::record_with(store, run, g, &program_for(g).to_json(), None);
 }
 
 #[test]

@@ -73,6 +73,18 @@ pub fn distribution_for(g: u32) -> Distribution {
 
 /// Records generation `g` of `run` with `program_json` as its best program.
 pub fn record(store: &mut Store, run: RunId, g: u32, program_json: &str) {
+    record_with(store, run, g, program_json, Some(distribution_for(g)));
+}
+
+/// Records generation `g` of `run` with `program_json` as its best program and this
+/// population's `distribution` (`None`: as sinew did before schema version 2).
+pub fn record_with(
+    store: &mut Store,
+    run: RunId,
+    g: u32,
+    program_json: &str,
+    distribution: Option<Distribution>,
+) {
     let best = 0.1 * f64::from(g + 1);
     store
         .record_generation(
@@ -90,7 +102,7 @@ pub fn record(store: &mut Store, run: RunId, g: u32, program_json: &str) {
                 wall_seconds: 0.01,
                 best_fitness: best,
                 best_program_json: program_json.to_owned(),
-                distribution: Some(distribution_for(g)),
+                distribution,
             },
             &Checkpoint {
                 generation: g,
