@@ -1,6 +1,6 @@
 // The fitness chart: best (green), mean (blue) and worst (grey) per generation, on a canvas.
 
-import { COLORS, fitCanvas, niceStep, stepDecimals } from "./common.js";
+import { COLORS, drawAxes, fitCanvas, niceStep, stepDecimals } from "./common.js";
 
 const MARGIN = { top: 14, right: 18, bottom: 42, left: 64 };
 
@@ -129,24 +129,7 @@ export class FitnessChart {
       ctx.fillStyle = COLORS.muted;
       ctx.fillText(String(g), x, y0 + 8);
     }
-    // Axes.
-    ctx.strokeStyle = COLORS.axis;
-    ctx.beginPath();
-    ctx.moveTo(x0 + 0.5, y1);
-    ctx.lineTo(x0 + 0.5, y0 + 0.5);
-    ctx.lineTo(x1, y0 + 0.5);
-    ctx.stroke();
-    // Axis titles.
-    ctx.fillStyle = COLORS.muted;
-    ctx.textAlign = "center";
-    ctx.textBaseline = "bottom";
-    ctx.fillText("generation", (x0 + x1) / 2, height - 4);
-    ctx.save();
-    ctx.translate(14, (y0 + y1) / 2);
-    ctx.rotate(-Math.PI / 2);
-    ctx.textBaseline = "middle";
-    ctx.fillText("fitness (m)", 0, 0);
-    ctx.restore();
+    drawAxes(ctx, { left: x0, right: x1, top: y1, bottom: y0, height, xTitle: "generation", yTitle: "fitness (m)" });
 
     // Selected generation.
     if (this.selected !== null && this.selected >= g0 && this.selected <= g1) {

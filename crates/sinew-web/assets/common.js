@@ -245,3 +245,27 @@ export async function postJson(path, body) {
   }
   return data;
 }
+
+/**
+ * A chart's two axis lines (left and bottom of the plot area, pixels) and its two axis titles:
+ * `xTitle` centred under the plot (at `xTitleAt`, default the middle of left..right), `yTitle`
+ * turned up the left edge at `yTitleX`.
+ */
+export function drawAxes(ctx, { left, right, top, bottom, height, xTitle, yTitle, xTitleAt = (left + right) / 2, yTitleX = 14 }) {
+  ctx.strokeStyle = COLORS.axis;
+  ctx.beginPath();
+  ctx.moveTo(left + 0.5, top);
+  ctx.lineTo(left + 0.5, bottom + 0.5);
+  ctx.lineTo(right, bottom + 0.5);
+  ctx.stroke();
+  ctx.fillStyle = COLORS.muted;
+  ctx.textAlign = "center";
+  ctx.textBaseline = "bottom";
+  ctx.fillText(xTitle, xTitleAt, height - 4);
+  ctx.save();
+  ctx.translate(yTitleX, (top + bottom) / 2);
+  ctx.rotate(-Math.PI / 2);
+  ctx.textBaseline = "middle";
+  ctx.fillText(yTitle, 0, 0);
+  ctx.restore();
+}

@@ -3,7 +3,7 @@
 // The numbers come from /api/runs/{id}/stats and /api/runs/{id}/measures (docs/web.md,
 // "Statistics"), the same ones `sinew plot --kind ...` draws.
 
-import { COLORS, api, banner, el, fill, fitCanvas, niceStep, num, stepDecimals } from "./common.js";
+import { COLORS, api, banner, drawAxes, el, fill, fitCanvas, niceStep, num, stepDecimals } from "./common.js";
 
 const MARGIN = { top: 12, right: 16, bottom: 40, left: 64 };
 
@@ -94,22 +94,7 @@ function frame(canvas, { xs, ys, yLabel, xLabel = "generation", empty, wholeY = 
     ctx.fillStyle = COLORS.muted;
     ctx.fillText((Math.abs(g) < xStep / 1e6 ? 0 : g).toFixed(xDecimals), x, y0 + 8);
   }
-  ctx.strokeStyle = COLORS.axis;
-  ctx.beginPath();
-  ctx.moveTo(x0 + 0.5, y1);
-  ctx.lineTo(x0 + 0.5, y0 + 0.5);
-  ctx.lineTo(x1, y0 + 0.5);
-  ctx.stroke();
-  ctx.fillStyle = COLORS.muted;
-  ctx.textAlign = "center";
-  ctx.textBaseline = "bottom";
-  ctx.fillText(xLabel, (x0 + x1) / 2, height - 4);
-  ctx.save();
-  ctx.translate(13, (y0 + y1) / 2);
-  ctx.rotate(-Math.PI / 2);
-  ctx.textBaseline = "middle";
-  ctx.fillText(yLabel, 0, 0);
-  ctx.restore();
+  drawAxes(ctx, { left: x0, right: x1, top: y1, bottom: y0, height, xTitle: xLabel, yTitle: yLabel, yTitleX: 13 });
   return { ctx, sx, sy, x0, x1, y0, y1, g0, g1, lo, hi };
 }
 
@@ -394,21 +379,10 @@ export class RunStatistics {
       ctx.fillStyle = COLORS.muted;
       ctx.fillText((Math.abs(v) < xStep / 1e6 ? 0 : v).toFixed(decimals), x, y0 + 8);
     }
-    ctx.strokeStyle = COLORS.axis;
-    ctx.beginPath();
-    ctx.moveTo(left + 0.5, y1);
-    ctx.lineTo(left + 0.5, y0 + 0.5);
-    ctx.lineTo(right, y0 + 0.5);
-    ctx.stroke();
-    ctx.fillStyle = COLORS.muted;
-    ctx.textBaseline = "bottom";
-    ctx.fillText("fitness (m)", (x0 + x1) / 2, height - 4);
-    ctx.save();
-    ctx.translate(13, (y0 + y1) / 2);
-    ctx.rotate(-Math.PI / 2);
-    ctx.textBaseline = "middle";
-    ctx.fillText("individuals", 0, 0);
-    ctx.restore();
+    drawAxes(ctx, {
+      left, right, top: y1, bottom: y0, height,
+      xTitle: "fitness (m)", yTitle: "individuals", xTitleAt: (x0 + x1) / 2, yTitleX: 13,
+    });
     const parts = [
       `${row.population} individuals`,
       `p10 ${signed(row.p10, 3)} · median ${signed(row.p50, 3)} · p90 ${signed(row.p90, 3)} m`,
