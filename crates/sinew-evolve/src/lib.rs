@@ -38,7 +38,9 @@ pub use run::{
     Driver, GenerationReport, HistoryEntry, LocalEvaluator, Observer, Outcome, PopulationEvaluator,
     Told, best_generation, creature_hash, resume, resume_with, start, start_with,
 };
-pub use settings::{EvolveSettings, MAX_TERRAINS, SettingsError, TerrainScore, TerrainSpec};
+pub use settings::{
+    EvolveSettings, MAX_TERRAINS, ProgramLengths, SettingsError, TerrainScore, TerrainSpec,
+};
 pub use stats::{
     Bins, Counts, FENCE_IQR, GenerationMeasures, MAX_BINS, MAX_MEASURED, MAX_MEASURED_STEPS,
     MIN_BINS, PERCENTILES, PopulationStats, RunStats, StatsError, measure_generations, percentile,

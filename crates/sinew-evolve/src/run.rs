@@ -321,11 +321,11 @@ impl<S: BorrowMut<Store>> Driver<S> {
             Some(cp) => {
                 let checkpoint: GaCheckpoint<OpcodeGenome> = serde_json::from_slice(&cp.data)
                     .map_err(|e| not_resumable(format!("its checkpoint cannot be read: {e}")))?;
-                Evolution::resume(settings.ga.clone(), sampler, checkpoint)?
+                Evolution::resume(settings.resolved_ga(), sampler, checkpoint)?
             }
             // Killed before generation 0 was recorded: start over from the seed, which is exactly what it had done.
             None => Evolution::new(
-                settings.ga.clone(),
+                settings.resolved_ga(),
                 sampler,
                 SinewRng::from_seed(settings.seed),
             )?,

@@ -227,13 +227,26 @@ impl EvolveSettings {
         }
     }
 
+    /// The GA's settings with the task's program lengths filled in where
+    /// none are given ([`ProgramLengths::for_task`]).
+    #[must_use]
+    pub fn resolved_ga(&self) -> GaConfig {
+        let lengths = ProgramLengths::for_task(self.task);
+        let mut ga = self.ga.clone();
+        ga.initial_min_length = ga.initial_min_length.or(Some(lengths.initial_min));
+        ga.initial_max_length = ga.initial_max_length.or(Some(lengths.initial_max));
+        ga.max_length = ga.max_length.or(Some(lengths.max));
+        ga
+    }
+
     /// These settings with every default made explicit (evaluation time,
-    /// gate, effort), as a run stores them so that a resume never depends on
-    /// a later version's defaults.
+    /// gate, effort, program lengths), as a run stores them so that a resume
+    /// never depends on a later version's defaults.
     #[must_use]
     pub fn resolved(&self) -> Self {
         let scoring = self.scoring();
         Self {
+            ga: self.resolved_ga(),
             seconds: Some(self.resolved_seconds()),
             max_tilt: Some(scoring.max_tilt),
             max_froude: Some(scoring.max_froude),
@@ -316,14 +329,104 @@ impl EvolveSettings {
                 SettingsError::Terrain(format!("terrain `{}` is invalid: {e}", t.name))
             })?;
         }
-        self.ga.validate()?;
+        self.resolved_ga().validate()?;
         Ok(())
+    }
+}
+
+/// The program lengths a task's runs use unless the settings give them
+/// (`ga.initial_min_length`, `ga.initial_max_length`, `ga.max_length`), in
+/// op-codes.
+///
+/// Walk and jump start from random programs of 16 to 64 op-codes (0.08 to
+/// 0.32 s), at most 256 long: the GA's own defaults. A climb starts from 64 to
+/// 256 (0.32 to 1.28 s), at most 512: with muscles that take 0.15 s to
+/// contract, a clawed climber needs a loop long enough to grip, pull and
+/// let go with each limb, which the short programs rarely hold. Measured in
+/// `docs/evolution.md` ("Program lengths of a climb"): the wall climber
+/// evolved to 0.10 m with the short programs and to 0.37 to 1.0 m with these,
+/// 2.7 to 4.5 times the best of as many random programs of the same
+/// lengths; on the walkers and the jumper longer programs made random
+/// search as strong as the GA, so they keep the short ones.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ProgramLengths {
+    /// Shortest random program of generation 0.
+    pub initial_min: usize,
+    /// Longest random program of generation 0.
+    pub initial_max: usize,
+    /// Longest program the GA may breed.
+    pub max: usize,
+}
+
+impl ProgramLengths {
+    /// The defaults of `task`: 16..=64 and 256 for walk and jump, 64..=256
+    /// and 512 for climb.
+    #[must_use]
+    pub fn for_task(task: TaskKind) -> Self {
+        match task {
+            TaskKind::Walk | TaskKind::Jump => Self {
+                initial_min: sinew_ga::DEFAULT_INITIAL_LENGTHS.0,
+                initial_max: sinew_ga::DEFAULT_INITIAL_LENGTHS.1,
+                max: sinew_ga::DEFAULT_MAX_LENGTH,
+            },
+            TaskKind::Climb => Self {
+                initial_min: 64,
+                initial_max: 256,
+                max: 512,
+            },
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_climb_starts_from_longer_programs_unless_told_otherwise() {
+        let lengths = |s: &EvolveSettings| {
+            let ga = s.resolved().ga;
+            (ga.initial_min_length, ga.initial_max_length, ga.max_length)
+        };
+        let walk = EvolveSettings::default();
+        assert_eq!(lengths(&walk), (Some(16), Some(64), Some(256)));
+        let jump = EvolveSettings {
+            task: TaskKind::Jump,
+            ..EvolveSettings::default()
+        };
+        assert_eq!(lengths(&jump), (Some(16), Some(64), Some(256)));
+        let climb = EvolveSettings {
+            task: TaskKind::Climb,
+            ..EvolveSettings::default()
+        };
+        assert_eq!(lengths(&climb), (Some(64), Some(256), Some(512)));
+        // A length given in the settings wins; the others keep the task's.
+        let mut told = climb.clone();
+        told.ga.initial_max_length = Some(100);
+        assert_eq!(lengths(&told), (Some(64), Some(100), Some(512)));
+        // A run stores them resolved, so a later default cannot change its resume.
+        let stored = serde_json::to_string(&climb.resolved()).expect("encodes");
+        let back: EvolveSettings = serde_json::from_str(&stored).expect("decodes");
+        assert_eq!(back.ga.max_length, Some(512));
+        assert_eq!(back.resolved_ga(), climb.resolved_ga());
+    }
+
+    #[test]
+    fn a_bound_below_the_task_lengths_is_refused_with_the_lengths_it_met() {
+        let mut s =
+            EvolveSettings::from_toml("task = \"climb\"\n[ga]\nmax_length = 100\n").expect("reads");
+        let err = s
+            .validate()
+            .expect_err("256-long first programs do not fit in 100");
+        let text = err.to_string();
+        assert!(
+            text.contains("64..=256") && text.contains("1..=100"),
+            "{text}"
+        );
+        s.ga.initial_max_length = Some(100);
+        s.validate()
+            .expect("fits once the first programs are shorter");
+    }
 
     #[test]
     fn stored_settings_read_back_to_the_same_bits() {

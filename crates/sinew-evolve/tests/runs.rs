@@ -241,14 +241,10 @@ fn random_search_best(text: &str, settings: &EvolveSettings, n: usize) -> f64 {
         .expect("valid ratio");
     let task = settings.build_task();
     let mut rng = SinewRng::from_seed(settings.seed ^ 0x5eed);
+    let (shortest, longest) = settings.resolved_ga().resolved_initial_lengths();
     (0..n)
         .map(|_| {
-            let genome: Vec<u32> = random_genome(
-                settings.ga.initial_min_length,
-                settings.ga.initial_max_length,
-                &sampler,
-                &mut rng,
-            );
+            let genome: Vec<u32> = random_genome(shortest, longest, &sampler, &mut rng);
             evaluate(&creature, &genome, task.as_ref()).fitness
         })
         .fold(f64::NEG_INFINITY, f64::max)
@@ -343,4 +339,36 @@ fn runs_on_several_terrains_are_stored_scored_by_their_rule_and_resume_bit_ident
     let e = start(&mut store, &text, &settings, &mut Quiet).expect_err("refused");
     assert!(e.to_string().contains("starts inside"), "{e}");
     assert_eq!(store.list_runs().expect("lists").len(), runs_before);
+}
+
+#[test]
+fn a_climb_starts_from_its_longer_programs_and_stores_them() {
+    let mut settings = EvolveSettings {
+        task: TaskKind::Climb,
+        seconds: Some(0.2),
+        seed: 3,
+        threads: 1,
+        ..EvolveSettings::default()
+    };
+    settings.ga.population_size = 8;
+    settings.ga.termination.max_generations = Some(0);
+    let (_dir, mut store) = store();
+    let climb = start(&mut store, &example("wall_climber"), &settings, &mut Quiet).expect("runs");
+    // Generation 0 is all there is, so its best program is one of the first random ones.
+    let len = climb.best_program.opcodes.len();
+    assert!(
+        (64..=256).contains(&len),
+        "a first climb program of {len} op-codes"
+    );
+    let stored: EvolveSettings =
+        serde_json::from_str(&store.run(climb.run_id).expect("stored").settings_json)
+            .expect("stored settings read");
+    assert_eq!(
+        (
+            stored.ga.initial_min_length,
+            stored.ga.initial_max_length,
+            stored.ga.max_length
+        ),
+        (Some(64), Some(256), Some(512))
+    );
 }

@@ -41,15 +41,9 @@ where
     S: GeneSampler<G::Gene> + ?Sized,
 {
     config.validate()?;
+    let (shortest, longest) = config.resolved_initial_lengths();
     Ok((0..config.population_size)
-        .map(|_| {
-            random_genome(
-                config.initial_min_length,
-                config.initial_max_length,
-                sampler,
-                rng,
-            )
-        })
+        .map(|_| random_genome(shortest, longest, sampler, rng))
         .collect())
 }
 
@@ -145,9 +139,9 @@ mod tests {
             population_size: 10,
             elitism: 2,
             min_length: 2,
-            max_length: 12,
-            initial_min_length: 3,
-            initial_max_length: 8,
+            max_length: Some(12),
+            initial_min_length: Some(3),
+            initial_max_length: Some(8),
             ..GaConfig::default()
         }
     }
@@ -183,8 +177,8 @@ mod tests {
     fn initial_lengths_cover_the_range_uniformly() {
         let config = GaConfig {
             population_size: 6000,
-            initial_min_length: 4,
-            initial_max_length: 6,
+            initial_min_length: Some(4),
+            initial_max_length: Some(6),
             ..GaConfig::default()
         };
         let mut rng = SinewRng::from_seed(2);
@@ -258,8 +252,8 @@ mod tests {
             elitism: 0,
             population_size: 2,
             min_length: 0,
-            max_length: 100,
-            initial_min_length: 0,
+            max_length: Some(100),
+            initial_min_length: Some(0),
             ..small_config()
         };
         let parents: Vec<Vec<u32>> = vec![vec![1, 2, 3, 4], vec![5, 6, 7]];
@@ -290,9 +284,9 @@ mod tests {
                 swap: 0.5,
             },
             min_length: 4,
-            max_length: 9,
-            initial_min_length: 4,
-            initial_max_length: 9,
+            max_length: Some(9),
+            initial_min_length: Some(4),
+            initial_max_length: Some(9),
             ..GaConfig::default()
         };
         let mut rng = SinewRng::from_seed(6);
@@ -321,9 +315,9 @@ mod tests {
                 swap: 0.0,
             },
             min_length: 1,
-            max_length: 10,
-            initial_min_length: 1,
-            initial_max_length: 2,
+            max_length: Some(10),
+            initial_min_length: Some(1),
+            initial_max_length: Some(2),
             ..GaConfig::default()
         };
         let mut rng = SinewRng::from_seed(7);

@@ -164,6 +164,12 @@ impl Termination {
     }
 }
 
+/// The longest allowed genome when `max_length` is not given, in genes.
+pub const DEFAULT_MAX_LENGTH: usize = 256;
+/// The length range of initial random programs when it is not given, in
+/// genes: 16 to 64 op-codes, 0.08 to 0.32 s of a sinew program.
+pub const DEFAULT_INITIAL_LENGTHS: (usize, usize) = (16, 64);
+
 /// Every parameter of the genetic algorithm.
 ///
 /// Deserializes with unknown fields refused and missing fields defaulted.
@@ -196,14 +202,22 @@ pub struct GaConfig {
     /// Shortest allowed genome, in genes, `0..=max_length`; default 1. 0 allows
     /// empty programs.
     pub min_length: usize,
-    /// Longest allowed genome, in genes, `>= min_length`; default 256.
-    pub max_length: usize,
+    /// Longest allowed genome, in genes, `>= min_length`; `None` (the
+    /// default) means [`DEFAULT_MAX_LENGTH`] (256). A user of the GA that
+    /// knows better (sinew's climb task) fills it in; see
+    /// [`resolved_max_length`](Self::resolved_max_length).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_length: Option<usize>,
     /// Shortest initial random program, in genes,
-    /// `min_length..=initial_max_length`; default 16.
-    pub initial_min_length: usize,
+    /// `min_length..=initial_max_length`; `None` (the default) means
+    /// [`DEFAULT_INITIAL_LENGTHS`]`.0` (16).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_min_length: Option<usize>,
     /// Longest initial random program, in genes,
-    /// `initial_min_length..=max_length`; default 64.
-    pub initial_max_length: usize,
+    /// `initial_min_length..=max_length`; `None` (the default) means
+    /// [`DEFAULT_INITIAL_LENGTHS`]`.1` (64).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub initial_max_length: Option<usize>,
     /// Target share of "nothing" op-codes in random genes, `[0, 1)`; default
     /// 1/3 (the paper's recommendation). Used to build an
     /// [`OpcodeSampler`](crate::OpcodeSampler).
@@ -225,9 +239,9 @@ impl Default for GaConfig {
             crossover_rate: 0.9,
             mutation: MutationRates::default(),
             min_length: 1,
-            max_length: 256,
-            initial_min_length: 16,
-            initial_max_length: 64,
+            max_length: None,
+            initial_min_length: None,
+            initial_max_length: None,
             nothing_ratio: 1.0 / 3.0,
             termination: Termination::default(),
         }
@@ -259,16 +273,18 @@ impl GaConfig {
         TournamentSelection::new(self.tournament_size)?;
         check_rate("crossover_rate", self.crossover_rate)?;
         self.mutation.validate()?;
-        LengthBounds::new(self.min_length, self.max_length)?;
-        if self.initial_min_length > self.initial_max_length
-            || self.initial_min_length < self.min_length
-            || self.initial_max_length > self.max_length
+        let max_length = self.resolved_max_length();
+        LengthBounds::new(self.min_length, max_length)?;
+        let (initial_min_length, initial_max_length) = self.resolved_initial_lengths();
+        if initial_min_length > initial_max_length
+            || initial_min_length < self.min_length
+            || initial_max_length > max_length
         {
             return Err(GaConfigError::InitialLengthOutOfBounds {
-                initial_min_length: self.initial_min_length,
-                initial_max_length: self.initial_max_length,
+                initial_min_length,
+                initial_max_length,
                 min_length: self.min_length,
-                max_length: self.max_length,
+                max_length,
             });
         }
         if !(0.0..1.0).contains(&self.nothing_ratio) {
@@ -287,7 +303,24 @@ impl GaConfig {
     ///
     /// [`GaConfigError::LengthBoundsInverted`] when `min_length > max_length`.
     pub fn length_bounds(&self) -> Result<LengthBounds, GaConfigError> {
-        LengthBounds::new(self.min_length, self.max_length)
+        LengthBounds::new(self.min_length, self.resolved_max_length())
+    }
+
+    /// The longest allowed genome: `max_length`, else [`DEFAULT_MAX_LENGTH`].
+    #[must_use]
+    pub fn resolved_max_length(&self) -> usize {
+        self.max_length.unwrap_or(DEFAULT_MAX_LENGTH)
+    }
+
+    /// The length range of initial random programs, `(shortest, longest)`:
+    /// each of `initial_min_length` and `initial_max_length`, else its
+    /// [`DEFAULT_INITIAL_LENGTHS`] value.
+    #[must_use]
+    pub fn resolved_initial_lengths(&self) -> (usize, usize) {
+        (
+            self.initial_min_length.unwrap_or(DEFAULT_INITIAL_LENGTHS.0),
+            self.initial_max_length.unwrap_or(DEFAULT_INITIAL_LENGTHS.1),
+        )
     }
 
     /// The configured selection strategy, ready to use.
@@ -324,15 +357,15 @@ mod tests {
         // Every boundary is inclusive: a fixed initial length, and initial lengths equal to
         // the overall bounds, are valid.
         let mut c = GaConfig {
-            initial_min_length: 10,
-            initial_max_length: 10,
+            initial_min_length: Some(10),
+            initial_max_length: Some(10),
             ..GaConfig::default()
         };
         assert!(c.validate().is_ok());
         c.min_length = 10;
-        c.max_length = 10;
+        c.max_length = Some(10);
         assert!(c.validate().is_ok());
-        c.initial_max_length = 11;
+        c.initial_max_length = Some(11);
         assert!(c.validate().is_err());
     }
 
@@ -394,7 +427,9 @@ mod tests {
                 .iter()
                 .all(|&r| r <= 0.1)
         );
-        assert_eq!((c.min_length, c.max_length), (1, 256));
+        assert_eq!((c.min_length, c.max_length), (1, None));
+        assert_eq!(c.resolved_max_length(), 256);
+        assert_eq!(c.resolved_initial_lengths(), (16, 64));
         assert_eq!(c.termination.max_generations, Some(49));
     }
 
@@ -469,9 +504,9 @@ mod tests {
     fn rejects_bad_lengths() {
         let err = rejected(|c| {
             c.min_length = 10;
-            c.max_length = 5;
-            c.initial_min_length = 5;
-            c.initial_max_length = 5;
+            c.max_length = Some(5);
+            c.initial_min_length = Some(5);
+            c.initial_max_length = Some(5);
         });
         assert_eq!(
             err,
@@ -482,8 +517,8 @@ mod tests {
         );
         for (lo, hi) in [(0, 64), (16, 300), (40, 20)] {
             let err = rejected(|c| {
-                c.initial_min_length = lo;
-                c.initial_max_length = hi;
+                c.initial_min_length = Some(lo);
+                c.initial_max_length = Some(hi);
             });
             assert!(
                 matches!(err, GaConfigError::InitialLengthOutOfBounds { .. }),
@@ -493,7 +528,7 @@ mod tests {
         }
         accepted(|c| {
             c.min_length = 0;
-            c.initial_min_length = 0;
+            c.initial_min_length = Some(0);
         });
     }
 
@@ -591,7 +626,8 @@ mod tests {
         let c =
             GaConfig::deserialize(MapDeserializer::<_, DeError>::new(entries.into_iter())).unwrap();
         assert_eq!(c.population_size, 7);
-        assert_eq!(c.max_length, 256);
+        assert_eq!(c.max_length, None);
+        assert_eq!(c.resolved_max_length(), 256);
 
         let unknown = vec![("populaton_size", 7u32.into_deserializer())];
         let err = GaConfig::deserialize(MapDeserializer::<_, DeError>::new(unknown.into_iter()))

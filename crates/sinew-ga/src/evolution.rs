@@ -182,9 +182,9 @@ mod tests {
     fn config() -> GaConfig {
         GaConfig {
             population_size: 12,
-            initial_min_length: 4,
-            initial_max_length: 10,
-            max_length: 20,
+            initial_min_length: Some(4),
+            initial_max_length: Some(10),
+            max_length: Some(20),
             termination: Termination {
                 max_generations: Some(5),
                 target_fitness: None,

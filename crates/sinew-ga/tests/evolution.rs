@@ -22,9 +22,9 @@ fn toy_config(selection: SelectionKind) -> GaConfig {
         elitism: 2,
         selection,
         min_length: 1,
-        max_length: 32,
-        initial_min_length: 8,
-        initial_max_length: 32,
+        max_length: Some(32),
+        initial_min_length: Some(8),
+        initial_max_length: Some(32),
         termination: Termination {
             max_generations: Some(40),
             target_fitness: None,
