@@ -219,4 +219,38 @@ mod tests {
             assert!(e.column >= 1, "{text}");
         }
     }
+
+    #[test]
+    fn a_value_of_the_wrong_kind_is_named_as_the_user_wrote_it() {
+        let message = |text: &str| Program::from_json(text).expect_err(text).message;
+        let help = |text: &str| {
+            Program::from_json(text)
+                .expect_err(text)
+                .help
+                .unwrap_or_default()
+        };
+        assert_eq!(
+            message("[[1, 2], true]"),
+            "a program must be a JSON object, not a list"
+        );
+        assert!(help("[[1, 2], true]").starts_with("put the op-codes in an object under"));
+        assert_eq!(message("42"), "a program must be a JSON object, not 42");
+        assert!(help("42").starts_with("write the program as"));
+        assert_eq!(
+            message(r#"{"opcodes": {"a": 1}}"#),
+            "`opcodes` must be a list of whole numbers, not an object"
+        );
+        assert_eq!(
+            message(r#"{"opcodes": "1 2"}"#),
+            "`opcodes` must be a list of whole numbers, not \"1 2\""
+        );
+    }
+
+    #[test]
+    fn length_counts_op_codes() {
+        let p = Program::new(vec![4, 0, 4], true);
+        assert_eq!(p.len(), 3);
+        assert!(!p.is_empty());
+        assert_eq!(Program::new(vec![7], false).len(), 1);
+    }
 }

@@ -140,3 +140,116 @@ fn each_task_has_its_documented_default_gate() {
     }
     assert_eq!(DEFAULT_MAX_TILT_DEG, 60.0);
 }
+
+/// A task of a user's own, which says nothing about an upright gate.
+#[derive(Debug)]
+struct Height;
+
+impl Task for Height {
+    fn name(&self) -> &'static str {
+        "height"
+    }
+    fn looped(&self) -> bool {
+        false
+    }
+    fn seconds(&self) -> f64 {
+        0.1
+    }
+    fn fitness(&self, report: &sinew_core::RunReport) -> f64 {
+        report.displacement
+    }
+    fn fitness_description(&self) -> &'static str {
+        "the displacement, m"
+    }
+}
+
+#[test]
+fn a_task_that_names_no_gate_has_none() {
+    assert_eq!(Height.tilt_gate(), None);
+}
+
+#[test]
+fn limits_print_as_they_are_written() {
+    use sinew_core::Limit;
+    assert_eq!(Limit::Off.to_string(), "off");
+    assert_eq!(Limit::At(60.0).to_string(), "60");
+    assert_eq!(Limit::At(0.5).to_string(), "0.5");
+    for text in ["off", "60", "0.5"] {
+        assert_eq!(text.parse::<Limit>().expect(text).to_string(), text);
+    }
+}
+
+#[test]
+fn a_jump_pays_for_its_effort_and_a_climb_can_be_gated() {
+    let c = Creature::from_toml(HOPPER).expect("valid");
+    let ops = [0, 0, 0, 0, 2, 2, 2, 2];
+    let paper = evaluate(
+        &c,
+        &ops,
+        &Jump {
+            seconds: 1.0,
+            scoring: Scoring::PAPER,
+        },
+    );
+    let thrifty = Jump {
+        seconds: 1.0,
+        scoring: Scoring {
+            effort: 0.5,
+            ..Scoring::PAPER
+        },
+    };
+    let paid = evaluate(&c, &ops, &thrifty);
+    let cost = 0.5
+        * paid
+            .report
+            .motion
+            .muscle_work_per_weight
+            .expect("the hopper has weight");
+    assert!(cost > 0.0, "the spring did work");
+    assert_eq!(paid.fitness, paper.fitness - cost);
+    let gated = Climb {
+        seconds: 1.0,
+        scoring: Scoring {
+            max_tilt: sinew_core::Limit::At(30.0),
+            ..Scoring::PAPER
+        },
+    };
+    assert_eq!(gated.tilt_gate(), Some(30.0));
+    assert_eq!(
+        Climb {
+            seconds: 1.0,
+            scoring: Scoring::PAPER
+        }
+        .tilt_gate(),
+        None
+    );
+}
+
+#[test]
+fn each_task_says_what_its_fitness_measures_and_how_long_it_plays() {
+    let says = |kind: TaskKind| kind.build(None).fitness_description();
+    assert!(says(TaskKind::Walk).starts_with("horizontal displacement of the centre of mass, m"));
+    assert!(says(TaskKind::Jump).starts_with("peak height gain of the centre of mass"));
+    assert!(says(TaskKind::Climb).starts_with("height gain of the centre of mass at the end"));
+    assert_eq!(TaskKind::Walk.default_seconds(), 5.0);
+    assert_eq!(TaskKind::Jump.default_seconds(), 3.0);
+    assert_eq!(TaskKind::Climb.default_seconds(), 5.0);
+    for kind in TaskKind::ALL {
+        assert_eq!(kind.build(None).seconds(), kind.default_seconds());
+        assert_eq!(kind.to_string(), kind.name());
+        assert_eq!(
+            kind.to_string().parse::<TaskKind>().expect("reads back"),
+            kind
+        );
+    }
+}
+
+#[test]
+fn a_limit_of_the_wrong_kind_says_what_it_expects() {
+    use serde::Deserialize;
+    use serde::de::IntoDeserializer;
+    use serde::de::value::Error;
+    let wrong: serde::de::value::BoolDeserializer<Error> = true.into_deserializer();
+    let err = sinew_core::Limit::deserialize(wrong).expect_err("a boolean is not a limit");
+    assert!(err.to_string().contains("expected a number or \"off\""), "{err}");
+}
