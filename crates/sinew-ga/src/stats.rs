@@ -152,6 +152,13 @@ mod tests {
     }
 
     #[test]
+    fn odd_median_is_the_middle_value() {
+        let pop = vec![vec![0u32]; 3];
+        let s = GenerationStats::compute(0, &pop, &[10.0, 1.0, 2.0], 3).unwrap();
+        assert_eq!(s.median, 2.0, "not the mean of 1 and 2");
+    }
+
+    #[test]
     fn even_median_averages_middle_pair() {
         let pop = vec![vec![0u32]; 4];
         let s = GenerationStats::compute(0, &pop, &[7.0, 1.0, 3.0, 2.0], 4).unwrap();

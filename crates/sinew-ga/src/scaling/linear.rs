@@ -145,6 +145,30 @@ mod tests {
     }
 
     #[test]
+    fn prescale_is_galibs_line_on_both_sides_of_its_threshold() {
+        let close = |(a, b): (f64, f64), (ea, eb): (f64, f64)| {
+            assert!(
+                (a - ea).abs() < 1e-12 && (b - eb).abs() < 1e-12,
+                "({a}, {b}) vs ({ea}, {eb})"
+            );
+        };
+        let c = LinearScaling::default();
+        // min 1 > (1.2 * 2.5 - 4) / 0.2 = -5: the best gets c times the mean;
+        // delta = 4 - 2.5, a = 0.2 * 2.5 / 1.5, b = 2.5 * (4 - 3) / 1.5.
+        close(c.prescale(1.0, 4.0, 2.5), (1.0 / 3.0, 5.0 / 3.0));
+        // min 2 <= (1.2 * 9.2 - 10) / 0.2 = 5.2: the minimum goes to 0 instead;
+        // delta = 9.2 - 2, a = 9.2 / 7.2, b = -2 * 9.2 / 7.2.
+        close(c.prescale(2.0, 10.0, 9.2), (9.2 / 7.2, -2.0 * 9.2 / 7.2));
+        // Just above and just below that threshold with c = 2: (2 * 3 - 5) / 1 = 1.
+        let two = LinearScaling::new(2.0).expect("valid");
+        close(
+            two.prescale(1.5, 5.0, 3.0),
+            (3.0 / 2.0, 3.0 * (5.0 - 6.0) / 2.0),
+        );
+        close(two.prescale(0.5, 5.0, 3.0), (3.0 / 2.5, -0.5 * 3.0 / 2.5));
+    }
+
+    #[test]
     fn low_minimum_maps_to_zero() {
         // avg 9.2 and c*avg 11.04 > max 10, so scaled min would be negative:
         // GALib's fallback maps the minimum to 0 and keeps the mean.

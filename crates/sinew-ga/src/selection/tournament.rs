@@ -124,5 +124,6 @@ mod tests {
                 ..
             })
         ));
+        assert_eq!(TournamentSelection::new(3).unwrap().size(), 3);
     }
 }
