@@ -1,0 +1,87 @@
+//! Playback's clock and its two early ends: a body that tilts past the
+//! upright gate and a simulation that blows up both stop the run there.
+
+use sinew_core::{Creature, Playback, Program, steps_for_seconds};
+
+/// A stick leaning 6° off the vertical: it falls over under gravity.
+const STICK: &str = r#"
+name = "stick"
+[[particle]]
+name = "foot"
+position = [0.0, 0.0]
+[[particle]]
+name = "head"
+position = [0.05, 0.5]
+[[bone]]
+between = ["foot", "head"]
+"#;
+
+/// A spring of 1e9 N/m between two 1 g masses: any new natural length blows it up.
+const BOMB: &str = r#"
+name = "bomb"
+[[particle]]
+name = "a"
+position = [0.0, 1.0]
+mass = 0.001
+[[particle]]
+name = "b"
+position = [0.1, 1.0]
+mass = 0.001
+[[spring]]
+between = ["a", "b"]
+stiffness = 1e9
+"#;
+
+#[test]
+fn seconds_become_the_nearest_whole_number_of_steps_or_none() {
+    assert_eq!(steps_for_seconds(1.0, 500), 500);
+    assert_eq!(steps_for_seconds(0.0031, 1000), 3);
+    assert_eq!(steps_for_seconds(0.0035, 1000), 4);
+    for nothing in [0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert_eq!(steps_for_seconds(nothing, 500), 0, "{nothing}");
+    }
+}
+
+#[test]
+fn a_body_past_the_gate_stops_the_run_and_stays_stopped() {
+    let stick = Creature::from_toml(STICK).expect("valid");
+    let mut playback = Playback::new(&stick, &Program::new(Vec::new(), true));
+    playback.set_tilt_gate(Some(20.0));
+    playback.run_steps(5_000);
+    assert!(playback.is_stopped(), "the stick falls past 20°");
+    assert!(!playback.is_unstable(), "falling over is not blowing up");
+    let report = playback.report();
+    let tilted = report.tilted_at.expect("the gate tripped");
+    let steps = playback.steps();
+    assert!(
+        steps < 5_000 && tilted > 0.0,
+        "stopped at {tilted} s, step {steps}"
+    );
+    playback.step();
+    playback.run_steps(100);
+    assert_eq!(playback.steps(), steps, "no step after the gate");
+    assert_eq!(
+        playback.report().final_center_of_mass,
+        report.final_center_of_mass
+    );
+    // Without the gate the same stick plays every step.
+    let mut free = Playback::new(&stick, &Program::new(Vec::new(), true));
+    free.run_steps(5_000);
+    assert!(!free.is_stopped());
+    assert_eq!(free.steps(), 5_000);
+}
+
+#[test]
+fn a_simulation_that_blows_up_stops_the_run_and_says_so() {
+    let bomb = Creature::from_toml(BOMB).expect("valid");
+    // Op-code 0 contracts the spring.
+    let mut playback = Playback::new(&bomb, &Program::new(vec![0], true));
+    playback.run_steps(2_000);
+    assert!(playback.is_unstable());
+    assert!(playback.is_stopped());
+    let steps = playback.steps();
+    assert!(steps < 2_000, "stopped at step {steps}");
+    playback.step();
+    assert_eq!(playback.steps(), steps, "no step after the blow-up");
+    assert!(playback.report().unstable);
+}
