@@ -65,10 +65,12 @@ fn a_body_past_the_gate_stops_the_run_and_stays_stopped() {
         report.final_center_of_mass
     );
     // Without the gate the same stick plays every step.
-    let mut free = Playback::new(&stick, &Program::new(Vec::new(), true));
+    let mut free = Playback::new(&stick, &Program::new(vec![7, 7], true));
     free.run_steps(5_000);
     assert!(!free.is_stopped());
     assert_eq!(free.steps(), 5_000);
+    // 10 s at 200 op-codes a second.
+    assert_eq!(free.opcodes_issued(), 2_000);
 }
 
 #[test]
