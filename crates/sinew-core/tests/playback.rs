@@ -85,5 +85,34 @@ fn a_simulation_that_blows_up_stops_the_run_and_says_so() {
     assert!(steps < 2_000, "stopped at step {steps}");
     playback.step();
     assert_eq!(playback.steps(), steps, "no step after the blow-up");
-    assert!(playback.report().unstable);
+    let report = playback.report();
+    assert!(report.unstable);
+    assert_eq!(
+        report.unstable_at,
+        Some(steps as f64 / 500.0),
+        "seconds at 500 steps a second"
+    );
+    assert_eq!(report.seconds, steps as f64 / 500.0);
+}
+
+#[test]
+fn displacement_and_height_gain_are_measured_from_where_the_body_started() {
+    // The stick 3 m along the floor: it falls to the right and down.
+    let far = STICK
+        .replace("[0.0, 0.0]", "[3.0, 0.0]")
+        .replace("[0.05, 0.5]", "[3.05, 0.5]");
+    let stick = Creature::from_toml(&far).expect("valid");
+    let mut playback = Playback::new(&stick, &Program::new(Vec::new(), true));
+    let start = playback.simulation().center_of_mass();
+    playback.run_steps(2_000);
+    let report = playback.report();
+    let end = report.final_center_of_mass;
+    assert_eq!(report.displacement, end.x - start.x);
+    assert_eq!(report.height_gain, end.y - start.y);
+    assert!(
+        report.displacement > 0.0 && report.displacement < 0.5,
+        "{}",
+        report.displacement
+    );
+    assert!(report.height_gain < -0.1, "it fell: {}", report.height_gain);
 }
