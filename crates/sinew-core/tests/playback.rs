@@ -116,3 +116,43 @@ fn displacement_and_height_gain_are_measured_from_where_the_body_started() {
     );
     assert!(report.height_gain < -0.1, "it fell: {}", report.height_gain);
 }
+
+#[test]
+fn a_game_tick_runs_the_steps_each_frame_is_due_and_says_how_far_into_the_next() {
+    use sinew_core::GameTick;
+    use std::time::Duration;
+    let stick = Creature::from_toml(STICK).expect("valid");
+    let mut tick = GameTick::new(Playback::new(&stick, &Program::new(Vec::new(), true)));
+    let frame = Duration::from_nanos(16_666_667); // one 60 Hz frame: 8.33 steps at 500 Hz
+    assert_eq!(tick.advance(frame), 8);
+    assert!(
+        (tick.alpha() - 0.333_333_5).abs() < 1e-9,
+        "{}",
+        tick.alpha()
+    );
+    assert_eq!(tick.advance(frame), 8, "steps of this frame only");
+    assert_eq!(tick.advance(frame), 9, "the fractions add up to a ninth");
+    assert_eq!(tick.playback().steps(), 25);
+    assert!((tick.alpha() - 0.0).abs() < 1e-6, "{}", tick.alpha());
+    tick.reset();
+    assert_eq!(tick.playback().steps(), 0);
+    assert_eq!(tick.advance(Duration::from_millis(2)), 1);
+    assert_eq!(tick.alpha(), 0.0);
+}
+
+#[test]
+fn a_game_tick_switches_programs_without_a_restart() {
+    use sinew_core::GameTick;
+    use std::time::Duration;
+    let bomb = Creature::from_toml(BOMB).expect("valid");
+    // Op-code 7 is "nothing": the bomb rests.
+    let mut tick = GameTick::new(Playback::new(&bomb, &Program::new(vec![7], true)));
+    tick.advance(Duration::from_millis(100));
+    assert!(!tick.playback().is_unstable());
+    tick.switch_program(&Program::new(vec![0], true));
+    tick.advance(Duration::from_millis(1_000));
+    assert!(
+        tick.playback().is_unstable(),
+        "the new program contracts the spring"
+    );
+}
