@@ -251,5 +251,8 @@ fn a_limit_of_the_wrong_kind_says_what_it_expects() {
     use serde::de::value::Error;
     let wrong: serde::de::value::BoolDeserializer<Error> = true.into_deserializer();
     let err = sinew_core::Limit::deserialize(wrong).expect_err("a boolean is not a limit");
-    assert!(err.to_string().contains("expected a number or \"off\""), "{err}");
+    assert!(
+        err.to_string().contains("expected a number or \"off\""),
+        "{err}"
+    );
 }
