@@ -26,7 +26,7 @@ use crate::settings::{EvolveSettings, SettingsError};
 pub struct SettingsOptions {
     /// The task: `walk`, `jump` or `climb`. Default walk.
     pub task: Option<String>,
-    /// Programs per generation, `>= 2`. Default 100. A population too small for the base's
+    /// Programs per generation, `>= 2`. Default 60. A population too small for the base's
     /// elitism lowers elitism to half the population.
     pub population: Option<usize>,
     /// Generations to evaluate, `>= 1` (the first is generation 0). Default 50.
@@ -51,7 +51,8 @@ pub struct SettingsOptions {
     pub threads: Option<usize>,
     /// Crossover probability per pair, `[0, 1]`.
     pub crossover: Option<f64>,
-    /// Probability of each of the four mutations per op-code, `[0, 1]`.
+    /// Probability of each of the four mutations, `[0, 1]`: per child, or per op-code with
+    /// `ga.mutation.per = "opcode"` in the base settings.
     pub mutation: Option<f64>,
     /// Parent selection: `roulette`, `tournament` or `rank`.
     pub selection: Option<String>,

@@ -372,3 +372,43 @@ fn a_climb_starts_from_its_longer_programs_and_stores_them() {
         (Some(64), Some(256), Some(512))
     );
 }
+
+/// A first generation larger than the population: generation 0 evaluates
+/// all of it, later ones the population, and an interrupted run resumes to
+/// the same result.
+#[test]
+fn a_larger_first_generation_is_evaluated_stored_and_resumed() {
+    let text = example("quadruped");
+    let mut settings = small_settings(2);
+    settings.ga.first_generation_size = Some(40);
+    let (_dir, mut store) = store();
+    let whole = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
+    let evaluations: Vec<u64> = whole.history.iter().map(|g| g.evaluations).collect();
+    assert_eq!(evaluations, vec![40, 56, 72, 88, 104, 120]);
+    let stored: EvolveSettings =
+        serde_json::from_str(&store.run(whole.run_id).expect("stored").settings_json)
+            .expect("stored settings read");
+    assert_eq!(stored.ga.first_generation_size, Some(40));
+
+    for after in [1, 3] {
+        let mut stopper = StopAfter { after, seen: 0 };
+        let partial = start(&mut store, &text, &settings, &mut stopper).expect("runs");
+        assert_eq!(partial.status, RunStatus::Interrupted);
+        let resumed = resume(&mut store, partial.run_id, Some(1), &mut Quiet).expect("resumes");
+        assert_eq!(resumed.best_program, whole.best_program);
+        assert_eq!(resumed.best_fitness.to_bits(), whole.best_fitness.to_bits());
+        for (a, b) in resumed.history.iter().zip(&whole.history) {
+            assert_eq!(
+                (a.generation, a.best.to_bits(), a.evaluations),
+                (b.generation, b.best.to_bits(), b.evaluations)
+            );
+        }
+    }
+
+    // Smaller than the population is refused before anything is written.
+    settings.ga.first_generation_size = Some(15);
+    let before = store.list_runs().expect("listed").len();
+    let err = start(&mut store, &text, &settings, &mut Quiet).expect_err("refused");
+    assert!(err.to_string().contains("first_generation_size"), "{err}");
+    assert_eq!(store.list_runs().expect("listed").len(), before);
+}

@@ -24,7 +24,8 @@ where
     G::from_genes((0..len).map(|_| sampler.sample(rng)).collect())
 }
 
-/// Generation 0: `population_size` random programs whose lengths are uniform
+/// Generation 0: `first_generation_size` (by default `population_size`)
+/// random programs whose lengths are uniform
 /// in `initial_min_length..=initial_max_length`, made one after another with
 /// [`random_genome`].
 ///
@@ -42,7 +43,7 @@ where
 {
     config.validate()?;
     let (shortest, longest) = config.resolved_initial_lengths();
-    Ok((0..config.population_size)
+    Ok((0..config.resolved_first_generation_size())
         .map(|_| random_genome(shortest, longest, sampler, rng))
         .collect())
 }

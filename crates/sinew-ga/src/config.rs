@@ -179,6 +179,14 @@ pub const DEFAULT_INITIAL_LENGTHS: (usize, usize) = (16, 64);
 pub struct GaConfig {
     /// Individuals per generation, `>= 2` (crossover works on pairs); default 60.
     pub population_size: usize,
+    /// Random programs drawn and evaluated in generation 0,
+    /// `>= population_size`; `None` (the default) means `population_size`,
+    /// the paper's GA. With more, generation 1 is bred from the best
+    /// `population_size` of them, so the search starts from the best of a
+    /// larger random sample; the extra evaluations count like any others.
+    /// See [`resolved_first_generation_size`](Self::resolved_first_generation_size).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_generation_size: Option<usize>,
     /// Best individuals copied unchanged into the next generation,
     /// `0..population_size`; default 2.
     pub elitism: usize,
@@ -231,6 +239,7 @@ impl Default for GaConfig {
     fn default() -> Self {
         Self {
             population_size: 60,
+            first_generation_size: None,
             elitism: 2,
             selection: SelectionKind::Tournament,
             scaling: ScalingKind::Linear,
@@ -261,6 +270,14 @@ impl GaConfig {
                 "population_size",
                 ">= 2",
                 self.population_size,
+            ));
+        }
+        let first = self.resolved_first_generation_size();
+        if first < self.population_size {
+            return Err(GaConfigError::out_of_range(
+                "first_generation_size",
+                ">= population_size",
+                first,
             ));
         }
         if self.elitism >= self.population_size {
@@ -295,6 +312,13 @@ impl GaConfig {
             ));
         }
         self.termination.validate()
+    }
+
+    /// The number of programs in generation 0: `first_generation_size`, else
+    /// `population_size`.
+    #[must_use]
+    pub fn resolved_first_generation_size(&self) -> usize {
+        self.first_generation_size.unwrap_or(self.population_size)
     }
 
     /// The genome length bounds `min_length..=max_length`.
@@ -443,6 +467,20 @@ mod tests {
             assert_eq!(field_of(&err), "population_size");
             assert!(err.to_string().contains(">= 2"), "{err}");
         }
+    }
+
+    #[test]
+    fn first_generation_size_defaults_to_the_population_and_may_not_be_smaller() {
+        let mut c = GaConfig::default();
+        assert_eq!(c.resolved_first_generation_size(), 60);
+        c.first_generation_size = Some(60);
+        assert_eq!(c.validate(), Ok(()));
+        c.first_generation_size = Some(600);
+        assert_eq!(c.validate(), Ok(()));
+        assert_eq!(c.resolved_first_generation_size(), 600);
+        let err = rejected(|c| c.first_generation_size = Some(59));
+        assert_eq!(field_of(&err), "first_generation_size");
+        assert!(err.to_string().contains(">= population_size"), "{err}");
     }
 
     #[test]

@@ -6,6 +6,7 @@ use sinew_rng::{RngState, SinewRng};
 use crate::breed::{initial_population, next_generation};
 use crate::config::GaConfig;
 use crate::error::GaError;
+use crate::fitness::rank_order;
 use crate::genome::Genome;
 use crate::population::Population;
 use crate::sampler::GeneSampler;
@@ -72,16 +73,22 @@ where
     ///
     /// [`GaError::Config`] for an invalid configuration, or
     /// [`GaError::PopulationSizeMismatch`] if the checkpoint's population does
-    /// not have `population_size` individuals.
+    /// not have `population_size` individuals (generation 0:
+    /// [`GaConfig::resolved_first_generation_size`]).
     pub fn resume(
         config: GaConfig,
         sampler: S,
         checkpoint: Checkpoint<G>,
     ) -> Result<Self, GaError> {
         config.validate()?;
-        if checkpoint.population.len() != config.population_size {
+        let expected = if checkpoint.population.generation == 0 {
+            config.resolved_first_generation_size()
+        } else {
+            config.population_size
+        };
+        if checkpoint.population.len() != expected {
             return Err(GaError::PopulationSizeMismatch {
-                expected: config.population_size,
+                expected,
                 actual: checkpoint.population.len(),
             });
         }
@@ -133,7 +140,8 @@ where
 
     /// Evaluates the current generation with `evaluate` (one fitness per
     /// individual, in order), returns its statistics, and breeds the next
-    /// generation unless the termination condition is met (then
+    /// generation (from the best `population_size` of a larger generation 0)
+    /// unless the termination condition is met (then
     /// [`Evolution::is_finished`] becomes `true` and the population is kept).
     /// `wall_seconds` in the result is 0; the caller can time the call.
     ///
@@ -157,13 +165,29 @@ where
         let next_number = generation.checked_add(1);
         match next_number {
             Some(number) if !self.config.termination.is_met(generation, stats.best) => {
-                let next = next_generation(
-                    &self.config,
-                    individuals,
-                    &fitness,
-                    &self.sampler,
-                    &mut self.rng,
-                )?;
+                let size = self.config.population_size;
+                let next = if individuals.len() > size {
+                    // A first generation larger than `population_size` breeds
+                    // from its best `population_size` (ties by lower index).
+                    let best = &rank_order(&fitness)[..size];
+                    let parents: Vec<G> = best.iter().map(|&i| individuals[i].clone()).collect();
+                    let parent_fitness: Vec<f64> = best.iter().map(|&i| fitness[i]).collect();
+                    next_generation(
+                        &self.config,
+                        &parents,
+                        &parent_fitness,
+                        &self.sampler,
+                        &mut self.rng,
+                    )?
+                } else {
+                    next_generation(
+                        &self.config,
+                        individuals,
+                        &fitness,
+                        &self.sampler,
+                        &mut self.rng,
+                    )?
+                };
                 self.population = Population::new(next, number);
             }
             _ => self.finished = true,
@@ -271,6 +295,54 @@ mod tests {
             Err(GaError::PopulationSizeMismatch {
                 expected: 12,
                 actual: 11
+            })
+        ));
+    }
+
+    #[test]
+    fn a_larger_first_generation_breeds_from_its_best() {
+        let cfg = GaConfig {
+            first_generation_size: Some(40),
+            elitism: 3,
+            ..config()
+        };
+        let mut evo = Evolution::new(cfg.clone(), sampler(), SinewRng::from_seed(5)).unwrap();
+        assert_eq!(evo.population().len(), 40);
+        let first = evo.population().individuals.clone();
+        let fitness = sevens(&first);
+        let stats = evo.step(sevens).unwrap();
+        assert_eq!(stats.generation, 0);
+        assert_eq!(evo.evaluations(), 40);
+        // Generation 1 has population_size programs, led by the elites: the
+        // three best of all 40, not of the first 12.
+        assert_eq!(evo.population().len(), 12);
+        let best = crate::fitness::rank_order(&fitness);
+        for (k, &i) in best.iter().take(3).enumerate() {
+            assert_eq!(evo.population().individuals[k], first[i]);
+        }
+        assert!(
+            best[..3].iter().any(|&i| i >= 12),
+            "a best program past index 12"
+        );
+        // A generation-0 checkpoint resumes with 40, a later one with 12.
+        let mut again = Evolution::new(cfg.clone(), sampler(), SinewRng::from_seed(5)).unwrap();
+        let mut resumed = Evolution::resume(cfg.clone(), sampler(), again.checkpoint()).unwrap();
+        assert_eq!(again.step(sevens).unwrap(), resumed.step(sevens).unwrap());
+        assert_eq!(again.population(), resumed.population());
+        while !evo.is_finished() {
+            evo.step(sevens).unwrap();
+        }
+        assert_eq!(evo.evaluations(), 40 + 5 * 12);
+        let mut wrong =
+            Evolution::<Vec<u32>, _>::new(cfg.clone(), sampler(), SinewRng::from_seed(5))
+                .unwrap()
+                .checkpoint();
+        wrong.population.individuals.truncate(12);
+        assert!(matches!(
+            Evolution::resume(cfg, sampler(), wrong),
+            Err(GaError::PopulationSizeMismatch {
+                expected: 40,
+                actual: 12
             })
         ));
     }

@@ -14,9 +14,11 @@
 //! The core is two pure functions, so the caller keeps control of (parallel)
 //! evaluation and checkpointing:
 //!
-//! - [`initial_population`] makes generation 0;
+//! - [`initial_population`] makes generation 0 (`population_size` random
+//!   programs, or `first_generation_size` when that is larger);
 //! - [`next_generation`] turns a population and its fitness values into the
-//!   next population of the same size.
+//!   next population of the same size. [`Evolution::step`] hands it the best
+//!   `population_size` of a larger generation 0.
 //!
 //! [`Evolution`] wraps both, owning the configuration, the generator and the
 //! current [`Population`]; [`Evolution::step`] takes an evaluation closure.
