@@ -2,7 +2,9 @@
 
 use core::f64::consts::PI;
 
-use sinew_core::{Creature, Jump, Limit, Program, Scoring, TaskKind, Walk, evaluate, play};
+use sinew_core::{
+    Creature, Jump, Limit, Playback, Program, Scoring, TaskKind, Walk, evaluate, play,
+};
 
 /// An example creature and its program.
 fn example(name: &str) -> (Creature, Program) {
@@ -288,5 +290,170 @@ fn derived_measures_follow_their_definitions() {
     assert!(
         m.airborne_share < 0.5,
         "the quadruped trots on the ground: {m:?}"
+    );
+}
+
+/// Two 1 kg particles 1 m apart in zero gravity, joined by a spring of
+/// 200 N/m contracted at once to 0.75 m. With op-codes at 500 Hz the
+/// contraction comes before the first physics step.
+const PAIR: &str = "name = \"pair\"\n[world]\ngravity = [0.0, 0.0]\ncontraction_time = 0.0\n\
+     [simulation]\nopcode_hz = 500\n\
+     [[particle]]\nname = \"a\"\nposition = [0.0, 1.0]\n\
+     [[particle]]\nname = \"b\"\nposition = [1.0, 1.0]\n\
+     [[spring]]\nbetween = [\"a\", \"b\"]\nstiffness = 200.0\ncontracted = 0.75\n";
+
+/// The first steps' work, by hand. The spring pulls each particle with
+/// `F₀ = 200 · 0.25 = 50 N`; the exact start moves each `½·F₀/m·dt²`, so
+/// step 1 shortens the spring by `Δℓ₁ = F₀·dt²` and does `F₀·Δℓ₁` (the last
+/// step of a report is counted with the force at its start). Step 2 moves
+/// each particle `½F₀dt² + F₁dt²` with `F₁ = 200 · (0.25 − Δℓ₁)`; the
+/// report then counts step 1 by the trapezoid rule and step 2 with `F₁`.
+#[test]
+fn the_first_steps_of_a_spring_do_their_hand_computed_work() {
+    let c = Creature::from_toml(PAIR).expect("valid");
+    let dt: f64 = 1.0 / 500.0;
+    let program = Program::new(vec![0], false);
+    let f0 = 50.0;
+    let dl1 = f0 * dt * dt;
+    let one = play(&c, &program, dt).motion;
+    let expected_one = f0 * dl1;
+    assert!(
+        (one.muscle_work - expected_one).abs() < 1e-9 * expected_one,
+        "one step: {} J, expected {expected_one} J",
+        one.muscle_work
+    );
+    let f1 = 200.0 * (0.25 - dl1);
+    let dl2 = 2.0 * (0.5 * f0 * dt * dt + f1 * dt * dt);
+    let two = play(&c, &program, 2.0 * dt).motion;
+    let expected_two = 0.5 * (f0 + f1) * dl1 + f1 * dl2;
+    assert!(
+        (two.muscle_work - expected_two).abs() < 1e-9 * expected_two,
+        "two steps: {} J, expected {expected_two} J",
+        two.muscle_work
+    );
+}
+
+/// A report of no time at all measures nothing, and no measure is NaN.
+#[test]
+fn a_report_of_no_steps_is_all_zeros() {
+    let c = Creature::from_toml(PAIR).expect("valid");
+    let m = play(&c, &Program::new(vec![0], false), 0.0).motion;
+    assert_eq!(m.speed, 0.0);
+    assert_eq!(m.body_lengths_per_second, 0.0);
+    assert_eq!(m.turns, 0.0);
+    assert_eq!(m.airborne_share, 0.0);
+    assert_eq!(m.muscle_work, 0.0);
+    assert_eq!(m.max_tilt_deg, 0.0);
+}
+
+/// A light particle on a 1 m arm about two heavy ones (1,000 kg each, so
+/// they hardly move): a pendulum of moment `I = m·L² = 1 kg·m²` driven by a
+/// torsion spring of `k = 100 N·m/rad` contracted at once by `A = 45°`. It
+/// swings with `ω = √(k/I) = 10 rad/s`, and in its first half period (0.31
+/// s) it does `½kA²` of positive work swinging in, then as much negative
+/// work swinging out, so at 0.25 s the positive work is `½kA²`. (Later
+/// periods do a little less: the bones' relaxation takes about 1 % of a
+/// swing's energy a period.) The body falls freely from 100 m, which
+/// changes nothing inside it but gives it a weight: the largest muscle force
+/// is the first torque `k·A` over the 1 m arm.
+#[test]
+fn a_torsion_spring_does_its_known_work() {
+    let c = Creature::from_toml(
+        "name = \"pendulum\"\n[world]\ncontraction_time = 0.0\n\
+         [[particle]]\nname = \"a\"\nposition = [-1.0, 100.0]\nmass = 1.0\n\
+         [[particle]]\nname = \"b\"\nposition = [0.0, 100.0]\nmass = 1000.0\n\
+         [[particle]]\nname = \"c\"\nposition = [0.0, 99.0]\nmass = 1000.0\n\
+         [[bone]]\nbetween = [\"a\", \"b\"]\n[[bone]]\nbetween = [\"b\", \"c\"]\n\
+         [[torsion_spring]]\nparticles = [\"a\", \"b\", \"c\"]\nstiffness = 100.0\n",
+    )
+    .expect("valid");
+    let amplitude = PI / 4.0;
+    let m = play(&c, &Program::new(vec![0], false), 0.25).motion;
+    let expected = 0.5 * 100.0 * amplitude * amplitude;
+    assert!(
+        (m.muscle_work - expected).abs() < 0.005 * expected,
+        "muscle work {} J, expected {expected} J",
+        m.muscle_work
+    );
+    assert_eq!(m.airborne_share, 1.0, "it falls freely: {m:?}");
+    let weight = 2001.0 * 9.81;
+    let peak = m.peak_muscle_force.expect("a weight");
+    let expected_peak = 100.0 * amplitude / 1.0 / weight;
+    assert!(
+        (peak - expected_peak).abs() < 1e-9 * expected_peak,
+        "peak {peak}, expected {expected_peak}"
+    );
+    // Its first steps, from the torque and bend the playback reports at
+    // the start of each step: the trapezoid rule over each step, and the
+    // last step with the torque at its start only.
+    let mut playback = Playback::new(&c, &Program::new(vec![0], false));
+    let mut starts = Vec::new();
+    for _ in 0..8 {
+        playback.step();
+        let sim = playback.simulation();
+        starts.push((sim.torsion_torques()[0], sim.torsion_angles()[0]));
+    }
+    let end = playback.simulation().bend([0, 1, 2]);
+    let mut expected = 0.0;
+    for pair in starts.windows(2) {
+        let ((t0, b0), (t1, b1)) = (pair[0], pair[1]);
+        expected += f64::max(0.0, 0.5 * (t0 + t1) * (b1 - b0));
+    }
+    let (t, b) = starts[starts.len() - 1];
+    expected += f64::max(0.0, t * (end - b));
+    let measured = playback.report().motion.muscle_work;
+    assert!(expected > 0.0, "the spring has pulled for six steps");
+    assert!(
+        (measured - expected).abs() < 1e-12 * expected,
+        "{measured} J, expected {expected} J"
+    );
+}
+
+/// A rigid hexagon of radius R rolls and bounces down a floor with gravity
+/// tilted to the right (past tan 30°, so it tips from side to side). It
+/// turns clockwise the whole way, so its final rotation is its largest; and
+/// since a polygon rolling without slipping advances one side (R) per sixth
+/// of a turn, its turns are at most `displacement / (6R)`, less by what it
+/// covers in its bounces.
+#[test]
+fn a_rolling_wheel_reports_its_turns() {
+    let r = 0.2;
+    let hub = 0.2 * 3.0_f64.sqrt() / 2.0;
+    let mut text = format!(
+        "name = \"hexagon\"\n[world]\ngravity = [6.0, -9.81]\nfriction = 1.0\n\
+         [[particle]]\nname = \"hub\"\nposition = [0.0, {hub}]\n"
+    );
+    for k in 0..6 {
+        let angle = PI / 3.0 * f64::from(k) - PI / 3.0;
+        text.push_str(&format!(
+            "[[particle]]\nname = \"rim{k}\"\nposition = [{}, {}]\n",
+            r * angle.cos(),
+            hub + r * angle.sin()
+        ));
+    }
+    for k in 0..6 {
+        text.push_str(&format!(
+            "[[bone]]\nbetween = [\"rim{k}\", \"rim{}\"]\n[[bone]]\nbetween = [\"hub\", \"rim{k}\"]\n",
+            (k + 1) % 6
+        ));
+    }
+    let c = Creature::from_toml(&text).expect("valid");
+    let report = play(&c, &Program::new(vec![], true), 2.0);
+    let m = report.motion;
+    let rolled = -report.displacement / (6.0 * r);
+    assert!(
+        m.turns < -1.5,
+        "it rolls more than one and a half turns: {m:?}"
+    );
+    assert!(
+        (m.turns * 360.0 + m.max_tilt_deg).abs() < 1.0,
+        "turns {} against the largest tilt {}°",
+        m.turns,
+        m.max_tilt_deg
+    );
+    assert!(
+        m.turns >= rolled && m.turns < 0.75 * rolled,
+        "turns {}, rolled {rolled}",
+        m.turns
     );
 }
