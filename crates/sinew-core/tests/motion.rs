@@ -346,21 +346,22 @@ fn a_report_of_no_steps_is_all_zeros() {
     assert_eq!(m.max_tilt_deg, 0.0);
 }
 
-/// A light particle on a 1 m arm about two heavy ones (1,000 kg each, so
-/// they hardly move): a pendulum of moment `I = m·L² = 1 kg·m²` driven by a
-/// torsion spring of `k = 100 N·m/rad` contracted at once by `A = 45°`. It
-/// swings with `ω = √(k/I) = 10 rad/s`, and in its first half period (0.31
-/// s) it does `½kA²` of positive work swinging in, then as much negative
-/// work swinging out, so at 0.25 s the positive work is `½kA²`. (Later
-/// periods do a little less: the bones' relaxation takes about 1 % of a
-/// swing's energy a period.) The body falls freely from 100 m, which
-/// changes nothing inside it but gives it a weight: the largest muscle force
-/// is the first torque `k·A` over the 1 m arm.
+/// A light particle on a 0.5 m arm about two heavy ones (1,000 kg each, so
+/// they hardly move; the other arm is 1 m): a pendulum of moment
+/// `I = m·L² = 0.25 kg·m²` driven by a torsion spring of `k = 100 N·m/rad`
+/// contracted at once by `A = 45°`. It swings with `ω = √(k/I) = 20 rad/s`,
+/// and in its first half period (0.157 s) it does `½kA²` of positive work
+/// swinging in, then as much negative work swinging out, so at 0.125 s the
+/// positive work is `½kA²`. (Later periods do a little less: the bones'
+/// relaxation takes about 1 % of a swing's energy a period.) The body falls
+/// freely from 100 m, which changes nothing inside it but gives it a
+/// weight: the largest muscle force is the first torque `k·A` over the
+/// shorter arm, 0.5 m.
 #[test]
 fn a_torsion_spring_does_its_known_work() {
     let c = Creature::from_toml(
         "name = \"pendulum\"\n[world]\ncontraction_time = 0.0\n\
-         [[particle]]\nname = \"a\"\nposition = [-1.0, 100.0]\nmass = 1.0\n\
+         [[particle]]\nname = \"a\"\nposition = [-0.5, 100.0]\nmass = 1.0\n\
          [[particle]]\nname = \"b\"\nposition = [0.0, 100.0]\nmass = 1000.0\n\
          [[particle]]\nname = \"c\"\nposition = [0.0, 99.0]\nmass = 1000.0\n\
          [[bone]]\nbetween = [\"a\", \"b\"]\n[[bone]]\nbetween = [\"b\", \"c\"]\n\
@@ -368,7 +369,7 @@ fn a_torsion_spring_does_its_known_work() {
     )
     .expect("valid");
     let amplitude = PI / 4.0;
-    let m = play(&c, &Program::new(vec![0], false), 0.25).motion;
+    let m = play(&c, &Program::new(vec![0], false), 0.125).motion;
     let expected = 0.5 * 100.0 * amplitude * amplitude;
     assert!(
         (m.muscle_work - expected).abs() < 0.005 * expected,
@@ -378,7 +379,7 @@ fn a_torsion_spring_does_its_known_work() {
     assert_eq!(m.airborne_share, 1.0, "it falls freely: {m:?}");
     let weight = 2001.0 * 9.81;
     let peak = m.peak_muscle_force.expect("a weight");
-    let expected_peak = 100.0 * amplitude / 1.0 / weight;
+    let expected_peak = 100.0 * amplitude / 0.5 / weight;
     assert!(
         (peak - expected_peak).abs() < 1e-9 * expected_peak,
         "peak {peak}, expected {expected_peak}"
