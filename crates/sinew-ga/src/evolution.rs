@@ -1,5 +1,7 @@
 //! A convenience driver owning the configuration, generator and population.
 
+use std::borrow::Cow;
+
 use serde::{Deserialize, Serialize};
 use sinew_rng::{RngState, SinewRng};
 
@@ -166,28 +168,25 @@ where
         match next_number {
             Some(number) if !self.config.termination.is_met(generation, stats.best) => {
                 let size = self.config.population_size;
-                let next = if individuals.len() > size {
-                    // A first generation larger than `population_size` breeds
-                    // from its best `population_size` (ties by lower index).
-                    let best = &rank_order(&fitness)[..size];
-                    let parents: Vec<G> = best.iter().map(|&i| individuals[i].clone()).collect();
-                    let parent_fitness: Vec<f64> = best.iter().map(|&i| fitness[i]).collect();
-                    next_generation(
-                        &self.config,
-                        &parents,
-                        &parent_fitness,
-                        &self.sampler,
-                        &mut self.rng,
-                    )?
-                } else {
-                    next_generation(
-                        &self.config,
-                        individuals,
-                        &fitness,
-                        &self.sampler,
-                        &mut self.rng,
-                    )?
-                };
+                // A first generation larger than `population_size` breeds
+                // from its best `population_size` (ties by lower index).
+                let (parents, parent_fitness): (Cow<'_, [G]>, Cow<'_, [f64]>) =
+                    if individuals.len() > size {
+                        let best = &rank_order(&fitness)[..size];
+                        (
+                            best.iter().map(|&i| individuals[i].clone()).collect(),
+                            best.iter().map(|&i| fitness[i]).collect(),
+                        )
+                    } else {
+                        (Cow::Borrowed(individuals), Cow::Borrowed(&fitness))
+                    };
+                let next = next_generation(
+                    &self.config,
+                    &parents,
+                    &parent_fitness,
+                    &self.sampler,
+                    &mut self.rng,
+                )?;
                 self.population = Population::new(next, number);
             }
             _ => self.finished = true,
