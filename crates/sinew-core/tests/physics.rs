@@ -426,3 +426,131 @@ fn a_stiff_spring_blows_up_and_is_reported_unstable() {
     assert!(report.displacement.is_finite() && report.max_height.is_finite());
     assert!(report.steps < 1000, "the run stops when it blows up");
 }
+
+/// A joint whose range is wider than 180° (here −150° to 150°, so its
+/// half-range has a negative cosine): a bend of 120° is inside it and left
+/// alone, and a torsion spring pushing the bend towards 180° is stopped at
+/// 150°.
+#[test]
+fn a_joint_wider_than_a_half_turn_allows_its_whole_range() {
+    let limb = |torsion: &str| {
+        creature(&format!(
+            r#"
+            name = "wide"
+            [world]
+            gravity = [0.0, 0.0]
+            ground = -1000.0
+            contraction_time = 0.0
+            [[particle]]
+            name = "a"
+            position = [0.0, 0.0]
+            [[particle]]
+            name = "b"
+            position = [1.0, 0.0]
+            [[particle]]
+            name = "c"
+            position = [0.5, 0.8660254037844386]
+            [[bone]]
+            between = ["a", "b"]
+            [[bone]]
+            between = ["b", "c"]
+            [[joint]]
+            particles = ["a", "b", "c"]
+            min_angle = -150.0
+            max_angle = 150.0
+            {torsion}
+            "#
+        ))
+    };
+    // At rest inside the range: the bend stays (the bones' relaxation moves
+    // the particles by a rounding step, 1e-16 m, and nothing else does).
+    let still = limb("");
+    let mut sim = Simulation::new(&still);
+    for _ in 0..100 {
+        sim.step();
+        let bend = sim.bend([0, 1, 2]).to_degrees();
+        assert!((bend - 120.0).abs() < 1e-9, "the bend moved to {bend}°");
+    }
+
+    // Pushed towards 180°: stopped at the 150° limit (the 2° tolerance of
+    // `joint_limits_hold_against_a_muscle`).
+    let pushed = limb(
+        "[[torsion_spring]]\nparticles = [\"a\", \"b\", \"c\"]\nstiffness = 20.0\nstretched_angle = 180.0\n",
+    );
+    let mut sim = Simulation::new(&pushed);
+    sim.apply(Action::TorsionSpring {
+        index: 0,
+        state: MuscleState::Stretched,
+    });
+    let mut largest: f64 = 0.0;
+    for _ in 0..1000 {
+        sim.step();
+        largest = largest.max(sim.bend([0, 1, 2]).to_degrees());
+    }
+    assert!(
+        (148.0..=152.0).contains(&largest),
+        "the bend reached {largest}°"
+    );
+}
+
+/// A muscle's natural length moves at the documented rate: a spring of rest
+/// length 1 m contracted to 0.5 with `contraction_time = 0.1` s moves
+/// `0.5 m / 0.1 s`, 0.01 m a step of 2 ms, and lands on 0.5 m after 50
+/// steps. One whose contracted length equals its rest length takes its rate
+/// from the stretch instead (1 m to 2 m: 0.02 m a step).
+#[test]
+fn a_muscle_moves_at_its_documented_rate() {
+    let pair = |spring: &str| {
+        creature(&format!(
+            r#"
+            name = "pair"
+            [world]
+            gravity = [0.0, 0.0]
+            ground = -1000.0
+            contraction_time = 0.1
+            [[particle]]
+            name = "a"
+            position = [0.0, 0.0]
+            mass = 1000.0
+            [[particle]]
+            name = "b"
+            position = [1.0, 0.0]
+            mass = 1000.0
+            [[spring]]
+            between = ["a", "b"]
+            stiffness = 1.0
+            {spring}
+            "#
+        ))
+    };
+    let mut sim = Simulation::new(&pair("contracted = 0.5"));
+    sim.apply(Action::Spring {
+        index: 0,
+        state: MuscleState::Contracted,
+    });
+    for k in 1..=60 {
+        sim.step();
+        let expected = f64::max(0.5, 1.0 - 0.01 * f64::from(k));
+        let natural = sim.spring_natural_lengths()[0];
+        assert!(
+            (natural - expected).abs() < 1e-12,
+            "step {k}: {natural} m, expected {expected} m"
+        );
+    }
+    assert_eq!(sim.spring_natural_lengths()[0], 0.5, "lands exactly");
+
+    let mut sim = Simulation::new(&pair("contracted = 1.0\nstretched = 2.0"));
+    sim.apply(Action::Spring {
+        index: 0,
+        state: MuscleState::Stretched,
+    });
+    for k in 1..=10 {
+        sim.step();
+        let expected = 1.0 + 0.02 * f64::from(k);
+        let natural = sim.spring_natural_lengths()[0];
+        assert!(
+            (natural - expected).abs() < 1e-12,
+            "step {k}: {natural} m, expected {expected} m"
+        );
+    }
+}
