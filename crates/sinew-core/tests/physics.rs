@@ -403,22 +403,7 @@ fn segments_stop_particles_from_both_sides() {
 
 #[test]
 fn a_stiff_spring_blows_up_and_is_reported_unstable() {
-    let c = creature(
-        r#"
-        name = "bomb"
-        [[particle]]
-        name = "a"
-        position = [0.0, 1.0]
-        mass = 0.001
-        [[particle]]
-        name = "b"
-        position = [0.1, 1.0]
-        mass = 0.001
-        [[spring]]
-        between = ["a", "b"]
-        stiffness = 1e9
-        "#,
-    );
+    let c = creature(include_str!("../../../tests/fixtures/bomb.toml"));
     let program = sinew_core::Program::new(vec![2], true);
     let report = sinew_core::play(&c, &program, 2.0);
     assert!(report.unstable, "ω·dt ≈ 2800 must blow up");

@@ -17,20 +17,7 @@ between = ["foot", "head"]
 "#;
 
 /// A spring of 1e9 N/m between two 1 g masses: any new natural length blows it up.
-const BOMB: &str = r#"
-name = "bomb"
-[[particle]]
-name = "a"
-position = [0.0, 1.0]
-mass = 0.001
-[[particle]]
-name = "b"
-position = [0.1, 1.0]
-mass = 0.001
-[[spring]]
-between = ["a", "b"]
-stiffness = 1e9
-"#;
+const BOMB: &str = include_str!("../../../tests/fixtures/bomb.toml");
 
 #[test]
 fn seconds_become_the_nearest_whole_number_of_steps_or_none() {

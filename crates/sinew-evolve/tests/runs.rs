@@ -189,20 +189,7 @@ fn runs_with_a_gate_a_froude_limit_an_effort_term_or_a_speed_target_resume_bit_i
 
 #[test]
 fn a_creature_that_always_blows_up_is_reported_not_evolved() {
-    let bomb = r#"
-        name = "bomb"
-        [[particle]]
-        name = "a"
-        position = [0.0, 1.0]
-        mass = 0.001
-        [[particle]]
-        name = "b"
-        position = [0.1, 1.0]
-        mass = 0.001
-        [[spring]]
-        between = ["a", "b"]
-        stiffness = 1e9
-    "#;
+    let bomb = include_str!("../../../tests/fixtures/bomb.toml");
     let (_dir, mut store) = store();
     let mut settings = small_settings(1);
     // With no "nothing" op-codes every random program sets the spring's
