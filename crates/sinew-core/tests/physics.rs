@@ -539,3 +539,49 @@ fn a_muscle_moves_at_its_documented_rate() {
         );
     }
 }
+
+/// Segments are two-sided: a particle that starts below one is held below
+/// it. Gravity points up; particle `a` starts between two horizontal
+/// segments (below the upper, above the lower) and `b` below both, so each
+/// side of each segment holds a particle from the first step.
+#[test]
+fn a_segment_holds_a_particle_on_either_side() {
+    let c = creature(
+        r#"
+        name = "rising"
+        [world]
+        gravity = [0.0, 9.81]
+        ground = -1000.0
+        [[world.segment]]
+        from = [-1.0, 1.0]
+        to = [1.0, 1.0]
+        [[world.segment]]
+        from = [-1.0, -1.0]
+        to = [1.0, -1.0]
+        [[particle]]
+        name = "a"
+        position = [0.0, 0.5]
+        [[particle]]
+        name = "b"
+        position = [0.5, -1.5]
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    for n in 0..1000 {
+        sim.step();
+        let [a, b] = [sim.positions()[0], sim.positions()[1]];
+        assert!(
+            a.y <= 1.0,
+            "step {n}: a went through the upper segment to {a:?}"
+        );
+        assert!(
+            b.y <= -1.0,
+            "step {n}: b went through the lower segment to {b:?}"
+        );
+    }
+    let [a, b] = [sim.positions()[0], sim.positions()[1]];
+    assert!(
+        a.y > 0.99 && b.y > -1.01,
+        "both rose to a segment: {a:?}, {b:?}"
+    );
+}
