@@ -214,3 +214,83 @@ fn bad_senses_are_refused_with_their_place() {
     let e = Creature::from_toml(&text).expect_err("array of senses");
     assert!(e.problems[0].message.contains("single table"), "{e}");
 }
+
+/// Each sense agrees with the pose it describes, computed here from the
+/// positions and the creature file, not through the simulation's own
+/// reading: a joint is above the middle of its limits (−60° to 100°, so
+/// 20°) when its bend is; a torsion spring is above when its bend exceeds
+/// its rest bend; and a particle touches only when it lies on the floor or
+/// its claw holds it (a particle well above the floor never touches). The
+/// foot's claw grips as it lands, and holds it while the knee is in the air.
+#[test]
+fn every_sense_agrees_with_the_pose() {
+    let text = DROP
+        .replace("[senses]\ntouch = [\"foot\"]\n", "")
+        .replace("min_angle = -120.0", "min_angle = -60.0")
+        .replace("max_angle = 120.0", "max_angle = 100.0")
+        + "[[claw]]\nparticle = \"foot\"\n";
+    let c = Creature::from_toml(&text).expect("valid");
+    let joint = c.joints()[0];
+    let middle = 0.5 * (joint.min_angle + joint.max_angle);
+    assert!((middle.to_degrees() - 20.0).abs() < 1e-9);
+    let knee = c.torsion_springs()[0].particles;
+    let rest = Simulation::new(&c).bend(knee);
+    // Grip (op-code 6), then contract and stretch the knee in turn.
+    let program = Program::new(vec![6, 3, 3, 3, 3, 3, 3, 5, 5, 5, 5, 5, 5], true);
+    let mut p = Playback::new(&c, &program);
+    let (mut joint_seen, mut torsion_seen, mut touch_seen) = ([0; 2], [0; 2], [0; 2]);
+    let mut knee_up_while_held = 0;
+    for step in 0..2000 {
+        p.step();
+        let sim = p.simulation();
+        let above = sim.bend(joint.particles) > middle;
+        assert_eq!(
+            sim.senses(Sense::JointAbove { index: 0 }),
+            above,
+            "step {step}"
+        );
+        joint_seen[usize::from(above)] += 1;
+        // The joint keeps the bend within −60° to 100° of a rest bend of
+        // about 37°, so the difference needs no wrapping.
+        let bent = sim.bend(knee) - rest > 0.0;
+        assert_eq!(
+            sim.senses(Sense::TorsionAbove { index: 0 }),
+            bent,
+            "step {step}"
+        );
+        torsion_seen[usize::from(bent)] += 1;
+        let contacts: Vec<bool> = sim.contacts().collect();
+        assert_eq!(contacts.len(), 3);
+        let anchored = sim.claw_anchors()[0].is_some();
+        for (i, &touching) in contacts.iter().enumerate() {
+            assert_eq!(sim.senses(Sense::Touch { particle: i }), touching);
+            // A surface's push can be followed, within the step, by the
+            // bones' relaxation lifting the particle a little: "on the floor"
+            // is within 5 cm of it here, or held by the claw (which anchors
+            // where the relaxed step left the foot).
+            let y = sim.positions()[i].y;
+            let held = i == 0 && anchored;
+            assert!(
+                !touching || held || y < 0.05,
+                "step {step}: particle {i} at {y} m touches"
+            );
+        }
+        touch_seen[usize::from(contacts[0])] += 1;
+        if anchored && sim.positions()[1].y > 0.05 {
+            knee_up_while_held += 1;
+        }
+    }
+    assert!(knee_up_while_held > 100, "{knee_up_while_held} steps");
+    for (name, seen) in [
+        ("joint", joint_seen),
+        ("torsion", torsion_seen),
+        ("touch", touch_seen),
+    ] {
+        assert!(
+            seen[0] > 0 && seen[1] > 0,
+            "{name}: held {} and not {} steps",
+            seen[1],
+            seen[0]
+        );
+    }
+}
