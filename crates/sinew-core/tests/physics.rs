@@ -585,3 +585,55 @@ fn a_segment_holds_a_particle_on_either_side() {
         "both rose to a segment: {a:?}, {b:?}"
     );
 }
+
+/// The read-only views of the state that front ends (Python, the C library,
+/// the web app) show: the clock, the pose before the last step, each
+/// muscle's commanded state and natural angle.
+#[test]
+fn the_state_views_report_the_state() {
+    let c = creature(
+        r#"
+        name = "arm"
+        [world]
+        contraction_time = 0.0
+        [[particle]]
+        name = "a"
+        position = [0.0, 1.0]
+        [[particle]]
+        name = "b"
+        position = [1.0, 1.0]
+        [[particle]]
+        name = "c"
+        position = [1.0, 2.0]
+        [[bone]]
+        between = ["a", "b"]
+        [[bone]]
+        between = ["b", "c"]
+        [[torsion_spring]]
+        particles = ["a", "b", "c"]
+        stiffness = 1.0
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    assert_eq!(sim.time(), 0.0);
+    assert_eq!(sim.previous_positions(), sim.positions());
+    assert_eq!(sim.torsion_states(), &[MuscleState::Relaxed]);
+    let rest = sim.bend([0, 1, 2]);
+    assert!((rest.to_degrees() - 90.0).abs() < 1e-9);
+    assert_eq!(sim.torsion_natural_angles(), &[rest]);
+    sim.apply(Action::TorsionSpring {
+        index: 0,
+        state: MuscleState::Stretched,
+    });
+    assert_eq!(sim.torsion_states(), &[MuscleState::Stretched]);
+    for k in 1..=7u32 {
+        let before = sim.positions().to_vec();
+        sim.step();
+        assert_eq!(sim.previous_positions(), &before[..], "step {k}");
+        assert_ne!(sim.positions(), &before[..], "step {k}: it falls");
+        assert!((sim.time() - f64::from(k) / 500.0).abs() < 1e-15);
+    }
+    // Stretched: rest + 45° (contraction time 0, so there at once).
+    let natural = sim.torsion_natural_angles()[0];
+    assert!((natural - (rest + PI / 4.0)).abs() < 1e-12, "{natural}");
+}
