@@ -637,3 +637,92 @@ fn the_state_views_report_the_state() {
     let natural = sim.torsion_natural_angles()[0];
     assert!((natural - (rest + PI / 4.0)).abs() < 1e-12, "{natural}");
 }
+
+/// Mechanical energy is `Σ ½·m·|v|² + m·g·(y − ground)`, with the velocities
+/// the simulation reports; here for two unequal masses falling towards a
+/// floor at −0.5 m.
+#[test]
+fn mechanical_energy_is_kinetic_plus_potential_above_the_floor() {
+    let c = creature(
+        r#"
+        name = "pair"
+        [world]
+        ground = -0.5
+        [[particle]]
+        name = "a"
+        position = [0.0, 3.0]
+        mass = 2.0
+        [[particle]]
+        name = "b"
+        position = [1.0, 2.0]
+        mass = 0.5
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    let by_hand = |sim: &Simulation| -> f64 {
+        let masses = [2.0, 0.5];
+        sim.positions()
+            .iter()
+            .zip(sim.velocities())
+            .zip(masses)
+            .map(|((p, v), m)| 0.5 * m * v.length_squared() + m * 9.81 * (p.y + 0.5))
+            .sum()
+    };
+    assert!((sim.mechanical_energy() - (2.0 * 9.81 * 3.5 + 0.5 * 9.81 * 2.5)).abs() < 1e-12);
+    for _ in 0..200 {
+        sim.step();
+        let e = sim.mechanical_energy();
+        assert!((e - by_hand(&sim)).abs() < 1e-9 * e, "{e} J");
+    }
+    assert!(sim.velocities().all(|v| v.y < -1.0), "both are falling");
+}
+
+/// A claw grips only within `grip_distance` of the ground wherever the
+/// ground is: above a floor lowered to −1 m it stays free until it lands,
+/// and `claws_sticky` reports what it was told.
+#[test]
+fn a_claw_over_a_lowered_floor_grips_only_when_it_lands() {
+    let c = creature(
+        r#"
+        name = "claw"
+        [world]
+        ground = -1.0
+        [[particle]]
+        name = "p"
+        position = [0.0, 0.0]
+        [[claw]]
+        particle = "p"
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    assert_eq!(sim.claws_sticky(), &[false]);
+    sim.apply(Action::Claw {
+        index: 0,
+        command: ClawCommand::Grip,
+    });
+    assert_eq!(sim.claws_sticky(), &[true]);
+    assert!(sim.claw_anchors()[0].is_none(), "1 m above the floor");
+    let mut landed = None;
+    for n in 0..500 {
+        sim.step();
+        match sim.claw_anchors()[0] {
+            None => assert!(
+                sim.positions()[0].y > -0.99,
+                "step {n}: free near the floor"
+            ),
+            Some(at) => {
+                landed.get_or_insert(n);
+                assert!(
+                    at.y < -0.99,
+                    "step {n}: anchored at {at:?}, above the floor"
+                );
+            }
+        }
+    }
+    assert!(landed.is_some(), "it lands within a second");
+    sim.apply(Action::Claw {
+        index: 0,
+        command: ClawCommand::Release,
+    });
+    assert_eq!(sim.claws_sticky(), &[false]);
+}
