@@ -726,3 +726,40 @@ fn a_claw_over_a_lowered_floor_grips_only_when_it_lands() {
     });
     assert_eq!(sim.claws_sticky(), &[false]);
 }
+
+/// Two particles on one vertical line, joined by a weak spring, fall onto
+/// the floor and land on the same point: a spring of zero length has no
+/// direction to push along, so it exerts nothing, and nothing turns NaN.
+#[test]
+fn a_spring_whose_ends_meet_pushes_nothing_and_stays_finite() {
+    let c = creature(
+        r#"
+        name = "stack"
+        [world]
+        friction = 1.0
+        [[particle]]
+        name = "a"
+        position = [0.0, 0.5]
+        [[particle]]
+        name = "b"
+        position = [0.0, 0.6]
+        [[spring]]
+        between = ["a", "b"]
+        stiffness = 0.001
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    let mut met = false;
+    for _ in 0..1000 {
+        sim.step();
+        met |= sim.positions()[0] == sim.positions()[1];
+        assert!(!sim.is_unstable());
+        assert!(
+            sim.positions()
+                .iter()
+                .all(|p| p.x.is_finite() && p.y.is_finite())
+        );
+    }
+    assert!(met, "the two particles land on the same point");
+    assert_eq!(sim.spring_forces(), &[0.0]);
+}
