@@ -763,3 +763,89 @@ fn a_spring_whose_ends_meet_pushes_nothing_and_stays_finite() {
     assert!(met, "the two particles land on the same point");
     assert_eq!(sim.spring_forces(), &[0.0]);
 }
+
+/// Particles that pass round the end of a segment change sides there, and
+/// the segment then holds them on their new side. Each of two particles
+/// falls down and to the left past the right end of its own short
+/// horizontal segment (1 m wide at 1 m height), then slides under it along
+/// the floor: it must never be lifted back through to the top.
+#[test]
+fn a_particle_that_passes_a_segment_end_is_held_on_its_new_side() {
+    let c = creature(
+        r#"
+        name = "two"
+        [world]
+        gravity = [-4.0, -9.81]
+        friction = 0.0
+        [[world.segment]]
+        from = [0.0, 1.0]
+        to = [1.0, 1.0]
+        [[world.segment]]
+        from = [4.0, 1.0]
+        to = [5.0, 1.0]
+        [[particle]]
+        name = "a"
+        position = [1.5, 1.3]
+        [[particle]]
+        name = "b"
+        position = [5.5, 1.3]
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    let mut under = [0; 2];
+    for n in 0..1000 {
+        sim.step();
+        for (k, (p, left)) in sim.positions().iter().zip([0.0, 4.0]).enumerate() {
+            if (left..=left + 1.0).contains(&p.x) {
+                assert!(
+                    p.y < 1.0,
+                    "step {n}: particle {k} is above its segment at {p:?}"
+                );
+                under[k] += 1;
+            }
+        }
+    }
+    assert!(
+        under.iter().all(|&n| n > 10),
+        "both passed under: {under:?}"
+    );
+}
+
+/// The stability check's speed limit: a particle in free fall under
+/// 1,000 m/s² moves 0.004·k m in step k, so it passes `MAX_SPEED` (1,000 m/s,
+/// 2 m a step) in step 500, and is marked unstable in exactly the first step
+/// that moved more than 2 m.
+#[test]
+fn a_body_is_unstable_from_the_first_step_faster_than_the_speed_limit() {
+    let c = creature(
+        r#"
+        name = "meteor"
+        [world]
+        gravity = [0.0, -1000.0]
+        ground = -100000.0
+        [[particle]]
+        name = "p"
+        position = [0.0, 0.0]
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    let limit = sinew_core::physics::MAX_SPEED * sim.dt();
+    assert_eq!(limit, 2.0);
+    let mut fastest_stable: f64 = 0.0;
+    for _ in 0..1000 {
+        sim.step();
+        let moved = (sim.positions()[0] - sim.previous_positions()[0]).length();
+        if sim.is_unstable() {
+            assert!(moved > limit, "unstable after a step of {moved} m");
+            assert!(fastest_stable <= limit && fastest_stable > 0.99 * limit);
+            assert!(
+                (sim.steps() as i64 - 500).abs() <= 1,
+                "{} steps",
+                sim.steps()
+            );
+            return;
+        }
+        fastest_stable = fastest_stable.max(moved);
+    }
+    panic!("never unstable; fastest step {fastest_stable} m");
+}
