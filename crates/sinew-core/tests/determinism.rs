@@ -571,3 +571,46 @@ fn every_example_terrain_fits_under_every_example_creature() {
     }
     assert!(terrains >= 4, "found {terrains} example terrains");
 }
+
+/// `Simulation::step_together` given simulations of two creatures of the
+/// same shape but different springs in one chunk: each must still step by
+/// its own creature (the chunk falls back to stepping alone), bit for bit.
+#[test]
+fn simulations_of_two_creatures_in_one_chunk_each_step_by_their_own() {
+    use sinew_core::{Action, LaneBuffers, MuscleState, Simulation};
+    let pair = |stiffness: f64| {
+        Creature::from_toml(&format!(
+            "name = \"pair\"\n[[particle]]\nname = \"a\"\nposition = [0.0, 0.5]\n\
+             [[particle]]\nname = \"b\"\nposition = [0.4, 0.5]\n\
+             [[spring]]\nbetween = [\"a\", \"b\"]\nstiffness = {stiffness}\n"
+        ))
+        .expect("valid")
+    };
+    let (soft, stiff) = (pair(100.0), pair(300.0));
+    let mut sims: Vec<Simulation> = [&soft, &stiff, &soft, &stiff]
+        .into_iter()
+        .map(Simulation::new)
+        .collect();
+    for s in &mut sims {
+        s.apply(Action::Spring {
+            index: 0,
+            state: MuscleState::Contracted,
+        });
+    }
+    let mut alone = sims.clone();
+    let mut buffers = LaneBuffers::new();
+    for step in 0..200 {
+        Simulation::step_together(&mut sims, |s| s, &mut buffers);
+        for a in &mut alone {
+            a.step();
+        }
+        for (lane, (t, a)) in sims.iter().zip(&alone).enumerate() {
+            assert_eq!(t.state_hash(), a.state_hash(), "lane {lane}, step {step}");
+        }
+    }
+    assert_ne!(
+        sims[0].positions(),
+        sims[1].positions(),
+        "the two creatures move differently"
+    );
+}
