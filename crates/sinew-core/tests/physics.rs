@@ -849,3 +849,90 @@ fn a_body_is_unstable_from_the_first_step_faster_than_the_speed_limit() {
     }
     panic!("never unstable; fastest step {fastest_stable} m");
 }
+
+/// A torsion spring one of whose arms collapses to nothing (its two
+/// particles land on the same point) has no bend to act on: it exerts
+/// nothing, and nothing turns NaN.
+#[test]
+fn a_torsion_spring_whose_arm_collapses_stays_finite() {
+    let c = creature(
+        r#"
+        name = "fold"
+        [world]
+        friction = 1.0
+        [[particle]]
+        name = "a"
+        position = [0.0, 0.5]
+        [[particle]]
+        name = "b"
+        position = [0.0, 0.6]
+        [[particle]]
+        name = "c"
+        position = [0.3, 0.6]
+        [[torsion_spring]]
+        particles = ["a", "b", "c"]
+        stiffness = 0.01
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    let mut met = false;
+    for _ in 0..1000 {
+        sim.step();
+        met |= sim.positions()[0] == sim.positions()[1];
+        assert!(!sim.is_unstable());
+        assert!(
+            sim.positions()
+                .iter()
+                .all(|p| p.x.is_finite() && p.y.is_finite())
+        );
+    }
+    assert!(met, "a and b land on the same point");
+}
+
+/// A joint outside its limits whose three particles are all held by claws
+/// cannot be corrected (nothing can move): it is left as it is, and nothing
+/// turns NaN.
+#[test]
+fn a_joint_that_nothing_can_move_is_left_alone() {
+    let c = creature(
+        r#"
+        name = "pinned"
+        [[particle]]
+        name = "a"
+        position = [0.0, 0.0]
+        [[particle]]
+        name = "b"
+        position = [0.3, 0.0]
+        [[particle]]
+        name = "c"
+        position = [0.6, 0.0]
+        [[joint]]
+        particles = ["a", "b", "c"]
+        min_angle = 10.0
+        max_angle = 20.0
+        [[claw]]
+        particle = "a"
+        [[claw]]
+        particle = "b"
+        [[claw]]
+        particle = "c"
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    for index in 0..3 {
+        sim.apply(Action::Claw {
+            index,
+            command: ClawCommand::Grip,
+        });
+    }
+    assert!(
+        sim.claw_anchors().iter().all(Option::is_some),
+        "all three on the floor"
+    );
+    let start = sim.positions().to_vec();
+    for _ in 0..100 {
+        sim.step();
+        assert!(!sim.is_unstable());
+        assert_eq!(sim.positions(), &start[..]);
+    }
+}
