@@ -936,3 +936,28 @@ fn a_joint_that_nothing_can_move_is_left_alone() {
         assert_eq!(sim.positions(), &start[..]);
     }
 }
+
+/// A particle that starts exactly on a segment's line counts as on its left
+/// (counter-clockwise normal) side (`docs/physics.md`): on a segment drawn
+/// left to right, whose left is up, it stands on top and is held there.
+#[test]
+fn a_particle_starting_on_a_segment_stands_on_its_left_side() {
+    let c = creature(
+        r#"
+        name = "perch"
+        [[world.segment]]
+        from = [-1.0, 1.0]
+        to = [1.0, 1.0]
+        [[particle]]
+        name = "p"
+        position = [0.0, 1.0]
+        "#,
+    );
+    let mut sim = Simulation::new(&c);
+    for n in 0..500 {
+        sim.step();
+        let y = sim.positions()[0].y;
+        assert!((y - 1.0).abs() < 1e-12, "step {n}: at {y} m");
+    }
+    assert!(sim.touches_a_surface());
+}
