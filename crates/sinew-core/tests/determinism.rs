@@ -587,10 +587,10 @@ fn simulations_of_two_creatures_in_one_chunk_each_step_by_their_own() {
         .expect("valid")
     };
     let (soft, stiff) = (pair(100.0), pair(300.0));
-    let mut sims: Vec<Simulation> = [&soft, &stiff, &soft, &stiff]
-        .into_iter()
-        .map(Simulation::new)
-        .collect();
+    // Clones share their creature's constraints, so the chunk holds one
+    // creature twice and another twice, not four creatures.
+    let (one, other) = (Simulation::new(&soft), Simulation::new(&stiff));
+    let mut sims = vec![one.clone(), other.clone(), one, other];
     for s in &mut sims {
         s.apply(Action::Spring {
             index: 0,

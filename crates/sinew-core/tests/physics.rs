@@ -640,7 +640,8 @@ fn the_state_views_report_the_state() {
 
 /// Mechanical energy is `Σ ½·m·|v|² + m·g·(y − ground)`, with the velocities
 /// the simulation reports; here for two unequal masses falling towards a
-/// floor at −0.5 m.
+/// floor at −0.5 m. (Masses of 2 and 0.25 kg: with 2 and 0.5, `½·m` and
+/// `½ / m` would give the same sum for two bodies falling at one speed.)
 #[test]
 fn mechanical_energy_is_kinetic_plus_potential_above_the_floor() {
     let c = creature(
@@ -655,12 +656,12 @@ fn mechanical_energy_is_kinetic_plus_potential_above_the_floor() {
         [[particle]]
         name = "b"
         position = [1.0, 2.0]
-        mass = 0.5
+        mass = 0.25
         "#,
     );
     let mut sim = Simulation::new(&c);
     let by_hand = |sim: &Simulation| -> f64 {
-        let masses = [2.0, 0.5];
+        let masses = [2.0, 0.25];
         sim.positions()
             .iter()
             .zip(sim.velocities())
@@ -668,7 +669,7 @@ fn mechanical_energy_is_kinetic_plus_potential_above_the_floor() {
             .map(|((p, v), m)| 0.5 * m * v.length_squared() + m * 9.81 * (p.y + 0.5))
             .sum()
     };
-    assert!((sim.mechanical_energy() - (2.0 * 9.81 * 3.5 + 0.5 * 9.81 * 2.5)).abs() < 1e-12);
+    assert!((sim.mechanical_energy() - (2.0 * 9.81 * 3.5 + 0.25 * 9.81 * 2.5)).abs() < 1e-12);
     for _ in 0..200 {
         sim.step();
         let e = sim.mechanical_energy();
@@ -768,7 +769,9 @@ fn a_spring_whose_ends_meet_pushes_nothing_and_stays_finite() {
 /// the segment then holds them on their new side. Each of two particles
 /// falls down and to the left past the right end of its own short
 /// horizontal segment (1 m wide at 1 m height), then slides under it along
-/// the floor: it must never be lifted back through to the top.
+/// the floor: it must never be lifted back through to the top. They start
+/// at different heights, so `a` is under its segment while `b` is still
+/// above both lines: each particle's sides are its own.
 #[test]
 fn a_particle_that_passes_a_segment_end_is_held_on_its_new_side() {
     let c = creature(
@@ -788,7 +791,7 @@ fn a_particle_that_passes_a_segment_end_is_held_on_its_new_side() {
         position = [1.5, 1.3]
         [[particle]]
         name = "b"
-        position = [5.5, 1.3]
+        position = [7.5, 3.0]
         "#,
     );
     let mut sim = Simulation::new(&c);
@@ -812,9 +815,10 @@ fn a_particle_that_passes_a_segment_end_is_held_on_its_new_side() {
 }
 
 /// The stability check's speed limit: a particle in free fall under
-/// 1,000 m/s² moves 0.004·k m in step k, so it passes `MAX_SPEED` (1,000 m/s,
-/// 2 m a step) in step 500, and is marked unstable in exactly the first step
-/// that moved more than 2 m.
+/// 1,000 m/s², stepped at 1,000 Hz, moves `(k − ½)·g·dt² = (k − ½)·0.001` m
+/// in step k (the exact start), so it passes `MAX_SPEED` (1,000 m/s, 1 m a
+/// step) in step 1,001, and is marked unstable in exactly that step, the
+/// first that moved more than 1 m.
 #[test]
 fn a_body_is_unstable_from_the_first_step_faster_than_the_speed_limit() {
     let c = creature(
@@ -822,7 +826,9 @@ fn a_body_is_unstable_from_the_first_step_faster_than_the_speed_limit() {
         name = "meteor"
         [world]
         gravity = [0.0, -1000.0]
-        ground = -100000.0
+        ground = -1000000.0
+        [simulation]
+        physics_hz = 1000
         [[particle]]
         name = "p"
         position = [0.0, 0.0]
@@ -830,19 +836,15 @@ fn a_body_is_unstable_from_the_first_step_faster_than_the_speed_limit() {
     );
     let mut sim = Simulation::new(&c);
     let limit = sinew_core::physics::MAX_SPEED * sim.dt();
-    assert_eq!(limit, 2.0);
+    assert_eq!(limit, 1.0);
     let mut fastest_stable: f64 = 0.0;
-    for _ in 0..1000 {
+    for _ in 0..2000 {
         sim.step();
         let moved = (sim.positions()[0] - sim.previous_positions()[0]).length();
         if sim.is_unstable() {
             assert!(moved > limit, "unstable after a step of {moved} m");
             assert!(fastest_stable <= limit && fastest_stable > 0.99 * limit);
-            assert!(
-                (sim.steps() as i64 - 500).abs() <= 1,
-                "{} steps",
-                sim.steps()
-            );
+            assert_eq!(sim.steps(), 1001);
             return;
         }
         fastest_stable = fastest_stable.max(moved);
