@@ -815,10 +815,11 @@ fn a_particle_that_passes_a_segment_end_is_held_on_its_new_side() {
 }
 
 /// The stability check's speed limit: a particle in free fall under
-/// 1,000 m/s², stepped at 1,000 Hz, moves `(k − ½)·g·dt² = (k − ½)·0.001` m
-/// in step k (the exact start), so it passes `MAX_SPEED` (1,000 m/s, 1 m a
-/// step) in step 1,001, and is marked unstable in exactly that step, the
-/// first that moved more than 1 m.
+/// 1,000 m/s², stepped at 400 Hz, moves `(k − ½)·g·dt² = (k − ½)·0.00625`
+/// m in step k (the exact start), so it passes `MAX_SPEED` (1,000 m/s, 2.5 m
+/// a step) in step 401, and is marked unstable in exactly that step, the
+/// first that moved more than 2.5 m. (A limit of 1 or 2 m a step would not
+/// tell `limit · limit` from `limit / limit` or `limit + limit`.)
 #[test]
 fn a_body_is_unstable_from_the_first_step_faster_than_the_speed_limit() {
     let c = creature(
@@ -828,7 +829,7 @@ fn a_body_is_unstable_from_the_first_step_faster_than_the_speed_limit() {
         gravity = [0.0, -1000.0]
         ground = -1000000.0
         [simulation]
-        physics_hz = 1000
+        physics_hz = 400
         [[particle]]
         name = "p"
         position = [0.0, 0.0]
@@ -836,7 +837,7 @@ fn a_body_is_unstable_from_the_first_step_faster_than_the_speed_limit() {
     );
     let mut sim = Simulation::new(&c);
     let limit = sinew_core::physics::MAX_SPEED * sim.dt();
-    assert_eq!(limit, 1.0);
+    assert!((limit - 2.5).abs() < 1e-12, "{limit}");
     let mut fastest_stable: f64 = 0.0;
     for _ in 0..2000 {
         sim.step();
@@ -844,7 +845,7 @@ fn a_body_is_unstable_from_the_first_step_faster_than_the_speed_limit() {
         if sim.is_unstable() {
             assert!(moved > limit, "unstable after a step of {moved} m");
             assert!(fastest_stable <= limit && fastest_stable > 0.99 * limit);
-            assert_eq!(sim.steps(), 1001);
+            assert_eq!(sim.steps(), 401);
             return;
         }
         fastest_stable = fastest_stable.max(moved);
