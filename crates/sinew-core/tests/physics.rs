@@ -855,7 +855,9 @@ fn a_body_is_unstable_from_the_first_step_faster_than_the_speed_limit() {
 
 /// A torsion spring one of whose arms collapses to nothing (its two
 /// particles land on the same point) has no bend to act on: it exerts
-/// nothing, and nothing turns NaN.
+/// nothing, and nothing turns NaN. Two springs, listed `[a, b, c]` and
+/// `[c, b, a]`, so the collapsed arm is the first of one and the second of
+/// the other.
 #[test]
 fn a_torsion_spring_whose_arm_collapses_stays_finite() {
     let c = creature(
@@ -874,6 +876,9 @@ fn a_torsion_spring_whose_arm_collapses_stays_finite() {
         position = [0.3, 0.6]
         [[torsion_spring]]
         particles = ["a", "b", "c"]
+        stiffness = 0.01
+        [[torsion_spring]]
+        particles = ["c", "b", "a"]
         stiffness = 0.01
         "#,
     );
