@@ -728,6 +728,25 @@ fn a_claw_over_a_lowered_floor_grips_only_when_it_lands() {
     assert_eq!(sim.claws_sticky(), &[false]);
 }
 
+/// Steps `c` for 2 s, checking that it never turns unstable or non-finite
+/// and that its first two particles land on the same point.
+fn land_first_two_together(c: &Creature) -> Simulation {
+    let mut sim = Simulation::new(c);
+    let mut met = false;
+    for _ in 0..1000 {
+        sim.step();
+        met |= sim.positions()[0] == sim.positions()[1];
+        assert!(!sim.is_unstable());
+        assert!(
+            sim.positions()
+                .iter()
+                .all(|p| p.x.is_finite() && p.y.is_finite())
+        );
+    }
+    assert!(met, "the first two particles land on the same point");
+    sim
+}
+
 /// Two particles on one vertical line, joined by a weak spring, fall onto
 /// the floor and land on the same point: a spring of zero length has no
 /// direction to push along, so it exerts nothing, and nothing turns NaN.
@@ -749,19 +768,7 @@ fn a_spring_whose_ends_meet_pushes_nothing_and_stays_finite() {
         stiffness = 0.001
         "#,
     );
-    let mut sim = Simulation::new(&c);
-    let mut met = false;
-    for _ in 0..1000 {
-        sim.step();
-        met |= sim.positions()[0] == sim.positions()[1];
-        assert!(!sim.is_unstable());
-        assert!(
-            sim.positions()
-                .iter()
-                .all(|p| p.x.is_finite() && p.y.is_finite())
-        );
-    }
-    assert!(met, "the two particles land on the same point");
+    let sim = land_first_two_together(&c);
     assert_eq!(sim.spring_forces(), &[0.0]);
 }
 
@@ -882,19 +889,7 @@ fn a_torsion_spring_whose_arm_collapses_stays_finite() {
         stiffness = 0.01
         "#,
     );
-    let mut sim = Simulation::new(&c);
-    let mut met = false;
-    for _ in 0..1000 {
-        sim.step();
-        met |= sim.positions()[0] == sim.positions()[1];
-        assert!(!sim.is_unstable());
-        assert!(
-            sim.positions()
-                .iter()
-                .all(|p| p.x.is_finite() && p.y.is_finite())
-        );
-    }
-    assert!(met, "a and b land on the same point");
+    land_first_two_together(&c);
 }
 
 /// A joint outside its limits whose three particles are all held by claws
