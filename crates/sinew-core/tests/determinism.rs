@@ -505,6 +505,20 @@ fn the_terrain_hash_is_pinned_and_the_course_changes_the_run() {
 /// 1,500 steps, asserting equal state hashes after every step; returns
 /// whether any lane touched a surface.
 fn assert_lanes_match_alone(creature: &Creature, label: &str) -> bool {
+    let mut touched = false;
+    assert_lanes_match_alone_watching(creature, label, |sim| {
+        touched |= sim.touches_a_surface();
+    });
+    touched
+}
+
+/// [`assert_lanes_match_alone`], showing `watch` every lane's simulation
+/// after every step.
+fn assert_lanes_match_alone_watching(
+    creature: &Creature,
+    label: &str,
+    mut watch: impl FnMut(&sinew_core::Simulation),
+) {
     let mut buffers = sinew_core::LaneBuffers::new();
     let make = |seed: u64| {
         let mut rng = SinewRng::from_seed(seed);
@@ -514,7 +528,6 @@ fn assert_lanes_match_alone(creature: &Creature, label: &str) -> bool {
     };
     let mut together: Vec<Playback> = (0..8).map(make).collect();
     let mut alone = together.clone();
-    let mut touched = false;
     for step in 0..1500 {
         Playback::step_together(&mut together, &mut buffers);
         for a in alone.iter_mut() {
@@ -527,10 +540,61 @@ fn assert_lanes_match_alone(creature: &Creature, label: &str) -> bool {
                 "{} {label}: lane {lane} differs after step {step}",
                 creature.name()
             );
-            touched |= t.simulation().touches_a_surface();
+            watch(t.simulation());
         }
     }
-    touched
+}
+
+/// A joint whose range is wider than a half turn (−150° to 150°) decides
+/// "inside" by the other branch of its test, an `or` of two conditions: a
+/// bend of 30° to 90° meets both, a bend past 150° neither (the muscle
+/// stretches it towards 180°, and the joint holds it at about 150°). Lanes
+/// and scalar steps must agree through all of it.
+#[test]
+fn lanes_match_alone_across_a_joint_wider_than_a_half_turn() {
+    let creature = Creature::from_toml(
+        r#"
+name = "wide elbow"
+[[particle]]
+name = "a"
+position = [0.0, 0.3]
+[[particle]]
+name = "b"
+position = [0.3, 0.3]
+[[particle]]
+name = "c"
+position = [0.45, 0.5598076211353316]
+[[bone]]
+between = ["a", "b"]
+[[bone]]
+between = ["b", "c"]
+[[joint]]
+particles = ["a", "b", "c"]
+min_angle = -150.0
+max_angle = 150.0
+[[torsion_spring]]
+particles = ["a", "b", "c"]
+stiffness = 30.0
+contracted_angle = 10.0
+stretched_angle = 180.0
+"#,
+    )
+    .expect("valid");
+    let (mut both, mut at_limit) = (0, 0);
+    assert_lanes_match_alone_watching(&creature, "with a wide joint", |sim| {
+        let bend = sim.bend([0, 1, 2]).to_degrees().abs();
+        if (30.0..90.0).contains(&bend) {
+            both += 1;
+        }
+        if bend > 148.0 {
+            at_limit += 1;
+        }
+    });
+    assert!(both > 100, "bends of 30° to 90°: {both} lane steps");
+    assert!(
+        at_limit > 100,
+        "bends held at the limit: {at_limit} lane steps"
+    );
 }
 
 #[test]
