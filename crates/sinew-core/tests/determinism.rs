@@ -545,6 +545,32 @@ fn assert_lanes_match_alone_watching(
     }
 }
 
+/// Several segments: the critter's wall and a low ceiling over its back, so
+/// the lanes keep a side per particle and segment (more sides than
+/// particles and segments together) and resolve contacts with both.
+#[test]
+fn lanes_match_alone_under_a_ceiling_beside_a_wall() {
+    let text = CRITTER.replacen(
+        "to = [1.5, 2.0]\n",
+        "to = [1.5, 2.0]\n[[world.segment]]\nfrom = [-1.0, 0.31]\nto = [2.0, 0.31]\n",
+        1,
+    );
+    let creature = Creature::from_toml(&text).expect("valid test creature");
+    assert_eq!(creature.world().segments.len(), 2);
+    let mut under_the_ceiling = 0;
+    assert_lanes_match_alone_watching(&creature, "under a ceiling", |sim| {
+        under_the_ceiling += sim
+            .contacts()
+            .zip(sim.positions())
+            .filter(|(touching, p)| *touching && p.y > 0.25)
+            .count();
+    });
+    assert!(
+        under_the_ceiling > 100,
+        "the ceiling held a particle in {under_the_ceiling} lane steps"
+    );
+}
+
 /// A joint whose range is wider than a half turn (−150° to 150°) decides
 /// "inside" by the other branch of its test, an `or` of two conditions: a
 /// bend of 30° to 90° meets both, a bend past 150° neither (the muscle
