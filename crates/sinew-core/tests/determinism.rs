@@ -373,7 +373,6 @@ fn simulations_stepped_together_match_alone_every_step_whatever_their_mix() {
 
 #[test]
 fn lanes_match_alone_when_both_ends_of_a_bone_are_anchored() {
-    use sinew_core::LaneBuffers;
     // Two clawed feet joined by a bone, under a body: when both claws grip,
     // that bone has no movable end, the case the lanes guard with a select.
     let creature = Creature::from_toml(
@@ -414,33 +413,13 @@ particle = "right"
 "#,
     )
     .expect("valid");
-    let n = u64::from(creature.opcode_count());
-    let mut rng = SinewRng::from_seed(11);
-    let mut together: Vec<Playback> = (0..8)
-        .map(|_| {
-            let opcodes: Vec<u32> = (0..30).map(|_| rng.below(n) as u32).collect();
-            Playback::new(&creature, &Program::new(opcodes, true))
-        })
-        .collect();
-    let mut alone = together.clone();
-    let mut buffers = LaneBuffers::new();
     let mut both_anchored_steps = 0;
-    for step in 0..2000 {
-        Playback::step_together(&mut together, &mut buffers);
-        for a in alone.iter_mut() {
-            a.step();
+    let programs = random_programs(&creature);
+    assert_lanes_match_alone_watching(&creature, &programs, "stapled", |sim| {
+        if sim.claw_anchors().iter().all(Option::is_some) {
+            both_anchored_steps += 1;
         }
-        for (lane, (t, a)) in together.iter().zip(&alone).enumerate() {
-            assert_eq!(
-                t.simulation().state_hash(),
-                a.simulation().state_hash(),
-                "lane {lane} differs after step {step}"
-            );
-            if t.simulation().claw_anchors().iter().all(Option::is_some) {
-                both_anchored_steps += 1;
-            }
-        }
-    }
+    });
     assert!(
         both_anchored_steps > 100,
         "the case was exercised only {both_anchored_steps} times"
@@ -506,27 +485,37 @@ fn the_terrain_hash_is_pinned_and_the_course_changes_the_run() {
 /// whether any lane touched a surface.
 fn assert_lanes_match_alone(creature: &Creature, label: &str) -> bool {
     let mut touched = false;
-    assert_lanes_match_alone_watching(creature, label, |sim| {
+    assert_lanes_match_alone_watching(creature, &random_programs(creature), label, |sim| {
         touched |= sim.touches_a_surface();
     });
     touched
 }
 
-/// [`assert_lanes_match_alone`], showing `watch` every lane's simulation
-/// after every step.
+/// Eight random looped programs of 40 op-codes for `creature` (seeds 0 to 7).
+fn random_programs(creature: &Creature) -> Vec<Program> {
+    (0..8)
+        .map(|seed| {
+            let mut rng = SinewRng::from_seed(seed);
+            let n = u64::from(creature.opcode_count()) * 3 / 2 + 1;
+            Program::new((0..40).map(|_| rng.below(n) as u32).collect(), true)
+        })
+        .collect()
+}
+
+/// Steps `programs` of `creature` side by side and alone for 1,500 steps,
+/// asserting equal state hashes after every step and showing `watch` every
+/// lane's simulation after every step.
 fn assert_lanes_match_alone_watching(
     creature: &Creature,
+    programs: &[Program],
     label: &str,
     mut watch: impl FnMut(&sinew_core::Simulation),
 ) {
     let mut buffers = sinew_core::LaneBuffers::new();
-    let make = |seed: u64| {
-        let mut rng = SinewRng::from_seed(seed);
-        let n = u64::from(creature.opcode_count()) * 3 / 2 + 1;
-        let opcodes: Vec<u32> = (0..40).map(|_| rng.below(n) as u32).collect();
-        Playback::new(creature, &Program::new(opcodes, true))
-    };
-    let mut together: Vec<Playback> = (0..8).map(make).collect();
+    let mut together: Vec<Playback> = programs
+        .iter()
+        .map(|program| Playback::new(creature, program))
+        .collect();
     let mut alone = together.clone();
     for step in 0..1500 {
         Playback::step_together(&mut together, &mut buffers);
@@ -545,6 +534,55 @@ fn assert_lanes_match_alone_watching(
     }
 }
 
+/// Two clawed feet and nothing else: when both grip, every particle of every
+/// lane is anchored, the one case in which no loaded particle can move and
+/// the lanes must still guard the bone between them.
+#[test]
+fn lanes_match_alone_when_every_particle_is_anchored() {
+    let creature = Creature::from_toml(
+        r#"
+name = "staple"
+[[particle]]
+name = "left"
+position = [0.0, 0.0]
+[[particle]]
+name = "right"
+position = [0.3, 0.0]
+[[bone]]
+between = ["left", "right"]
+[[spring]]
+between = ["left", "right"]
+stiffness = 300.0
+[[claw]]
+particle = "left"
+[[claw]]
+particle = "right"
+"#,
+    )
+    .expect("valid");
+    // Every lane plays one program (grip with both feet, then pull and push
+    // with the spring), so every lane is anchored at once; the lanes differ
+    // in how long each lets go in between (release both, then nothing).
+    assert_eq!(creature.opcode_count(), 7);
+    let programs: Vec<Program> = (0..8)
+        .map(|pause| {
+            let mut opcodes = vec![3, 5, 0, 0, 0, 2, 2, 2, 4, 6];
+            opcodes.extend(std::iter::repeat_n(7, pause));
+            Program::new(opcodes, true)
+        })
+        .collect();
+    let mut all_anchored = 0;
+    assert_lanes_match_alone_watching(&creature, &programs, "anchored", |sim| {
+        if sim.claw_anchors().iter().all(Option::is_some) {
+            all_anchored += 1;
+        }
+    });
+    assert!(
+        all_anchored > 100,
+        "both feet gripped in {all_anchored} lane steps"
+    );
+}
+
 /// Several segments: the critter's wall and a low ceiling over its back, so
 /// the lanes keep a side per particle and segment (more sides than
 /// particles and segments together) and resolve contacts with both.
@@ -558,7 +596,8 @@ fn lanes_match_alone_under_a_ceiling_beside_a_wall() {
     let creature = Creature::from_toml(&text).expect("valid test creature");
     assert_eq!(creature.world().segments.len(), 2);
     let mut under_the_ceiling = 0;
-    assert_lanes_match_alone_watching(&creature, "under a ceiling", |sim| {
+    let programs = random_programs(&creature);
+    assert_lanes_match_alone_watching(&creature, &programs, "under a ceiling", |sim| {
         under_the_ceiling += sim
             .contacts()
             .zip(sim.positions())
@@ -607,7 +646,8 @@ stretched_angle = 180.0
     )
     .expect("valid");
     let (mut both, mut at_limit) = (0, 0);
-    assert_lanes_match_alone_watching(&creature, "with a wide joint", |sim| {
+    let programs = random_programs(&creature);
+    assert_lanes_match_alone_watching(&creature, &programs, "with a wide joint", |sim| {
         let bend = sim.bend([0, 1, 2]).to_degrees().abs();
         if (30.0..90.0).contains(&bend) {
             both += 1;

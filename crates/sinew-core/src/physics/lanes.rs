@@ -349,17 +349,11 @@ impl LaneBuffers {
         for i in 0..n {
             pos[i] = Vec2::new(lanes[i].x.0[lane], lanes[i].y.0[lane]);
             prev[i] = Vec2::new(prev_x[i].0[lane], prev_y[i].0[lane]);
-            let pushed = push[i].0[lane];
-            sim_push[i] = pushed;
-            // A contact always adds a positive push, so `push > 0` says a
-            // surface touched the particle this step and the normal and
-            // friction lanes hold that surface's; otherwise the simulation's
-            // own values from earlier steps stand, as in the scalar step.
-            if pushed > 0.0 {
-                sim.contact_normal[i] =
-                    Vec2::new(self.normal_x[i].0[lane], self.normal_y[i].0[lane]);
-                sim.contact_friction[i] = self.friction[i].0[lane];
-            }
+            // The push is what claws and senses read after the step. The
+            // contact's normal and friction are not copied: friction, their
+            // only reader, has already run in the lanes, and the scalar step
+            // sets them afresh before it reads them.
+            sim_push[i] = push[i].0[lane];
         }
         // What each muscle did, for the motion measures (`zip` stops at the
         // simulation's own muscle counts).

@@ -319,7 +319,9 @@ pub struct Simulation {
     pub(super) weight: Vec<f64>,
     /// Total distance (m) contacts pushed each particle out this step.
     pub(super) push: Vec<f64>,
-    /// Normal of the last surface that pushed each particle.
+    /// Normal of the last surface that pushed each particle this step (read
+    /// only by this step's friction, where the push is positive; a step of
+    /// the lanes keeps its own and leaves these as they were).
     pub(super) contact_normal: Vec<Vec2>,
     /// Friction coefficient of that surface.
     pub(super) contact_friction: Vec<f64>,
