@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use sinew_core::{Creature, Program, Task, physics::StateHasher};
 use sinew_ga::{
-    Checkpoint as GaCheckpoint, Evolution, GenerationStats, OpcodeGenome, OpcodeSampler,
+    Checkpoint as GaCheckpoint, Evolution, GaConfig, GenerationStats, OpcodeGenome, OpcodeSampler,
 };
 use sinew_rng::SinewRng;
 use sinew_store::{Checkpoint, Distribution, GenerationRecord, NewRun, RunId, RunStatus, Store};
@@ -128,6 +128,22 @@ impl From<&GenerationRecord> for HistoryEntry {
             best_fitness: g.best_fitness,
         }
     }
+}
+
+/// Where a run's random op-codes come from: the paper's rule with
+/// `ga.nothing_ratio`, and for a creature with senses its conditional
+/// op-codes drawn with `ga.conditional_ratio` when that is set.
+fn opcode_sampler(creature: &Creature, ga: &GaConfig) -> Result<OpcodeSampler, EvolveError> {
+    let sampler = OpcodeSampler::new(creature.opcode_count(), ga.nothing_ratio)
+        .map_err(sinew_ga::GaError::from)?;
+    let Some(ratio) = ga.conditional_ratio else {
+        return Ok(sampler);
+    };
+    // Two conditional op-codes per sense, at the end of the table.
+    let conditionals = u32::try_from(2 * creature.sense_count()).unwrap_or(u32::MAX);
+    Ok(sampler
+        .with_conditional_ratio(conditionals.min(creature.opcode_count()), ratio)
+        .map_err(sinew_ga::GaError::from)?)
 }
 
 /// A hex fingerprint (FNV-1a 64) of a creature file's text, recorded with the run.
@@ -257,9 +273,8 @@ impl<S: BorrowMut<Store>> Driver<S> {
         settings.validate()?;
         let creature = Creature::from_toml(creature_text)?;
         let grounds = Grounds::new(&creature, settings)?;
-        let sampler = OpcodeSampler::new(creature.opcode_count(), settings.ga.nothing_ratio)
-            .map_err(sinew_ga::GaError::from)?;
         let resolved = settings.resolved();
+        let sampler = opcode_sampler(&creature, &resolved.ga)?;
         let settings_json =
             serde_json::to_string(&resolved).map_err(|e| EvolveError::NotResumable {
                 run_id: RunId(0),
@@ -315,8 +330,9 @@ impl<S: BorrowMut<Store>> Driver<S> {
         settings.validate()?;
         let creature = Creature::from_toml(&detail.creature_text)?;
         let grounds = Grounds::new(&creature, &settings)?;
-        let sampler = OpcodeSampler::new(creature.opcode_count(), settings.ga.nothing_ratio)
-            .map_err(sinew_ga::GaError::from)?;
+        // The stored settings as they are: a run stored before
+        // `conditional_ratio` existed keeps drawing every op-code alike.
+        let sampler = opcode_sampler(&creature, &settings.ga)?;
         let evolution = match store.borrow_mut().checkpoint(run_id)? {
             Some(cp) => {
                 let checkpoint: GaCheckpoint<OpcodeGenome> = serde_json::from_slice(&cp.data)
@@ -688,4 +704,42 @@ fn outcome(
         best_program,
         history,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sensing_creatures_conditional_op_codes_are_drawn_with_the_stored_share() {
+        let text = "name = \"feeler\"\n[[particle]]\nname = \"a\"\nposition = [0.0, 0.0]\n\
+            [[particle]]\nname = \"b\"\nposition = [0.5, 0.0]\n\
+            [[spring]]\nbetween = [\"a\", \"b\"]\nstiffness = 100.0\n\
+            [senses]\ntouch = [\"a\", \"b\"]\n";
+        let creature = Creature::from_toml(text).expect("valid");
+        // Three spring op-codes, then two conditional ones per touch sense.
+        assert_eq!((creature.opcode_count(), creature.sense_count()), (7, 2));
+        let mut ga = GaConfig::default();
+        let uniform = opcode_sampler(&creature, &ga).expect("sampler");
+        assert_eq!(
+            uniform,
+            OpcodeSampler::new(7, ga.nothing_ratio).expect("plain")
+        );
+        ga.conditional_ratio = Some(0.15);
+        let shared = opcode_sampler(&creature, &ga).expect("sampler");
+        assert_eq!(
+            shared,
+            OpcodeSampler::new(7, ga.nothing_ratio)
+                .and_then(|s| s.with_conditional_ratio(4, 0.15))
+                .expect("with the share")
+        );
+        assert_ne!(shared, uniform);
+        // A blind creature draws by the paper's rule whatever the setting.
+        let blind =
+            Creature::from_toml(text.split("[senses]").next().unwrap_or(text)).expect("valid");
+        assert_eq!(
+            opcode_sampler(&blind, &ga).expect("sampler"),
+            OpcodeSampler::new(3, ga.nothing_ratio).expect("plain")
+        );
+    }
 }

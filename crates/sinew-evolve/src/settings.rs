@@ -245,8 +245,14 @@ impl EvolveSettings {
     #[must_use]
     pub fn resolved(&self) -> Self {
         let scoring = self.scoring();
+        let mut ga = self.resolved_ga();
+        // Filled in here, not in `resolved_ga`, which a resume also uses: a
+        // run stored without it keeps drawing every op-code alike.
+        ga.conditional_ratio = ga
+            .conditional_ratio
+            .or(Some(sinew_ga::DEFAULT_CONDITIONAL_RATIO));
         Self {
-            ga: self.resolved_ga(),
+            ga,
             seconds: Some(self.resolved_seconds()),
             max_tilt: Some(scoring.max_tilt),
             max_froude: Some(scoring.max_froude),
@@ -383,6 +389,24 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_new_run_stores_the_conditional_ratio_and_a_resume_keeps_what_was_stored() {
+        let settings = EvolveSettings::default();
+        assert_eq!(
+            settings.resolved().ga.conditional_ratio,
+            Some(sinew_ga::DEFAULT_CONDITIONAL_RATIO)
+        );
+        // What a resume builds its GA from: a run stored without the
+        // setting (before it existed) stays without it.
+        assert_eq!(settings.resolved_ga().conditional_ratio, None);
+        let mut given = EvolveSettings::default();
+        given.ga.conditional_ratio = Some(0.4);
+        assert_eq!(given.resolved().ga.conditional_ratio, Some(0.4));
+        given.ga.conditional_ratio = Some(1.5);
+        let err = given.validate().expect_err("out of range");
+        assert!(err.to_string().contains("conditional_ratio"), "{err}");
+    }
+
+    #[test]
     fn a_climb_starts_from_longer_programs_unless_told_otherwise() {
         let lengths = |s: &EvolveSettings| {
             let ga = s.resolved().ga;
@@ -408,7 +432,7 @@ mod tests {
         let stored = serde_json::to_string(&climb.resolved()).expect("encodes");
         let back: EvolveSettings = serde_json::from_str(&stored).expect("decodes");
         assert_eq!(back.ga.max_length, Some(512));
-        assert_eq!(back.resolved_ga(), climb.resolved_ga());
+        assert_eq!(back.resolved_ga(), climb.resolved().ga);
     }
 
     #[test]

@@ -170,6 +170,11 @@ pub const DEFAULT_MAX_LENGTH: usize = 256;
 /// genes: 16 to 64 op-codes, 0.08 to 0.32 s of a sinew program.
 pub const DEFAULT_INITIAL_LENGTHS: (usize, usize) = (16, 64);
 
+/// The share of conditional op-codes among a sensing creature's random
+/// valid op-codes that sinew's runs use ([`GaConfig::conditional_ratio`]):
+/// 0.15, measured in `docs/senses.md`.
+pub const DEFAULT_CONDITIONAL_RATIO: f64 = 0.15;
+
 /// Every parameter of the genetic algorithm.
 ///
 /// Deserializes with unknown fields refused and missing fields defaulted.
@@ -230,6 +235,14 @@ pub struct GaConfig {
     /// 1/3 (the paper's recommendation). Used to build an
     /// [`OpcodeSampler`](crate::OpcodeSampler).
     pub nothing_ratio: f64,
+    /// For a creature with senses: the share of random genes that are not
+    /// "nothing" drawn from its conditional op-codes, `[0, 1]`
+    /// ([`OpcodeSampler::with_conditional_ratio`](crate::OpcodeSampler::with_conditional_ratio)).
+    /// `None` (the default here, and in runs stored before this setting)
+    /// draws every valid op-code alike; sinew's runs fill in
+    /// [`DEFAULT_CONDITIONAL_RATIO`] (0.15). Ignored for a blind creature.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub conditional_ratio: Option<f64>,
     /// When to stop; default after generation 49 (50 generations, 3,000
     /// evaluations at the default population), no target fitness.
     pub termination: Termination,
@@ -252,6 +265,7 @@ impl Default for GaConfig {
             initial_min_length: None,
             initial_max_length: None,
             nothing_ratio: 1.0 / 3.0,
+            conditional_ratio: None,
             termination: Termination::default(),
         }
     }
@@ -310,6 +324,15 @@ impl GaConfig {
                 "in [0, 1)",
                 self.nothing_ratio,
             ));
+        }
+        if let Some(ratio) = self.conditional_ratio {
+            if !(0.0..=1.0).contains(&ratio) {
+                return Err(GaConfigError::out_of_range(
+                    "conditional_ratio",
+                    "in [0, 1]",
+                    ratio,
+                ));
+            }
         }
         self.termination.validate()
     }
@@ -466,6 +489,20 @@ mod tests {
             });
             assert_eq!(field_of(&err), "population_size");
             assert!(err.to_string().contains(">= 2"), "{err}");
+        }
+    }
+
+    #[test]
+    fn a_conditional_ratio_is_a_share() {
+        let mut c = GaConfig::default();
+        assert_eq!(c.conditional_ratio, None);
+        for ok in [0.0, 0.15, 1.0] {
+            c.conditional_ratio = Some(ok);
+            assert_eq!(c.validate(), Ok(()));
+        }
+        for bad in [-0.01, 1.01, f64::NAN] {
+            let err = rejected(|c| c.conditional_ratio = Some(bad));
+            assert_eq!(field_of(&err), "conditional_ratio");
         }
     }
 

@@ -101,7 +101,8 @@ mod stats;
 pub use bounds::LengthBounds;
 pub use breed::{initial_population, next_generation, random_genome};
 pub use config::{
-    DEFAULT_INITIAL_LENGTHS, DEFAULT_MAX_LENGTH, GaConfig, ScalingKind, SelectionKind, Termination,
+    DEFAULT_CONDITIONAL_RATIO, DEFAULT_INITIAL_LENGTHS, DEFAULT_MAX_LENGTH, GaConfig, ScalingKind,
+    SelectionKind, Termination,
 };
 pub use crossover::{Crossover, OnePointCrossover};
 pub use error::{GaConfigError, GaError};

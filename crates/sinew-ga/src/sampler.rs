@@ -38,11 +38,26 @@ const U32_SPAN: u64 = 1 << 32;
 ///
 /// When `valid` is 0 the range is `[0, 1)`: every gene is 0, a "nothing"
 /// op-code. The bound is capped at 2^32 so every code fits in a `u32`.
+///
+/// # Creatures with senses
+///
+/// A creature with senses numbers its conditional op-codes after its
+/// actuators' (`valid - conditionals..valid`). Drawn uniformly, they are
+/// often half of the valid op-codes or more (the test hexapod: 48 of 84),
+/// and each one makes the op-code after it play only when its sense holds,
+/// so random programs do little and the GA starts far below a blind
+/// creature's. [`OpcodeSampler::with_conditional_ratio`] draws them with a
+/// set share instead (`docs/senses.md` measures it): a "nothing" op-code with
+/// probability `nothing_ratio`, else a conditional one with probability
+/// `conditional_ratio`, else an actuator's, each uniform in its range.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OpcodeSampler {
     valid: u32,
     nothing_ratio: f64,
     bound: u64,
+    /// The conditional op-codes at the end of the valid range and their
+    /// share of the valid op-codes drawn; `None`: drawn uniformly with the rest.
+    conditionals: Option<(u32, f64)>,
 }
 
 impl OpcodeSampler {
@@ -65,6 +80,43 @@ impl OpcodeSampler {
             valid,
             nothing_ratio,
             bound: opcode_bound(valid, nothing_ratio),
+            conditionals: None,
+        })
+    }
+
+    /// This sampler, drawing the last `conditionals` valid op-codes (a
+    /// creature's conditional ones) with probability `conditional_ratio`, in
+    /// `[0, 1]`, whenever it does not draw a "nothing" op-code (see the type's
+    /// documentation). With `conditionals` 0 nothing changes: a blind
+    /// creature's op-codes are drawn by the paper's rule, one draw each.
+    ///
+    /// # Errors
+    ///
+    /// [`GaConfigError::OutOfRange`] naming `conditional_ratio` when it is
+    /// NaN or outside `[0, 1]`, or naming `conditionals` when it is more than
+    /// the valid op-codes.
+    pub fn with_conditional_ratio(
+        self,
+        conditionals: u32,
+        conditional_ratio: f64,
+    ) -> Result<Self, GaConfigError> {
+        if !(0.0..=1.0).contains(&conditional_ratio) {
+            return Err(GaConfigError::out_of_range(
+                "conditional_ratio",
+                "in [0, 1]",
+                conditional_ratio,
+            ));
+        }
+        if conditionals > self.valid {
+            return Err(GaConfigError::out_of_range(
+                "conditionals",
+                "at most the valid op-codes",
+                conditionals,
+            ));
+        }
+        Ok(Self {
+            conditionals: (conditionals > 0).then_some((conditionals, conditional_ratio)),
+            ..self
         })
     }
 
@@ -95,10 +147,26 @@ impl OpcodeSampler {
 }
 
 impl GeneSampler<u32> for OpcodeSampler {
-    /// One [`SinewRng::below`] draw.
+    /// One [`SinewRng::below`] draw; with a conditional ratio, one
+    /// [`SinewRng::chance`] for "nothing", one for a conditional op-code
+    /// (unless "nothing" was drawn, or the creature has no actuators), then
+    /// one `below` in the chosen range.
     fn sample(&self, rng: &mut SinewRng) -> u32 {
-        // The bound is at most 2^32, so the draw is below 2^32.
-        u32::try_from(rng.below(self.bound)).unwrap_or(u32::MAX)
+        let Some((conditionals, ratio)) = self.conditionals else {
+            // The bound is at most 2^32, so the draw is below 2^32.
+            return u32::try_from(rng.below(self.bound)).unwrap_or(u32::MAX);
+        };
+        let nothing = self.bound - u64::from(self.valid);
+        if nothing > 0 && rng.chance(self.nothing_ratio) {
+            return u32::try_from(u64::from(self.valid) + rng.below(nothing)).unwrap_or(u32::MAX);
+        }
+        let actuators = self.valid - conditionals;
+        if actuators == 0 || rng.chance(ratio) {
+            // Below `conditionals`, so the sum is below `valid`.
+            actuators + u32::try_from(rng.below(u64::from(conditionals))).unwrap_or(0)
+        } else {
+            u32::try_from(rng.below(u64::from(actuators))).unwrap_or(0)
+        }
     }
 }
 
@@ -210,6 +278,90 @@ mod tests {
         for _ in 0..20 {
             assert_eq!(u64::from(sampler.sample(&mut a)), b.below(18));
         }
+    }
+
+    #[test]
+    fn conditional_op_codes_are_drawn_with_their_share() {
+        // 36 actuator op-codes, then 48 conditional ones (the hexapod with
+        // full senses): 84 valid, range [0, 126).
+        let sampler = OpcodeSampler::new(84, 1.0 / 3.0)
+            .unwrap()
+            .with_conditional_ratio(48, 0.15)
+            .unwrap();
+        let mut rng = SinewRng::from_seed(5);
+        let (mut actuator, mut conditional, mut nothing) = (0u32, 0u32, 0u32);
+        let mut seen = [false; 126];
+        for _ in 0..60_000 {
+            let g = sampler.sample(&mut rng);
+            seen[g as usize] = true;
+            match g {
+                0..36 => actuator += 1,
+                36..84 => conditional += 1,
+                _ => nothing += 1,
+            }
+        }
+        assert!(seen.iter().all(|&s| s), "every code is drawn");
+        // Expected: 20,000 nothing; of the other 40,000, 6,000 conditional.
+        // Six standard deviations are about 700 and 430.
+        assert!((19_300..20_700).contains(&nothing), "{nothing}");
+        assert!((5_570..6_430).contains(&conditional), "{conditional}");
+        assert_eq!(actuator + conditional + nothing, 60_000);
+    }
+
+    #[test]
+    fn a_sampler_with_a_conditional_ratio_draws_in_a_stated_order() {
+        let sampler = OpcodeSampler::new(84, 1.0 / 3.0)
+            .unwrap()
+            .with_conditional_ratio(48, 0.15)
+            .unwrap();
+        let mut a = SinewRng::from_seed(9);
+        let mut b = a.clone();
+        for _ in 0..200 {
+            let expected = if b.chance(1.0 / 3.0) {
+                84 + b.below(42)
+            } else if b.chance(0.15) {
+                36 + b.below(48)
+            } else {
+                b.below(36)
+            };
+            assert_eq!(u64::from(sampler.sample(&mut a)), expected);
+        }
+        // Only conditional op-codes and nothing: every valid draw is conditional.
+        let senses_only = OpcodeSampler::new(4, 0.5)
+            .unwrap()
+            .with_conditional_ratio(4, 0.0)
+            .unwrap();
+        let mut rng = SinewRng::from_seed(2);
+        assert!((0..100).all(|_| senses_only.sample(&mut rng) < 8));
+        // No "nothing" range: no draw for it.
+        let none = OpcodeSampler::new(10, 0.0)
+            .unwrap()
+            .with_conditional_ratio(4, 1.0)
+            .unwrap();
+        let mut a = SinewRng::from_seed(3);
+        let mut b = a.clone();
+        for _ in 0..50 {
+            assert_eq!(u64::from(none.sample(&mut a)), 6 + b.below(4));
+        }
+    }
+
+    #[test]
+    fn a_blind_creature_keeps_the_papers_draw() {
+        let plain = OpcodeSampler::new(12, 1.0 / 3.0).unwrap();
+        let blind = plain.with_conditional_ratio(0, 0.15).unwrap();
+        assert_eq!(plain, blind);
+    }
+
+    #[test]
+    fn rejects_a_bad_conditional_ratio() {
+        let s = OpcodeSampler::new(12, 1.0 / 3.0).unwrap();
+        for bad in [1.5, -0.1, f64::NAN] {
+            let err = s.with_conditional_ratio(4, bad).unwrap_err();
+            assert!(err.to_string().contains("conditional_ratio"), "{err}");
+        }
+        let err = s.with_conditional_ratio(13, 0.15).unwrap_err();
+        assert!(err.to_string().contains("conditionals"), "{err}");
+        assert!(s.with_conditional_ratio(12, 1.0).is_ok());
     }
 
     #[test]
