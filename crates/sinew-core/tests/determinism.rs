@@ -610,6 +610,37 @@ fn lanes_match_alone_under_a_ceiling_beside_a_wall() {
     );
 }
 
+/// Particles that fall past a segment's two ends, just beyond them, cross
+/// its line there but are not held: the lanes must find them outside the
+/// segment's extent exactly as the scalar step does.
+#[test]
+fn lanes_match_alone_when_particles_fall_past_a_segments_ends() {
+    let creature = Creature::from_toml(
+        r#"
+name = "hail"
+[[world.segment]]
+from = [0.0, 1.0]
+to = [1.0, 1.0]
+[[particle]]
+name = "left of it"
+position = [-0.5, 1.3]
+[[particle]]
+name = "right of it"
+position = [1.5, 1.3]
+"#,
+    )
+    .expect("valid");
+    let programs = vec![Program::new(vec![0], true); 8];
+    let mut on_the_floor = 0;
+    assert_lanes_match_alone_watching(&creature, &programs, "past the ends", |sim| {
+        on_the_floor += sim.positions().iter().filter(|p| p.y < 0.01).count();
+    });
+    assert!(
+        on_the_floor > 1000,
+        "both particles fell to the floor: {on_the_floor} lane steps"
+    );
+}
+
 /// A joint whose range is wider than a half turn (−150° to 150°) decides
 /// "inside" by the other branch of its test, an `or` of two conditions: a
 /// bend of 30° to 90° meets both, a bend past 150° neither (the muscle
