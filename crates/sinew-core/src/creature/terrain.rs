@@ -485,9 +485,12 @@ impl GroundProfile {
             return false;
         }
         let f = (p.x - self.bucket_from) * self.bucket_scale;
-        if f >= 0.0 && f < BUCKETS as f64 {
+        // The last bucket's right edge is the last vertex's x, where a
+        // vertical face may stand: it belongs to the buckets, not to the
+        // flat extension beyond them.
+        if f >= 0.0 && f <= BUCKETS as f64 {
             // Rounding can put x one bucket off near an edge: look at both neighbours.
-            let i = f as usize;
+            let i = (f as usize).min(BUCKETS - 1);
             let lo = i.saturating_sub(1);
             let hi = (i + 1).min(BUCKETS - 1);
             let top = self.bucket_top[lo]
@@ -497,7 +500,7 @@ impl GroundProfile {
         } else if f < 0.0 {
             // Left of every vertex the surface is the flat extension's.
             p.y >= self.ys[0]
-        } else if f >= BUCKETS as f64 {
+        } else if f > BUCKETS as f64 {
             let n = self.ys.len();
             p.y >= self.ys[n - 1].max(self.ys[n - 2])
         } else {
@@ -733,6 +736,104 @@ mod tests {
         let heights: Vec<f64> = (1..20).map(|i| g.height_at(0.1 * f64::from(i))).collect();
         assert!(heights.iter().all(|h| h.abs() <= 0.03));
         assert!(heights.iter().any(|h| h.abs() > 0.005), "{heights:?}");
+    }
+
+    /// A course of every feature kind, its vertices spread unevenly over the
+    /// buckets (dense rough ground, a lone wall far off, stairs down).
+    fn course() -> GroundProfile {
+        GroundProfile::new(
+            0.05,
+            &[
+                TerrainFeature::Stairs {
+                    at: -2.0,
+                    step_height: -0.03,
+                    step_depth: 0.2,
+                    count: 10,
+                },
+                TerrainFeature::Rough {
+                    at: 1.0,
+                    length: 2.0,
+                    amplitude: 0.02,
+                    spacing: 0.01,
+                    seed: 7,
+                },
+                TerrainFeature::Gap {
+                    at: 3.5,
+                    width: 0.3,
+                    depth: 0.5,
+                },
+                TerrainFeature::Slope {
+                    at: 4.0,
+                    length: 1.0,
+                    angle: 20.0,
+                },
+                TerrainFeature::Wall {
+                    at: 9.0,
+                    height: 0.5,
+                    thickness: 0.05,
+                },
+            ],
+        )
+    }
+
+    /// The x values to probe: every vertex, a hair either side of it, and a
+    /// fine even grid from beyond the first vertex to beyond the last.
+    fn probes(g: &GroundProfile) -> Vec<f64> {
+        let mut xs: Vec<f64> = g
+            .vertices()
+            .skip(1)
+            .take(g.xs.len() - 2)
+            .flat_map(|v| [v.x, v.x - 1e-9, v.x + 1e-9])
+            .collect();
+        let (lo, hi) = (g.xs[1] - 1.0, g.xs[g.xs.len() - 2] + 1.0);
+        xs.extend((0..=40_000).map(|i| lo + (hi - lo) * f64::from(i) / 40_000.0));
+        xs
+    }
+
+    #[test]
+    fn the_bucket_search_finds_what_a_binary_search_finds() {
+        let g = course();
+        for x in probes(&g) {
+            assert_eq!(
+                g.first_vertex_from(x),
+                g.xs.partition_point(|&v| v < x),
+                "x = {x}"
+            );
+        }
+    }
+
+    /// `surely_above` is the early way out of every contact test: it must
+    /// never say so of a point under the surface, and it must say so of
+    /// every point above the highest ground near it (or the shortcut is
+    /// gone and every particle pays for the full search).
+    #[test]
+    fn surely_above_is_right_and_is_used() {
+        let g = course();
+        let highest = g.ys.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mut sure = 0;
+        for x in probes(&g) {
+            let surface = g.height_at(x);
+            for dy in [-1e-6, -1e-9, 0.0, 1e-9, 1e-3, 0.02] {
+                let p = Vec2::new(x, surface + dy);
+                if g.surely_above(p) {
+                    assert!(dy >= 0.0, "{p:?} is under the surface {surface}");
+                    sure += 1;
+                }
+            }
+            // Above the highest point of the whole course: surely above.
+            assert!(g.surely_above(Vec2::new(x, highest + 1e-9)), "x = {x}");
+            // Not inside the ground, whatever the shortcut says.
+            assert!(g.contact(Vec2::new(x, surface + 1e-9)).is_none(), "x = {x}");
+        }
+        // Left and right of the buckets: the flat extensions' heights.
+        assert!(g.surely_above(Vec2::new(g.xs[0] - 5.0, g.ys[0])));
+        assert!(!g.surely_above(Vec2::new(g.xs[0] - 5.0, g.ys[0] - 1e-9)));
+        let n = g.ys.len();
+        assert!(g.surely_above(Vec2::new(g.xs[n - 1] + 5.0, g.ys[n - 1])));
+        assert!(!g.surely_above(Vec2::new(g.xs[n - 1] + 5.0, g.ys[n - 1] - 1e-9)));
+        // Most points a millimetre or more above the surface are sure; the
+        // shortcut is tight enough to be worth having.
+        assert!(sure > 40_000, "{sure} sure points");
     }
 
     #[test]
