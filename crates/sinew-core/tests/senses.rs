@@ -53,6 +53,10 @@ fn the_table_numbers_senses_after_the_actuators_two_op_codes_each() {
     assert_eq!(table.len(), 6 + 2 * 3);
     assert_eq!(c.opcode_count(), table.len());
     assert_eq!(c.sense_count(), 3);
+    assert_eq!(
+        c.conditional_opcode_count(),
+        table.len() - table.actuator_count()
+    );
     let foot = Sense::Touch { particle: 0 };
     assert_eq!(
         table.condition(6).map(|c| (c.sense, c.holds)),

@@ -139,10 +139,8 @@ fn opcode_sampler(creature: &Creature, ga: &GaConfig) -> Result<OpcodeSampler, E
     let Some(ratio) = ga.conditional_ratio else {
         return Ok(sampler);
     };
-    // Two conditional op-codes per sense, at the end of the table.
-    let conditionals = u32::try_from(2 * creature.sense_count()).unwrap_or(u32::MAX);
     Ok(sampler
-        .with_conditional_ratio(conditionals.min(creature.opcode_count()), ratio)
+        .with_conditional_ratio(creature.conditional_opcode_count(), ratio)
         .map_err(sinew_ga::GaError::from)?)
 }
 
@@ -718,7 +716,10 @@ mod tests {
             [senses]\ntouch = [\"a\", \"b\"]\n";
         let creature = Creature::from_toml(text).expect("valid");
         // Three spring op-codes, then two conditional ones per touch sense.
-        assert_eq!((creature.opcode_count(), creature.sense_count()), (7, 2));
+        assert_eq!(
+            (creature.opcode_count(), creature.conditional_opcode_count()),
+            (7, 4)
+        );
         let mut ga = GaConfig::default();
         let uniform = opcode_sampler(&creature, &ga).expect("sampler");
         assert_eq!(

@@ -343,7 +343,16 @@ impl Creature {
     pub fn opcode_count(&self) -> u32 {
         let actuators =
             3 * self.springs.len() + 3 * self.torsion_springs.len() + 2 * self.claws.len();
-        u32::try_from(actuators + 2 * self.sense_count()).unwrap_or(u32::MAX)
+        u32::try_from(actuators + self.conditional_codes()).unwrap_or(u32::MAX)
+    }
+    /// Number of conditional op-codes, two per sense (0 for a blind
+    /// creature): the last ones of the [`opcode_count`](Self::opcode_count) valid op-codes.
+    #[must_use]
+    pub fn conditional_opcode_count(&self) -> u32 {
+        u32::try_from(self.conditional_codes()).unwrap_or(u32::MAX)
+    }
+    fn conditional_codes(&self) -> usize {
+        2 * self.sense_count()
     }
     /// Number of senses (each gives two conditional op-codes): 0 for a blind creature.
     #[must_use]
