@@ -326,13 +326,7 @@ impl GaConfig {
             ));
         }
         if let Some(ratio) = self.conditional_ratio {
-            if !(0.0..=1.0).contains(&ratio) {
-                return Err(GaConfigError::out_of_range(
-                    "conditional_ratio",
-                    "in [0, 1]",
-                    ratio,
-                ));
-            }
+            check_rate("conditional_ratio", ratio)?;
         }
         self.termination.validate()
     }

@@ -3,6 +3,7 @@
 use sinew_rng::SinewRng;
 
 use crate::error::GaConfigError;
+use crate::mutation::check_rate;
 
 /// A source of random genes, used for the initial population, the constructive
 /// and replacing mutators, and padding short children.
@@ -100,13 +101,7 @@ impl OpcodeSampler {
         conditionals: u32,
         conditional_ratio: f64,
     ) -> Result<Self, GaConfigError> {
-        if !(0.0..=1.0).contains(&conditional_ratio) {
-            return Err(GaConfigError::out_of_range(
-                "conditional_ratio",
-                "in [0, 1]",
-                conditional_ratio,
-            ));
-        }
+        check_rate("conditional_ratio", conditional_ratio)?;
         if conditionals > self.valid {
             return Err(GaConfigError::out_of_range(
                 "conditionals",
