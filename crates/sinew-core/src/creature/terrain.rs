@@ -501,8 +501,9 @@ impl GroundProfile {
             // Left of every vertex the surface is the flat extension's.
             p.y >= self.ys[0]
         } else if f > BUCKETS as f64 {
-            let n = self.ys.len();
-            p.y >= self.ys[n - 1].max(self.ys[n - 2])
+            // Right of every vertex: the flat extension's, which every
+            // feature leaves at the height its last vertex has.
+            p.y >= self.ys[self.ys.len() - 1]
         } else {
             // NaN.
             false
@@ -538,7 +539,8 @@ impl GroundProfile {
         // The first edge whose right end is at or past x.
         let i = self.first_vertex_from(x).clamp(1, n - 1);
         let mut top = f64::NEG_INFINITY;
-        // Every edge touching x (more than one at a vertical face).
+        // Every edge touching x: one, or more at a vertical face (the loop
+        // ends at the first edge whose left end is past x).
         let mut e = i;
         while e < n && self.xs[e - 1] <= x {
             let (x0, x1, y0, y1) = (self.xs[e - 1], self.xs[e], self.ys[e - 1], self.ys[e]);
@@ -548,9 +550,6 @@ impl GroundProfile {
                 y0.max(y1)
             };
             top = top.max(y);
-            if x1 > x {
-                break;
-            }
             e += 1;
         }
         if top == f64::NEG_INFINITY {
@@ -580,7 +579,11 @@ impl GroundProfile {
             let ab = b - a;
             let len2 = ab.length_squared();
             let q = if len2 > 0.0 {
-                let t = ((p - a).dot(ab) / len2).clamp(0.0, 1.0);
+                // The first and last edges are the flat extensions: they go
+                // on past their far vertices, so they are not clamped there.
+                let from = if e == 1 { f64::NEG_INFINITY } else { 0.0 };
+                let to = if e == n - 1 { f64::INFINITY } else { 1.0 };
+                let t = ((p - a).dot(ab) / len2).clamp(from, to);
                 a + ab * t
             } else {
                 a
@@ -790,15 +793,37 @@ mod tests {
         xs
     }
 
+    /// A course 2 km long: its buckets (2 m wide, more than a metre each,
+    /// unlike `course`'s 1 cm) each hold many stairs.
+    fn long_course() -> GroundProfile {
+        GroundProfile::new(
+            0.0,
+            &[
+                TerrainFeature::Stairs {
+                    at: 0.0,
+                    step_height: 0.02,
+                    step_depth: 0.3,
+                    count: 100,
+                },
+                TerrainFeature::Wall {
+                    at: 2000.0,
+                    height: 0.5,
+                    thickness: 0.05,
+                },
+            ],
+        )
+    }
+
     #[test]
     fn the_bucket_search_finds_what_a_binary_search_finds() {
-        let g = course();
-        for x in probes(&g) {
-            assert_eq!(
-                g.first_vertex_from(x),
-                g.xs.partition_point(|&v| v < x),
-                "x = {x}"
-            );
+        for g in [course(), long_course()] {
+            for x in probes(&g) {
+                assert_eq!(
+                    g.first_vertex_from(x),
+                    g.xs.partition_point(|&v| v < x),
+                    "x = {x}"
+                );
+            }
         }
     }
 
@@ -834,6 +859,27 @@ mod tests {
         // Most points a millimetre or more above the surface are sure; the
         // shortcut is tight enough to be worth having.
         assert!(sure > 40_000, "{sure} sure points");
+    }
+
+    /// Past the profile's two far ends (2,000 km out), the ground goes on
+    /// flat at its extensions' heights: no edge past the last is read.
+    #[test]
+    fn beyond_the_far_ends_the_ground_is_flat() {
+        let g = course();
+        let n = g.xs.len();
+        for x in [g.xs[n - 1], g.xs[n - 1] + 1.0, 2.0 * g.xs[n - 1], 1e9] {
+            assert_eq!(g.height_at(x), g.ys[n - 1], "x = {x}");
+            assert!(g.contact(Vec2::new(x, g.ys[n - 1] + 1e-9)).is_none());
+            let inside = g.contact(Vec2::new(x, g.ys[n - 1] - 0.01));
+            assert!(
+                inside.is_some_and(|c| (c.depth - 0.01).abs() < 1e-12),
+                "x = {x}"
+            );
+        }
+        for x in [g.xs[0], g.xs[0] - 1.0, 2.0 * g.xs[0], -1e9] {
+            assert_eq!(g.height_at(x), g.ys[0], "x = {x}");
+            assert!(!g.within(Vec2::new(x, g.ys[0] + 0.02), 0.01), "x = {x}");
+        }
     }
 
     #[test]
