@@ -861,6 +861,55 @@ mod tests {
         assert!(sure > 40_000, "{sure} sure points");
     }
 
+    /// The distance from `p` to the nearest point of any edge, found the
+    /// slow way: every edge of the profile.
+    fn nearest_by_every_edge(g: &GroundProfile, p: Vec2) -> f64 {
+        let mut best = f64::INFINITY;
+        for e in 1..g.xs.len() {
+            let a = Vec2::new(g.xs[e - 1], g.ys[e - 1]);
+            let ab = Vec2::new(g.xs[e], g.ys[e]) - a;
+            let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+            best = best.min((a + ab * t - p).length());
+        }
+        best
+    }
+
+    /// A point under the surface is pushed to the nearest point of the
+    /// whole profile, however deep it is (the edges searched are only
+    /// those within reach of it), and along a unit normal.
+    #[test]
+    fn a_point_inside_goes_to_the_nearest_point_of_the_whole_surface() {
+        let g = course();
+        for x in probes(&g).into_iter().step_by(7) {
+            let surface = g.height_at(x);
+            for dy in [1e-6, 1e-3, 0.01, 0.05, 0.3, 2.0] {
+                let p = Vec2::new(x, surface - dy);
+                let slow = nearest_by_every_edge(&g, p);
+                if slow == 0.0 {
+                    // On a vertical face: on the surface, not in it.
+                    assert!(g.contact(p).is_none(), "{p:?}");
+                    continue;
+                }
+                let c = g.contact(p).unwrap_or_else(|| panic!("{p:?} is inside"));
+                assert!(
+                    (c.depth - slow).abs() < 1e-12,
+                    "{p:?}: {} against {slow}",
+                    c.depth
+                );
+                assert!(c.depth <= dy + 1e-12, "{p:?}");
+                assert!(((c.point - p).length() - c.depth).abs() < 1e-12, "{p:?}");
+                assert!((c.normal.length() - 1.0).abs() < 1e-12, "{p:?}");
+            }
+        }
+        // On a riser's face, below its top, a point is on the surface, not in it.
+        let riser =
+            g.xs.windows(2)
+                .position(|w| w[0] == w[1])
+                .expect("a vertical face");
+        let (x, y) = (g.xs[riser], 0.5 * (g.ys[riser] + g.ys[riser + 1]));
+        assert!(g.contact(Vec2::new(x, y)).is_none());
+    }
+
     /// Past the profile's two far ends (2,000 km out), the ground goes on
     /// flat at its extensions' heights: no edge past the last is read.
     #[test]
@@ -891,5 +940,6 @@ mod tests {
             g.within(Vec2::new(0.5, 0.005), 0.01),
             "just above the floor"
         );
+        assert!(g.within(Vec2::new(1.5, -1.0), 0.01), "deep inside");
     }
 }
