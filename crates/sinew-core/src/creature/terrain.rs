@@ -698,9 +698,11 @@ mod tests {
                     height: 0.4,
                     thickness: 0.1,
                 },
+                // 2 m long: on an edge 1 m long, `(x - x0) / (x1 - x0)` and
+                // `(x - x0) * (x1 - x0)` are the same number.
                 TerrainFeature::Slope {
                     at: 5.0,
-                    length: 1.0,
+                    length: 2.0,
                     angle: 45.0,
                 },
             ],
@@ -710,7 +712,8 @@ mod tests {
         assert_eq!(g.height_at(3.05), 0.1 + 0.4);
         assert_eq!(g.height_at(4.0), 0.1);
         assert!((g.height_at(5.5) - 0.6).abs() < 1e-12);
-        assert!((g.height_at(9.0) - 1.1).abs() < 1e-12);
+        assert!((g.height_at(6.75) - 1.85).abs() < 1e-12);
+        assert!((g.height_at(9.0) - 2.1).abs() < 1e-12);
         // Under the slope the way out is along its normal.
         let c = g.contact(Vec2::new(5.5, 0.5)).expect("inside");
         let s = core::f64::consts::FRAC_1_SQRT_2;
