@@ -820,7 +820,10 @@ mod tests {
     #[test]
     fn the_bucket_search_finds_what_a_binary_search_finds() {
         for g in [course(), long_course()] {
-            for x in probes(&g) {
+            let n = g.xs.len();
+            // The far ends too, and past them, where the buckets do not reach.
+            let ends = [g.xs[0] - 1.0, g.xs[0], g.xs[n - 1], g.xs[n - 1] + 1.0];
+            for x in probes(&g).into_iter().chain(ends) {
                 assert_eq!(
                     g.first_vertex_from(x),
                     g.xs.partition_point(|&v| v < x),
