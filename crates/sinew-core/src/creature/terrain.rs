@@ -796,8 +796,8 @@ mod tests {
         xs
     }
 
-    /// A course 2 km long: its buckets (2 m wide, more than a metre each,
-    /// unlike `course`'s 1 cm) each hold many stairs.
+    /// A course 2 km long: its buckets are 2 m wide (`course`'s are 1 cm),
+    /// so each holds several stairs.
     fn long_course() -> GroundProfile {
         GroundProfile::new(
             0.0,
