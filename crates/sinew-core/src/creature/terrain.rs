@@ -698,12 +698,13 @@ mod tests {
                     height: 0.4,
                     thickness: 0.1,
                 },
-                // 2 m long: on an edge 1 m long, `(x - x0) / (x1 - x0)` and
-                // `(x - x0) * (x1 - x0)` are the same number.
+                // 2 m long at 30°: on an edge 1 m long, `(x - x0) / (x1 - x0)`
+                // and `(x - x0) * (x1 - x0)` are the same number, and at 45°
+                // `length * tan` and `length / tan` are.
                 TerrainFeature::Slope {
                     at: 5.0,
                     length: 2.0,
-                    angle: 45.0,
+                    angle: 30.0,
                 },
             ],
         );
@@ -711,13 +712,14 @@ mod tests {
         assert_eq!(g.height_at(2.0), 0.1);
         assert_eq!(g.height_at(3.05), 0.1 + 0.4);
         assert_eq!(g.height_at(4.0), 0.1);
-        assert!((g.height_at(5.5) - 0.6).abs() < 1e-12);
-        assert!((g.height_at(6.75) - 1.85).abs() < 1e-12);
-        assert!((g.height_at(9.0) - 2.1).abs() < 1e-12);
-        // Under the slope the way out is along its normal.
-        let c = g.contact(Vec2::new(5.5, 0.5)).expect("inside");
-        let s = core::f64::consts::FRAC_1_SQRT_2;
-        assert!((c.normal.x + s).abs() < 1e-9 && (c.normal.y - s).abs() < 1e-9);
+        let tan = 30f64.to_radians().tan();
+        assert!((g.height_at(5.5) - (0.1 + 0.5 * tan)).abs() < 1e-12);
+        assert!((g.height_at(6.75) - (0.1 + 1.75 * tan)).abs() < 1e-12);
+        assert!((g.height_at(9.0) - (0.1 + 2.0 * tan)).abs() < 1e-12);
+        // Under the slope the way out is along its normal, (-sin 30°, cos 30°).
+        let c = g.contact(Vec2::new(5.5, 0.3)).expect("inside");
+        assert!((c.normal.x + 0.5).abs() < 1e-9 && (c.normal.y - 0.75f64.sqrt()).abs() < 1e-9);
+        assert!((c.depth - (0.1 + 0.5 * tan - 0.3) * 0.75f64.sqrt()).abs() < 1e-12);
     }
 
     #[test]
