@@ -746,6 +746,23 @@ mod tests {
         assert!(heights.iter().any(|h| h.abs() > 0.005), "{heights:?}");
     }
 
+    /// Rough ground shorter than half its spacing rounds to no interval:
+    /// it gets one, flat, since its two ends are zero.
+    #[test]
+    fn rough_ground_shorter_than_its_spacing_is_one_flat_interval() {
+        let short = TerrainFeature::Rough {
+            at: 1.0,
+            length: 0.04,
+            amplitude: 0.03,
+            spacing: 0.1,
+            seed: 3,
+        };
+        assert_eq!(short.rough_points(), 1);
+        let g = GroundProfile::new(0.0, &[short]);
+        assert!(g.vertices().all(|v| v.x.is_finite() && v.y.is_finite()));
+        assert_eq!(g.height_at(1.02), 0.0);
+    }
+
     /// A course of every feature kind, its vertices spread unevenly over the
     /// buckets (dense rough ground, a lone wall far off, stairs down).
     fn course() -> GroundProfile {
