@@ -359,8 +359,67 @@ fn text_inside_a_position_is_a_wrong_type() {
         &p,
         &src,
         ProblemKind::WrongType,
-        &["`position`", "a number", "\"up\""],
+        &["every entry of `position`", "a number", "\"up\""],
         "\"up\"",
+        0,
+    );
+}
+
+#[test]
+fn a_number_for_a_list_of_tables_asks_for_headers() {
+    let src = "name = \"t\"\nparticle = 3\n";
+    let p = only(src);
+    assert_problem(
+        &p,
+        src,
+        ProblemKind::WrongType,
+        &[
+            "`particle` must be a list of tables, each written under a [[particle]] header",
+            "3",
+        ],
+        "3",
+        0,
+    );
+}
+
+#[test]
+fn a_number_for_a_plain_list_asks_for_square_brackets() {
+    let src = with("[[particle]]\nname = \"d\"\nposition = 3\n");
+    let p = only(&src);
+    assert_problem(
+        &p,
+        &src,
+        ProblemKind::WrongType,
+        &["`position` in a [[particle]] table must be a list in square brackets"],
+        "3",
+        0,
+    );
+}
+
+#[test]
+fn a_number_for_a_switch_asks_for_a_boolean() {
+    let src = with("[senses]\njoints = 3\n");
+    let p = only(&src);
+    assert_problem(
+        &p,
+        &src,
+        ProblemKind::WrongType,
+        &["`joints` in [senses] must be a boolean, not the whole number 3"],
+        "3",
+        0,
+    );
+}
+
+#[test]
+fn a_number_for_a_table_asks_for_a_table() {
+    let src = "name = \"t\"\nworld = 3\n";
+    let p = only(src);
+    assert_problem(
+        &p,
+        src,
+        ProblemKind::WrongType,
+        &["`world` must be a table, not the whole number 3"],
+        "3",
         0,
     );
 }
