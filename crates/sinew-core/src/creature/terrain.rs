@@ -746,6 +746,62 @@ mod tests {
         assert!(heights.iter().any(|h| h.abs() > 0.005), "{heights:?}");
     }
 
+    /// Features add where they overlap: a wall and rough ground on a slope,
+    /// a step and a gap in the rough ground. The profile samples each
+    /// feature at every other feature's breakpoints too, so between them the
+    /// sum of the single features' grounds is the ground of all of them.
+    #[test]
+    fn overlapping_features_add_up() {
+        let features = [
+            TerrainFeature::Slope {
+                at: 0.3,
+                length: 4.0,
+                angle: 20.0,
+            },
+            TerrainFeature::Wall {
+                at: 1.3,
+                height: 0.1,
+                thickness: 0.2,
+            },
+            TerrainFeature::Rough {
+                at: 2.5,
+                length: 1.0,
+                amplitude: 0.04,
+                spacing: 0.1,
+                seed: 9,
+            },
+            TerrainFeature::Step {
+                at: 3.05,
+                height: 0.07,
+            },
+            TerrainFeature::Gap {
+                at: 3.23,
+                width: 0.11,
+                depth: 0.3,
+            },
+        ];
+        let all = GroundProfile::new(0.2, &features);
+        let each: Vec<GroundProfile> = features
+            .iter()
+            .map(|f| GroundProfile::new(0.0, core::slice::from_ref(f)))
+            .collect();
+        let mut differs = 0;
+        for i in 0..=10_007 {
+            let x = -0.5 + 5.0 * f64::from(i) / 10_007.0;
+            let sum: f64 = 0.2 + each.iter().map(|g| g.height_at(x)).sum::<f64>();
+            assert!(
+                (all.height_at(x) - sum).abs() < 1e-9,
+                "x = {x}: {} against {sum}",
+                all.height_at(x)
+            );
+            if (all.height_at(x) - each[0].height_at(x) - 0.2).abs() > 1e-3 {
+                differs += 1;
+            }
+        }
+        // The other features do change the slope's ground.
+        assert!(differs > 1_000, "{differs}");
+    }
+
     /// Rough ground shorter than half its spacing rounds to no interval:
     /// it gets one, flat, since its two ends are zero.
     #[test]
