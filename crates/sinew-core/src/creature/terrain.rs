@@ -770,8 +770,9 @@ mod tests {
                 spacing: 0.1,
                 seed: 9,
             },
+            // In the rough ground's first interval, where it rises from 0.
             TerrainFeature::Step {
-                at: 3.05,
+                at: 2.55,
                 height: 0.07,
             },
             TerrainFeature::Gap {
