@@ -269,10 +269,28 @@ impl Offset<'_> {
                 step_depth,
                 count,
             } => {
-                let risen = (0..count)
-                    .filter(|&i| past(at + f64::from(i) * step_depth))
-                    .count();
-                step_height * risen as f64
+                let riser = |i: u32| at + f64::from(i) * step_depth;
+                let risen = if step_depth > 0.0 {
+                    // The risers stand in order of x, so x is past the first
+                    // `risen` of them: a binary search finds that count (the
+                    // profile asks at every corner of the terrain, and a
+                    // terrain may have 100,000).
+                    let (mut lo, mut hi) = (0, count);
+                    while lo < hi {
+                        let mid = lo + (hi - lo) / 2;
+                        if past(riser(mid)) {
+                            lo = mid + 1;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    f64::from(lo)
+                } else {
+                    // Only a program can build stairs of no depth (the file
+                    // reader refuses them): count every riser.
+                    (0..count).filter(|&i| past(riser(i))).count() as f64
+                };
+                step_height * risen
             }
             TerrainFeature::Step { at, height } => {
                 if past(at) {
