@@ -1663,3 +1663,57 @@ fn the_documented_error_messages_are_the_real_ones() {
         }
     }
 }
+
+// ---------------------------------------------------------------- terrain size
+
+/// `BASE` with `n` stairs features of 1,000 steps each (2,000 corners
+/// each), one a metre from 10 m on, clear of the particles.
+fn with_stairs(n: usize) -> String {
+    let mut rest = String::new();
+    for i in 0..n {
+        rest.push_str(&format!(
+            "[[world.terrain]]\nkind = \"stairs\"\nat = {}.0\nstep_height = 0.01\nstep_depth = 0.001\ncount = 1000\n",
+            10 + i
+        ));
+    }
+    with(&rest)
+}
+
+#[test]
+fn a_terrain_of_more_corners_than_allowed_is_refused_at_its_first_feature() {
+    // 51 × 2,000 = 102,000 corners, over the 100,000 allowed; 50 are exactly that many.
+    assert!(Creature::from_toml(&with_stairs(50)).is_ok());
+    let src = with_stairs(51);
+    let p = only(&src);
+    assert_problem(
+        &p,
+        &src,
+        ProblemKind::OutOfRange,
+        &["the terrain has 102000 corners, more than the 100000 allowed"],
+        "[[world.terrain]]",
+        0,
+    );
+    assert_help(&p, "fewer steps");
+}
+
+#[test]
+fn rough_ground_counts_one_corner_more_than_its_intervals() {
+    // 100 m at 1 mm: 100,000 intervals, the most one feature may have, and
+    // 100,001 corners, one more than a terrain may have.
+    let rough = |length: f64| {
+        with(&format!(
+            "[[world.terrain]]\nkind = \"rough\"\nat = 10.0\nlength = {length:?}\namplitude = 0.01\nspacing = 0.001\n"
+        ))
+    };
+    assert!(Creature::from_toml(&rough(99.999)).is_ok());
+    let src = rough(100.0);
+    let p = only(&src);
+    assert_problem(
+        &p,
+        &src,
+        ProblemKind::OutOfRange,
+        &["the terrain has 100001 corners"],
+        "[[world.terrain]]",
+        0,
+    );
+}
