@@ -460,16 +460,16 @@ impl GroundProfile {
             .map(|i| self.height_at(edge(i)).max(self.height_at(edge(i + 1))))
             .collect();
         for (&x, &y) in self.xs.iter().zip(&self.ys) {
-            // A vertex on a bucket edge counts in both buckets it touches.
+            // A vertex on a bucket edge counts in the bucket right of it
+            // only: the bucket left of it holds the height at that edge
+            // already (the top of a face there), and `surely_above` reads a
+            // bucket's two neighbours too.
             let f = (x - first) * self.bucket_scale;
             if !(0.0..=BUCKETS as f64).contains(&f) {
                 continue;
             }
             let i = (libm::floor(f) as usize).min(BUCKETS - 1);
             top[i] = top[i].max(y);
-            if i > 0 && libm::floor(f) == f {
-                top[i - 1] = top[i - 1].max(y);
-            }
         }
         self.bucket_top = top;
         self.bucket_vertex = (0..BUCKETS)
