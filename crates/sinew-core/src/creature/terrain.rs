@@ -821,6 +821,27 @@ mod tests {
         assert!(differs > 1_000, "{differs}");
     }
 
+    /// Stairs of no depth, which only a program can build (the file reader
+    /// refuses them), are one riser as high as all their steps.
+    #[test]
+    fn stairs_of_no_depth_are_one_riser_of_every_step() {
+        let g = GroundProfile::new(
+            0.0,
+            &[TerrainFeature::Stairs {
+                at: 1.0,
+                step_height: 0.02,
+                step_depth: 0.0,
+                count: 5,
+            }],
+        );
+        assert_eq!(g.height_at(0.9), 0.0);
+        assert!((g.height_at(1.1) - 0.1).abs() < 1e-15);
+        assert!(
+            (g.height_at(1.0) - 0.1).abs() < 1e-15,
+            "the top of the riser"
+        );
+    }
+
     /// Rough ground shorter than half its spacing rounds to no interval:
     /// it gets one, flat, since its two ends are zero.
     #[test]
