@@ -173,6 +173,23 @@ pub enum StoreError {
     },
 }
 
+impl StoreError {
+    /// `true` for SQLite's "database is busy" or "locked": another connection held the
+    /// lock longer than the wait allowed, and trying again may succeed.
+    pub(crate) fn is_busy(&self) -> bool {
+        matches!(
+            self,
+            StoreError::Sqlite {
+                source: rusqlite::Error::SqliteFailure(e, _),
+                ..
+            } if matches!(
+                e.code,
+                rusqlite::ErrorCode::DatabaseBusy | rusqlite::ErrorCode::DatabaseLocked
+            )
+        )
+    }
+}
+
 /// Describes the range of recorded generations for [`StoreError::UnknownGeneration`].
 fn describe_range(available: Option<(u32, u32)>) -> String {
     match available {

@@ -159,9 +159,16 @@ pub(crate) fn inspect_file(path: &Path) -> Result<FileKind, StoreError> {
 
 /// Reads the identity marks of the database open on `conn`, without writing.
 pub(crate) fn identify(conn: &Connection) -> rusqlite::Result<Identity> {
-    let application_id: i32 = conn.pragma_query_value(None, "application_id", |r| r.get(0))?;
-    let user_version: i32 = conn.pragma_query_value(None, "user_version", |r| r.get(0))?;
-    let objects: i64 = conn.query_row("SELECT count(*) FROM sqlite_master", [], |r| r.get(0))?;
+    // One statement, so one snapshot: read one by one, the three could straddle another
+    // process's commit of a new store's schema (no mark yet, then its tables), and a store
+    // being created would read as another program's database.
+    let (application_id, user_version, objects): (i32, i32, i64) = conn.query_row(
+        "SELECT (SELECT application_id FROM pragma_application_id), \
+                (SELECT user_version FROM pragma_user_version), \
+                (SELECT count(*) FROM sqlite_master)",
+        [],
+        |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)),
+    )?;
     Ok(match (application_id, u32::try_from(user_version)) {
         (APPLICATION_ID, Ok(version)) => Identity::Sinew(version),
         (0, _) if user_version == 0 && objects == 0 => Identity::Empty,

@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use rusqlite::{Connection, OpenFlags, OptionalExtension, Row, TransactionBehavior, params};
 
@@ -17,6 +17,9 @@ pub const DEFAULT_STORE_PATH: &str = "sinew.db";
 
 /// How long one connection waits for another's lock before giving up: 5 seconds.
 pub const BUSY_TIMEOUT: Duration = Duration::from_secs(5);
+
+/// How long [`Store::open`] waits before it tries again after "database is locked".
+const OPEN_RETRY_PAUSE: Duration = Duration::from_millis(10);
 
 /// The header row of [`Store::history_csv`].
 pub const HISTORY_CSV_HEADER: &str =
@@ -68,6 +71,24 @@ impl Store {
     /// [`BUSY_TIMEOUT`].
     pub fn open(path: impl AsRef<Path>) -> Result<Store, StoreError> {
         let path = path.as_ref();
+        // SQLite's busy handler does not cover every wait while opening: a process that
+        // finds a store being created by another (its journal mode switching to WAL, its
+        // schema being written) can get "database is locked" at once. Opening changes
+        // nothing until its one transaction commits, so it is tried again, up to
+        // BUSY_TIMEOUT, like any other wait for the lock.
+        let started = Instant::now();
+        loop {
+            match Self::open_once(path) {
+                Err(e) if e.is_busy() && started.elapsed() < BUSY_TIMEOUT => {
+                    std::thread::sleep(OPEN_RETRY_PAUSE);
+                }
+                result => return result,
+            }
+        }
+    }
+
+    /// One attempt of [`Store::open`].
+    fn open_once(path: &Path) -> Result<Store, StoreError> {
         if schema::inspect_file(path)? == FileKind::Sqlite {
             // Identify it on a read-only connection first, so that nothing (not even a hot
             // journal rollback) touches a file that turns out not to be ours.

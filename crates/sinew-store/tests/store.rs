@@ -1141,3 +1141,48 @@ fn equal_fitness_values_are_sorted_too() -> TestResult {
     assert_eq!(store.generation(run, 0)?, r);
     Ok(())
 }
+
+const OPEN_ENV: &str = "SINEW_STORE_OPEN_CHILD";
+
+/// Run only as a child of [`processes_that_create_one_store_at_once_all_open_it`]: opens the
+/// store, which may not exist yet, and records one run.
+#[test]
+#[ignore = "run by processes_that_create_one_store_at_once_all_open_it"]
+fn open_child() -> TestResult {
+    let Some(path) = std::env::var_os(OPEN_ENV) else {
+        return Ok(());
+    };
+    let mut store = Store::open(&path)?;
+    store.create_run(&new_run("worm", 1))?;
+    Ok(())
+}
+
+/// Three processes open one new store at the same moment, 20 times over: each must open it
+/// (none may read a store being created as another program's database, or give up on
+/// "database is locked"), and the store must hold the three runs.
+#[test]
+fn processes_that_create_one_store_at_once_all_open_it() -> TestResult {
+    let dir = TempDir::new()?;
+    for round in 0..20 {
+        let path = dir.path().join(format!("shared-{round}.db"));
+        let children = (0..3)
+            .map(|_| {
+                Command::new(std::env::current_exe()?)
+                    .args(["--exact", "open_child", "--ignored", "--test-threads=1"])
+                    .env(OPEN_ENV, &path)
+                    .stdout(std::process::Stdio::piped())
+                    .spawn()
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        for child in children {
+            let output = child.wait_with_output()?;
+            assert!(
+                output.status.success(),
+                "round {round}: a process could not open the store:\n{}",
+                String::from_utf8_lossy(&output.stdout)
+            );
+        }
+        assert_eq!(Store::open(&path)?.list_runs()?.len(), 3, "round {round}");
+    }
+    Ok(())
+}
