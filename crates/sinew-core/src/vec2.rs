@@ -129,6 +129,13 @@ mod tests {
     use core::f64::consts::PI;
 
     #[test]
+    fn finite_only_when_both_components_are() {
+        assert!(Vec2::new(1.0, -2.0).is_finite());
+        assert!(!Vec2::new(f64::NAN, 0.0).is_finite());
+        assert!(!Vec2::new(0.0, f64::INFINITY).is_finite());
+    }
+
+    #[test]
     fn wrap_angle_range() {
         for k in -20..=20 {
             let a = f64::from(k) * 0.7;
