@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread;
+use std::time::{Duration, Instant};
 
 use rusqlite::Connection;
 use sinew_store::{
@@ -1144,32 +1145,52 @@ fn equal_fitness_values_are_sorted_too() -> TestResult {
 
 const OPEN_ENV: &str = "SINEW_STORE_OPEN_CHILD";
 
+/// Set to `read` for a child that reads the store instead of writing to it.
+const OPEN_MODE_ENV: &str = "SINEW_STORE_OPEN_CHILD_MODE";
+
 /// Run only as a child of [`processes_that_create_one_store_at_once_all_open_it`]: opens the
-/// store, which may not exist yet, and records one run.
+/// store, which may not exist yet, and records one run; or, as a reader, opens it read-only
+/// until it holds a run. A reader may find no store yet, or one whose schema is not written
+/// yet (both say so, and it tries again), but nothing else.
 #[test]
 #[ignore = "run by processes_that_create_one_store_at_once_all_open_it"]
 fn open_child() -> TestResult {
     let Some(path) = std::env::var_os(OPEN_ENV) else {
         return Ok(());
     };
+    if std::env::var_os(OPEN_MODE_ENV).is_some_and(|m| m == "read") {
+        let deadline = Instant::now() + Duration::from_secs(30);
+        loop {
+            match Store::open_read_only(&path) {
+                Ok(store) if !store.list_runs()?.is_empty() => return Ok(()),
+                Ok(_) | Err(StoreError::NotFound { .. } | StoreError::Uninitialized { .. }) => {}
+                Err(e) => return Err(e.into()),
+            }
+            assert!(Instant::now() < deadline, "no run was recorded in 30 s");
+            thread::sleep(Duration::from_millis(1));
+        }
+    }
     let mut store = Store::open(&path)?;
     store.create_run(&new_run("worm", 1))?;
     Ok(())
 }
 
-/// Three processes open one new store at the same moment, 20 times over: each must open it
-/// (none may read a store being created as another program's database, or give up on
-/// "database is locked"), and the store must hold the three runs.
+/// Three processes open one new store at the same moment, 20 times over, while a fourth
+/// reads it: each writer must open it (none may read a store being created as another
+/// program's database, or give up on "database is locked"), the reader must never fail
+/// but for a store not created yet, and the store must hold the three runs.
 #[test]
 fn processes_that_create_one_store_at_once_all_open_it() -> TestResult {
     let dir = TempDir::new()?;
     for round in 0..20 {
         let path = dir.path().join(format!("shared-{round}.db"));
-        let children = (0..3)
-            .map(|_| {
+        let children = ["read", "write", "write", "write"]
+            .into_iter()
+            .map(|mode| {
                 Command::new(std::env::current_exe()?)
                     .args(["--exact", "open_child", "--ignored", "--test-threads=1"])
                     .env(OPEN_ENV, &path)
+                    .env(OPEN_MODE_ENV, mode)
                     .stdout(std::process::Stdio::piped())
                     .spawn()
             })
