@@ -69,6 +69,30 @@ fn bad_terrain_files_are_refused_with_file_line_and_column() {
             "from -60",
         ),
         (
+            "[[terrain]]\nkind = \"ledges\"\nat = 1.0\nlength = 5.0\nstep_height = 0.1\nheight = 0.15\n",
+            "terrain `height` is 0.15, less than twice",
+            ":6:10",
+            "set `height` to 0.2 or more",
+        ),
+        (
+            "[[terrain]]\nkind = \"ledges\"\nat = 1.0\nlength = 5.0\namplitude = 0.1\n",
+            "a `ledges` terrain has no key `amplitude`",
+            ":5:13",
+            "a `ledges` takes: at, length, width, step_height, height, seed",
+        ),
+        (
+            "[[terrain]]\nkind = \"ledges\"\nat = 1.0\nlength = 5.0\nseed = -3\n",
+            "terrain `seed` is -3, but it must be 0 or more",
+            ":5:8",
+            "use a whole number 0 or more",
+        ),
+        (
+            "[[terrain]]\nkind = \"ledges\"\nat = 1.0\nlength = 100.0\nwidth = 0.002\n",
+            "ledges 100 m long and as narrow as 0.001 m may",
+            ":1:1",
+            "use a larger `width` or a shorter `length`",
+        ),
+        (
             "[[terrain]]\nkind = \"gap\"\nat = 1.0\nwidht = 0.2\n",
             "unknown key `widht`",
             ":4:1",
@@ -123,6 +147,11 @@ fn run_on_a_terrain_differs_from_the_flat_floor_and_flat_is_the_floor() {
         "step.toml",
         "name = \"a step\"\n[[terrain]]\nkind = \"step\"\nat = 0.7\nheight = 0.04\n",
     );
+    let ledges = write(
+        &dir,
+        "ledges.toml",
+        "name = \"ledges\"\n[[terrain]]\nkind = \"ledges\"\nat = 0.7\nlength = 5.0\nstep_height = 0.03\nseed = 4\n",
+    );
     let plain = run_json(&[]);
     let flat = run_json(&["--terrain", "flat"]);
     assert_eq!(plain["state_hash"], flat["state_hash"]);
@@ -132,6 +161,13 @@ fn run_on_a_terrain_differs_from_the_flat_floor_and_flat_is_the_floor() {
         on_step["displacement"].as_f64() < plain["displacement"].as_f64(),
         "a 4 cm step holds the hand-written shuffle back: {} vs {}",
         on_step["displacement"],
+        plain["displacement"]
+    );
+    let on_ledges = run_json(&["--terrain", ledges.to_str().expect("utf-8 path")]);
+    assert!(
+        on_ledges["displacement"].as_f64() < plain["displacement"].as_f64(),
+        "ledges of 1 to 3 cm hold the hand-written shuffle back: {} vs {}",
+        on_ledges["displacement"],
         plain["displacement"]
     );
 }

@@ -1717,3 +1717,57 @@ fn rough_ground_counts_one_corner_more_than_its_intervals() {
         0,
     );
 }
+
+#[test]
+fn ledges_are_read_with_their_keys_and_defaults() {
+    use sinew_core::creature::{Terrain, TerrainFeature};
+    let terrain = Terrain::from_toml(
+        "[[terrain]]\nkind = \"ledges\"\nat = 1.5\nlength = 4.0\nseed = 4\n\
+         [[terrain]]\nkind = \"ledges\"\nat = 6.0\nlength = 2.0\nwidth = 0.2\nstep_height = 0.02\nheight = 0.1\n",
+        "ledges",
+    )
+    .expect("valid ledges");
+    assert_eq!(
+        terrain.features,
+        [
+            TerrainFeature::Ledges {
+                at: 1.5,
+                length: 4.0,
+                width: 0.3,
+                step_height: 0.05,
+                height: 3.0 * 0.05,
+                seed: 4,
+            },
+            TerrainFeature::Ledges {
+                at: 6.0,
+                length: 2.0,
+                width: 0.2,
+                step_height: 0.02,
+                height: 0.1,
+                seed: 1,
+            },
+        ]
+    );
+}
+
+#[test]
+fn ledges_too_narrow_for_their_length_are_refused() {
+    let ledges = |width: &str| {
+        with(&format!(
+            "[[world.terrain]]\nkind = \"ledges\"\nat = 10.0\nlength = 100.0\nwidth = {width}\n"
+        ))
+    };
+    // At least width / 2 each: 2 × 100 / 0.004 + 1 = 50,001 ledges may need 100,004 corners.
+    assert!(Creature::from_toml(&ledges("0.01")).is_ok());
+    let src = ledges("0.004");
+    let p = only(&src);
+    assert_problem(
+        &p,
+        &src,
+        ProblemKind::OutOfRange,
+        &["ledges 100 m long and as narrow as 0.002 m may need more than 100000 corners"],
+        "[[world.terrain]]",
+        0,
+    );
+    assert_help(&p, "larger `width`");
+}

@@ -116,6 +116,16 @@ export const TERRAIN = {
     ],
     start: { length: 2, amplitude: 0.02 },
   },
+  ledges: {
+    keys: [
+      { key: "length", type: "number", unit: "m", required: true, help: "greater than 0" },
+      { key: "width", type: "number", unit: "m", def: "0.3", help: "widest ledge, greater than 0: each is drawn from half of it to all of it" },
+      { key: "step_height", type: "number", unit: "m", def: "0.05", help: "largest edge, greater than 0, at most 10: each is a third of it to all of it, up or down" },
+      { key: "height", type: "number", unit: "m", def: "3 × step_height", help: "highest ledge above the floor, at least twice step_height, at most 10" },
+      { key: "seed", type: "int", unit: "", def: "1", help: "whole number, 0 or more; the same seed gives the same ground" },
+    ],
+    start: { length: 2, step_height: 0.03 },
+  },
   gap: {
     keys: [
       { key: "width", type: "number", unit: "m", required: true, help: "greater than 0" },

@@ -30,6 +30,10 @@ pub(crate) const TERRAINS: &[(&str, &str)] = &[
         include_str!("../../../examples/terrains/course.toml"),
     ),
     (
+        "ledges",
+        include_str!("../../../examples/terrains/ledges.toml"),
+    ),
+    (
         "rough",
         include_str!("../../../examples/terrains/rough.toml"),
     ),

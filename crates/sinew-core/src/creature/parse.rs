@@ -777,7 +777,7 @@ impl<'s> Validator<'s> {
                         ),
                     )
                     .at(first.span(), "this terrain")
-                    .help("use fewer steps, or a larger `spacing` for rough ground"),
+                    .help("use fewer steps, a larger `spacing` for rough ground, or a larger `width` for ledges"),
                 );
             }
             return Vec::new();
@@ -787,11 +787,15 @@ impl<'s> Validator<'s> {
 
     /// One `[[world.terrain]]` or `[[terrain]]` table: its kind, the keys that kind takes, their ranges.
     fn terrain_feature(&mut self, f: &Spanned<TerrainFeatureFile>) -> Option<TerrainFeature> {
-        const KINDS: [(&str, &[&str]); 6] = [
+        const KINDS: [(&str, &[&str]); 7] = [
             ("stairs", &["at", "step_height", "step_depth", "count"]),
             ("step", &["at", "height"]),
             ("slope", &["at", "length", "angle"]),
             ("rough", &["at", "length", "amplitude", "spacing", "seed"]),
+            (
+                "ledges",
+                &["at", "length", "width", "step_height", "height", "seed"],
+            ),
             ("gap", &["at", "width", "depth"]),
             ("wall", &["at", "height", "thickness"]),
         ];
@@ -974,26 +978,7 @@ impl<'s> Validator<'s> {
                     "greater than 0 (metres)",
                     positive,
                 );
-                let seed = match &t.seed {
-                    Some(s) => match u64::try_from(*s.get_ref()) {
-                        Ok(seed) => Some(seed),
-                        Err(_) => {
-                            self.push(
-                                Problem::new(
-                                    ProblemKind::OutOfRange,
-                                    format!(
-                                        "terrain `seed` is {}, but it must be 0 or more",
-                                        s.get_ref()
-                                    ),
-                                )
-                                .at(s.span(), "negative")
-                                .help("use a whole number 0 or more"),
-                            );
-                            None
-                        }
-                    },
-                    None => Some(1),
-                };
+                let seed = self.terrain_seed(t.seed.as_ref());
                 let (length, amplitude, seed) = (length?, amplitude?, seed?);
                 if length / spacing > MAX_TERRAIN_VERTICES as f64 {
                     self.push(
@@ -1013,6 +998,68 @@ impl<'s> Validator<'s> {
                     spacing,
                     seed,
                 })
+            }
+            "ledges" => {
+                let length = metres(self, t.length.as_ref(), "length");
+                let width = self.optional(
+                    t.width.as_ref(),
+                    0.3,
+                    "terrain `width`",
+                    "greater than 0 (metres)",
+                    positive,
+                );
+                let up_to_ten = |v: f64| v > 0.0 && v <= 10.0;
+                let step_height = self.optional(
+                    t.step_height.as_ref(),
+                    0.05,
+                    "terrain `step_height`",
+                    "greater than 0, at most 10 (metres)",
+                    up_to_ten,
+                );
+                let height = match &t.height {
+                    Some(h) => self.ranged(
+                        h,
+                        "terrain `height`",
+                        "greater than 0, at most 10 (metres)",
+                        up_to_ten,
+                    ),
+                    None => Some(3.0 * step_height),
+                };
+                let seed = self.terrain_seed(t.seed.as_ref());
+                let (length, height, seed) = (length?, height?, seed?);
+                if let Some(h) = &t.height {
+                    if height < 2.0 * step_height {
+                        self.push(
+                            Problem::new(
+                                ProblemKind::OutOfRange,
+                                format!("terrain `height` is {height}, less than twice `step_height` ({step_height} m)"),
+                            )
+                            .at(h.span(), "under twice `step_height`")
+                            .help(format!("ledges need room for an edge either way: set `height` to {} or more, or lower `step_height`", 2.0 * step_height)),
+                        );
+                        return None;
+                    }
+                }
+                let ledges = TerrainFeature::Ledges {
+                    at: at?,
+                    length,
+                    width,
+                    step_height,
+                    height,
+                    seed,
+                };
+                if ledges.vertex_count() > MAX_TERRAIN_VERTICES {
+                    self.push(
+                        Problem::new(
+                            ProblemKind::OutOfRange,
+                            format!("ledges {length} m long and as narrow as {} m may need more than {MAX_TERRAIN_VERTICES} corners", width / 2.0),
+                        )
+                        .at(span.clone(), "this terrain")
+                        .help("use a larger `width` or a shorter `length`"),
+                    );
+                    return None;
+                }
+                Some(ledges)
             }
             "gap" => {
                 let width = metres(self, t.width.as_ref(), "width");
@@ -1046,6 +1093,30 @@ impl<'s> Validator<'s> {
             }
         };
         if ok { feature } else { None }
+    }
+
+    /// A terrain's `seed`: a whole number 0 or more, 1 when not given.
+    fn terrain_seed(&mut self, seed: Option<&Spanned<i64>>) -> Option<u64> {
+        let Some(s) = seed else {
+            return Some(1);
+        };
+        match u64::try_from(*s.get_ref()) {
+            Ok(seed) => Some(seed),
+            Err(_) => {
+                self.push(
+                    Problem::new(
+                        ProblemKind::OutOfRange,
+                        format!(
+                            "terrain `seed` is {}, but it must be 0 or more",
+                            s.get_ref()
+                        ),
+                    )
+                    .at(s.span(), "negative")
+                    .help("use a whole number 0 or more"),
+                );
+                None
+            }
+        }
     }
 
     /// `[senses]`: named touch particles (or the feet and claws), joints and torsion springs on or off.

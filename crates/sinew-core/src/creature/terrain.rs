@@ -1,11 +1,12 @@
-//! Terrain: ground described in a few lines (stairs, slopes, rough ground, gaps, walls) and the solid ground profile it builds.
+//! Terrain: ground described in a few lines (stairs, slopes, rough ground, ledges, gaps, walls) and the solid ground profile it builds.
 //!
 //! # Design
 //! A terrain is a list of features, each an *offset* added to the flat floor
 //! (`[world] ground`) over part of the x axis: stairs raise the ground by
 //! `step_height` at each riser and keep it raised after the last one, a slope
 //! raises it linearly, rough ground adds seeded bumps that start and end at
-//! zero, a gap lowers it by `depth` over its width, a wall raises it by
+//! zero, ledges raise it by a seeded level that changes at every ledge's
+//! edge, a gap lowers it by `depth` over its width, a wall raises it by
 //! `height` over its thickness. Features simply add where they overlap, so a
 //! course is written feature by feature, each placed with `at` (m along x).
 //!
@@ -103,6 +104,27 @@ pub enum TerrainFeature {
         /// Seed of the bumps (the same seed gives the same ground everywhere).
         seed: u64,
     },
+    /// Seeded ledges side by side over `length` from `at`, each between
+    /// `width / 2` and `width` wide and each `step_height / 3` to
+    /// `step_height` higher or lower than the one before (either way at even
+    /// odds, but the other way where the drawn one would leave 0 to
+    /// `height` above the floor); the ground is back on the floor after
+    /// `length`. Rough ground with edges: where [`TerrainFeature::Rough`] is
+    /// bumps with slopes between them, every change here is a riser or a drop.
+    Ledges {
+        /// x of the first ledge's near edge, m.
+        at: f64,
+        /// Horizontal length, m, `> 0`.
+        length: f64,
+        /// Widest ledge, m, `> 0` (each is drawn from `width / 2` to `width`).
+        width: f64,
+        /// Largest edge, m, `0 < step_height <= height / 2`.
+        step_height: f64,
+        /// Highest ledge above the floor, m, `2 × step_height..=10`.
+        height: f64,
+        /// Seed of the ledges (the same seed gives the same ground everywhere).
+        seed: u64,
+    },
     /// A pit `width` wide and `depth` deep.
     Gap {
         /// x of the near edge, m.
@@ -124,7 +146,7 @@ pub enum TerrainFeature {
 }
 
 impl TerrainFeature {
-    /// The kind as written in files: `stairs`, `step`, `slope`, `rough`, `gap` or `wall`.
+    /// The kind as written in files: `stairs`, `step`, `slope`, `rough`, `ledges`, `gap` or `wall`.
     #[must_use]
     pub fn kind(&self) -> &'static str {
         match self {
@@ -132,6 +154,7 @@ impl TerrainFeature {
             Self::Step { .. } => "step",
             Self::Slope { .. } => "slope",
             Self::Rough { .. } => "rough",
+            Self::Ledges { .. } => "ledges",
             Self::Gap { .. } => "gap",
             Self::Wall { .. } => "wall",
         }
@@ -168,6 +191,18 @@ impl TerrainFeature {
             } => format!(
                 "rough ground at {at} m: ±{amplitude} m every {spacing} m over {length} m (seed {seed})"
             ),
+            Self::Ledges {
+                at,
+                length,
+                width,
+                step_height,
+                height,
+                seed,
+            } => format!(
+                "ledges at {at} m: up to {width} m wide, edges up to {step_height} m, within {} m of the floor, over {length} m (seed {seed})",
+                // The default height is 3 × step_height, which may print as 0.15000000000000002.
+                short(height)
+            ),
             Self::Gap { at, width, depth } => {
                 format!("gap at {at} m: {width} m wide, {depth} m deep")
             }
@@ -179,24 +214,40 @@ impl TerrainFeature {
         }
     }
 
-    /// Appends the x positions where this feature's offset bends or jumps.
-    fn breakpoints(&self, out: &mut Vec<f64>) {
-        match *self {
-            Self::Stairs {
-                at,
-                step_depth,
-                count,
-                ..
-            } => out.extend((0..count).map(|i| at + f64::from(i) * step_depth)),
-            Self::Step { at, .. } => out.push(at),
-            Self::Slope { at, length, .. } => out.extend([at, at + length]),
-            Self::Rough { at, length, .. } => {
-                let n = self.rough_points();
-                out.extend((0..=n).map(|i| at + length * (i as f64) / (n as f64)));
-            }
-            Self::Gap { at, width, .. } => out.extend([at, at + width]),
-            Self::Wall { at, thickness, .. } => out.extend([at, at + thickness]),
+    /// The ledges of [`TerrainFeature::Ledges`] as (near edge x, height
+    /// above the floor) pairs in order of x, the first at `at`; empty for
+    /// every other kind. Draws from `SinewRng::from_seed(seed)`, three draws
+    /// a ledge (width, edge height, up or down), so a seed gives one ground
+    /// on every machine. At most [`MAX_TERRAIN_VERTICES`] / 2 ledges.
+    fn ledges(&self) -> Vec<(f64, f64)> {
+        let Self::Ledges {
+            at,
+            length,
+            width,
+            step_height,
+            height,
+            seed,
+        } = *self
+        else {
+            return Vec::new();
+        };
+        let mut rng = SinewRng::from_seed(seed);
+        let mut out = Vec::new();
+        let (mut x, mut level) = (at, 0.0_f64);
+        while x < at + length && out.len() < MAX_TERRAIN_VERTICES / 2 {
+            let wide = width * (0.5 + 0.5 * rng.unit());
+            let edge = step_height * (1.0 + 2.0 * rng.unit()) / 3.0;
+            let up = rng.unit() < 0.5;
+            // With `height >= 2 × edge` one of the two ways always stays within 0..=height.
+            level = if (up && level + edge <= height) || level - edge < 0.0 {
+                level + edge
+            } else {
+                level - edge
+            };
+            out.push((x, level));
+            x += wide;
         }
+        out
     }
 
     /// Number of intervals of rough ground (`length / spacing`, rounded, at least 1).
@@ -221,9 +272,24 @@ impl TerrainFeature {
         match *self {
             Self::Stairs { count, .. } => 2 * count as usize,
             Self::Rough { .. } => self.rough_points() + 1,
+            Self::Ledges { length, width, .. } => {
+                // Every ledge is at least width / 2 wide: at most 2·length/width + 1 of them.
+                let most = libm::ceil(2.0 * length / width) + 1.0;
+                if most.is_finite() && most < MAX_TERRAIN_VERTICES as f64 {
+                    2 * most as usize + 2
+                } else {
+                    MAX_TERRAIN_VERTICES + 1
+                }
+            }
             _ => 4,
         }
     }
+}
+
+/// `v` with at most nine decimals and no trailing zeros, for listings.
+fn short(v: f64) -> String {
+    let text = format!("{v:.9}");
+    text.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
 
 /// The bumps of rough ground: heights at its `n + 1` points, zero at both ends.
@@ -248,13 +314,39 @@ enum Limit {
     Right,
 }
 
-/// A feature with what it needs precomputed (the bumps of rough ground).
+/// A feature with what it needs precomputed (the bumps of rough ground, the ledges of ledges).
 struct Offset<'a> {
     feature: &'a TerrainFeature,
     bumps: Vec<f64>,
+    ledges: Vec<(f64, f64)>,
 }
 
 impl Offset<'_> {
+    /// Appends the x positions where the feature's offset bends or jumps
+    /// (a ledge ground's from the ledges drawn once for this offset).
+    fn breakpoints(&self, out: &mut Vec<f64>) {
+        match *self.feature {
+            TerrainFeature::Stairs {
+                at,
+                step_depth,
+                count,
+                ..
+            } => out.extend((0..count).map(|i| at + f64::from(i) * step_depth)),
+            TerrainFeature::Step { at, .. } => out.push(at),
+            TerrainFeature::Slope { at, length, .. } => out.extend([at, at + length]),
+            TerrainFeature::Rough { at, length, .. } => {
+                let n = self.feature.rough_points();
+                out.extend((0..=n).map(|i| at + length * (i as f64) / (n as f64)));
+            }
+            TerrainFeature::Ledges { at, length, .. } => {
+                out.extend(self.ledges.iter().map(|&(x, _)| x));
+                out.push(at + length);
+            }
+            TerrainFeature::Gap { at, width, .. } => out.extend([at, at + width]),
+            TerrainFeature::Wall { at, thickness, .. } => out.extend([at, at + thickness]),
+        }
+    }
+
     /// The feature's height offset at `x`, m, taking the `limit` side at a jump.
     fn at(&self, x: f64, limit: Limit) -> f64 {
         // `past(e)`: x is beyond the edge e, on the side `limit` asks for.
@@ -324,6 +416,14 @@ impl Offset<'_> {
                 } else {
                     y0
                 }
+            }
+            TerrainFeature::Ledges { at, length, .. } => {
+                if !past(at) || past(at + length) {
+                    return 0.0;
+                }
+                // The ledges stand in order of x: the one x is on is the last whose near edge x is past.
+                let on = self.ledges.partition_point(|&(edge, _)| past(edge));
+                on.checked_sub(1).map_or(0.0, |i| self.ledges[i].1)
             }
             TerrainFeature::Gap { at, width, depth } => {
                 if past(at) && !past(at + width) {
@@ -404,11 +504,12 @@ impl GroundProfile {
                     } => rough_heights(amplitude, seed, feature.rough_points()),
                     _ => Vec::new(),
                 },
+                ledges: feature.ledges(),
             })
             .collect();
         let mut breaks = Vec::new();
-        for f in features {
-            f.breakpoints(&mut breaks);
+        for offset in &offsets {
+            offset.breakpoints(&mut breaks);
         }
         breaks.sort_by(f64::total_cmp);
         breaks.dedup();
@@ -652,7 +753,15 @@ impl GroundProfile {
 
 #[cfg(test)]
 mod tests {
-    use super::{GroundProfile, TerrainFeature};
+    use super::{GroundProfile, TerrainFeature, short};
+
+    /// (near edge x, height) of `ledges_of_a_seed_are_pinned`'s ledges, m, to a micrometre.
+    const PINNED_LEDGES: [&str; 4] = [
+        "0.000000 0.023215",
+        "0.280497 0.054563",
+        "0.524362 0.028457",
+        "0.816580 0.067787",
+    ];
     use crate::vec2::Vec2;
 
     fn stairs(count: u32, h: f64) -> GroundProfile {
@@ -762,6 +871,136 @@ mod tests {
         let heights: Vec<f64> = (1..20).map(|i| g.height_at(0.1 * f64::from(i))).collect();
         assert!(heights.iter().all(|h| h.abs() <= 0.03));
         assert!(heights.iter().any(|h| h.abs() > 0.005), "{heights:?}");
+    }
+
+    #[test]
+    fn ledges_describe_their_default_height_shortly() {
+        let ledges = TerrainFeature::Ledges {
+            at: 1.0,
+            length: 5.0,
+            width: 0.3,
+            step_height: 0.05,
+            height: 3.0 * 0.05,
+            seed: 1,
+        };
+        assert_eq!(
+            ledges.describe(),
+            "ledges at 1 m: up to 0.3 m wide, edges up to 0.05 m, within 0.15 m of the floor, over 5 m (seed 1)"
+        );
+        assert_eq!(short(2.0), "2");
+        assert_eq!(short(-0.125), "-0.125");
+    }
+
+    /// The first ledges of one seed, pinned: `SinewRng` is portable, so a
+    /// seed gives these numbers on every machine, and a change to how the
+    /// ledges are drawn (the order of the draws, the odds of up and down)
+    /// shows here.
+    #[test]
+    fn ledges_of_a_seed_are_pinned() {
+        let ledges = TerrainFeature::Ledges {
+            at: 0.0,
+            length: 1.0,
+            width: 0.4,
+            step_height: 0.06,
+            height: 0.12,
+            seed: 1,
+        };
+        let got: Vec<String> = ledges
+            .ledges()
+            .iter()
+            .map(|(x, y)| format!("{x:.6} {y:.6}"))
+            .collect();
+        assert_eq!(got, PINNED_LEDGES, "{got:?}");
+    }
+
+    /// Up and down at even odds: with 10 m of room for edges of at most
+    /// 1 cm, about as many edges rise as drop, and the ground wanders off the floor.
+    #[test]
+    fn ledges_rise_and_drop_at_even_odds() {
+        let ledges = TerrainFeature::Ledges {
+            at: 0.0,
+            length: 400.0,
+            width: 0.2,
+            step_height: 0.01,
+            height: 10.0,
+            seed: 9,
+        }
+        .ledges();
+        let rises = ledges.windows(2).filter(|w| w[1].1 > w[0].1).count();
+        let share = rises as f64 / (ledges.len() - 1) as f64;
+        assert!(ledges.len() > 2000, "{}", ledges.len());
+        assert!(
+            (0.45..=0.55).contains(&share),
+            "{rises} of {} edges rise",
+            ledges.len() - 1
+        );
+        // And the ground wanders as a walk of even odds does, far from the
+        // floor it starts on (always down unless forced up would stay within 1 cm).
+        let highest = ledges.iter().map(|&(_, y)| y).fold(0.0, f64::max);
+        assert!(highest > 0.1, "highest {highest} m");
+    }
+
+    /// A feature built in code with no width still ends: at most
+    /// `MAX_TERRAIN_VERTICES / 2` ledges.
+    #[test]
+    fn ledges_of_no_width_stop_at_the_most_ledges() {
+        let ledges = TerrainFeature::Ledges {
+            at: 0.0,
+            length: 1.0,
+            width: 0.0,
+            step_height: 0.01,
+            height: 0.05,
+            seed: 3,
+        };
+        assert_eq!(ledges.ledges().len(), super::MAX_TERRAIN_VERTICES / 2);
+    }
+
+    /// Ledges: seeded, every edge a riser or a drop of `step_height / 3` to
+    /// `step_height`, every ledge `width / 2` to `width` wide (but the last,
+    /// cut at `length`) and within 0 and `height` of the floor, on the floor
+    /// outside `at..at + length`.
+    #[test]
+    fn ledges_are_seeded_edges_within_their_bounds() {
+        let ledges = |seed| TerrainFeature::Ledges {
+            at: 1.0,
+            length: 6.0,
+            width: 0.3,
+            step_height: 0.06,
+            height: 0.12,
+            seed,
+        };
+        let g = |seed| GroundProfile::new(0.2, &[ledges(seed)]);
+        assert_eq!(g(7), g(7));
+        assert_ne!(g(7), g(8));
+        let list = ledges(7).ledges();
+        assert!(list.len() >= 20 && list.len() <= 41, "{}", list.len());
+        assert_eq!(list[0].0, 1.0);
+        let profile = g(7);
+        let mut before = 0.0;
+        for (i, &(x, level)) in list.iter().enumerate() {
+            let end = list.get(i + 1).map_or(7.0, |next| next.0);
+            if i + 1 < list.len() {
+                let wide = end - x;
+                assert!((0.15..=0.3).contains(&wide), "ledge {i}: {wide} m wide");
+            }
+            assert!((0.0..=0.12).contains(&level), "ledge {i}: {level} m high");
+            let edge = (level - before).abs();
+            assert!(
+                (0.02 - 1e-12..=0.06 + 1e-12).contains(&edge),
+                "edge {i}: {edge} m"
+            );
+            // The profile is the ledge's level (over the floor at 0.2) across its width.
+            assert_eq!(profile.height_at(0.5 * (x + end)), 0.2 + level);
+            before = level;
+        }
+        // The ground goes both ways and uses its height.
+        assert!(list.iter().any(|&(_, l)| l > 0.09), "{list:?}");
+        assert!(list.windows(2).any(|w| w[1].1 < w[0].1), "{list:?}");
+        // The ledges run to the end: the last starts within a ledge's width of it.
+        assert!(list[list.len() - 1].0 > 7.0 - 0.3, "{list:?}");
+        assert_eq!(profile.height_at(0.99), 0.2);
+        assert_eq!(profile.height_at(7.01), 0.2);
+        assert_eq!(profile.height_at(100.0), 0.2);
     }
 
     /// Features add where they overlap: a wall and rough ground on a slope,
