@@ -754,6 +754,7 @@ impl GroundProfile {
 #[cfg(test)]
 mod tests {
     use super::{GroundProfile, TerrainFeature, short};
+    use crate::vec2::Vec2;
 
     /// (near edge x, height) of `ledges_of_a_seed_are_pinned`'s ledges, m, to a micrometre.
     const PINNED_LEDGES: [&str; 4] = [
@@ -762,7 +763,6 @@ mod tests {
         "0.524362 0.028457",
         "0.816580 0.067787",
     ];
-    use crate::vec2::Vec2;
 
     fn stairs(count: u32, h: f64) -> GroundProfile {
         GroundProfile::new(
