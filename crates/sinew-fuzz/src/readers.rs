@@ -1,7 +1,7 @@
 //! The readers of user input: creature, terrain, program, settings files and run stores. Any
 //! bytes give either a value or a typed error that says what and where; never a panic.
 
-use sinew_core::creature::Terrain;
+use sinew_core::creature::{GroundProfile, MAX_TERRAIN_VERTICES, Terrain};
 use sinew_core::{Creature, CreatureError, OpcodeTable, Program};
 use sinew_evolve::{EvolveSettings, SettingsOptions};
 use sinew_store::{Store, StoreError};
@@ -48,6 +48,21 @@ pub fn terrain(data: &[u8]) {
             for f in &t.features {
                 assert!(!f.describe().is_empty());
             }
+            // A terrain that reads builds its ground: finite corners in order of x, no more
+            // than the reader allows (plus the two far ends of the flat extensions).
+            let ground = GroundProfile::new(0.0, &t.features);
+            let corners: Vec<_> = ground.vertices().collect();
+            assert!(
+                corners.len() <= MAX_TERRAIN_VERTICES + 2,
+                "{} corners",
+                corners.len()
+            );
+            assert!(corners.iter().all(|v| v.is_finite()), "a corner not finite");
+            assert!(
+                corners.windows(2).all(|w| w[0].x <= w[1].x),
+                "corners out of order of x"
+            );
+            assert!(corners.iter().all(|v| ground.height_at(v.x).is_finite()));
         }
         Err(e) => check_problems(data, &e),
     }
