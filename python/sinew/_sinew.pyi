@@ -152,6 +152,7 @@ class Evolution:
         seed: int | None = None,
         threads: int | None = None,
         crossover: float | None = None,
+        clones: Literal["mutate", "keep"] | None = None,
         mutation: float | None = None,
         selection: Literal["tournament", "roulette", "rank"] | None = None,
         elitism: int | None = None,

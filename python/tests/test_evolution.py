@@ -45,6 +45,15 @@ def test_run_and_evaluate_use_the_stored_settings(inchworm_path, cli, tmp_path):
     assert evo.best_fitness == shown["best_fitness"]
 
 
+def test_clones_are_mutated_unless_kept_and_the_choice_is_stored(inchworm_path):
+    c = sinew.Creature.from_file(inchworm_path)
+    mutated = sinew.Evolution(c, **SETTINGS).run()
+    kept = sinew.Evolution(c, clones="keep", **SETTINGS).run()
+    assert mutated.settings["ga"]["clones"] == "mutate"
+    assert kept.settings["ga"]["clones"] == "keep"
+    assert [g["mean"] for g in kept.history] != [g["mean"] for g in mutated.history]
+
+
 def test_resume_continues_a_run_either_way(inchworm_path, cli, tmp_path):
     store = str(tmp_path / "runs.db")
     c = sinew.Creature.from_file(inchworm_path)
@@ -91,6 +100,8 @@ def test_bad_use_raises_typed_errors(inchworm_path, tmp_path):
         evo.tell([float("nan")] * 4)
     with pytest.raises(ValueError, match="selection"):
         sinew.Evolution(c, selection="best")
+    with pytest.raises(ValueError, match=r"clones.*\"sometimes\""):
+        sinew.Evolution(c, clones="sometimes")
     with pytest.raises(TypeError, match="unexpected keyword argument 'populaton'"):
         sinew.Evolution(c, populaton=4)
     with pytest.raises(ValueError, match="config"):

@@ -269,7 +269,7 @@ pub struct EvolveArgs {
     /// Continue a stored run from its last checkpoint, with its stored settings.
     #[arg(long, value_name = "RUN_ID", conflicts_with_all = [
         "creature", "task", "population", "generations", "target", "seconds", "seed",
-        "crossover", "mutation", "selection", "elitism", "config", "max_tilt", "max_froude",
+        "crossover", "clones", "mutation", "selection", "elitism", "config", "max_tilt", "max_froude",
         "count_flight", "effort", "target_speed",
     ])]
     pub resume: Option<String>,
@@ -319,9 +319,14 @@ pub struct SettingsArgs {
     /// Worker threads (0 = one per core). Never changes the result.
     #[arg(long, short = 'j')]
     pub threads: Option<usize>,
-    /// Crossover probability per pair, 0..=1. Default 0.9.
+    /// Crossover probability per pair, 0..=1. Default 0.7 (the paper's is 0.8 or more).
     #[arg(long, allow_negative_numbers = true)]
     pub crossover: Option<f64>,
+    /// A child identical to a parent (an uncrossed pair no mutator changed):
+    /// mutate it until it differs (the default), or keep it and evaluate it
+    /// again (the paper's GA).
+    #[arg(long, value_parser = ["mutate", "keep"])]
+    pub clones: Option<String>,
     /// Probability of each of the four mutators per child, 0..=1 (sets all four). Defaults 0.05 to 0.1.
     #[arg(long, allow_negative_numbers = true)]
     pub mutation: Option<f64>,
@@ -358,6 +363,7 @@ impl SettingsArgs {
             seed: self.seed,
             threads: self.threads,
             crossover: self.crossover,
+            clones: self.clones.clone(),
             mutation: self.mutation,
             selection: self.selection.clone(),
             elitism: self.elitism,

@@ -321,6 +321,7 @@ fn bad_settings_are_refused_before_any_work() {
     expect_refusal(&["--mutation", "-0.1"], "mutation");
     expect_refusal(&["--task", "swim"], "swim");
     expect_refusal(&["--selection", "lottery"], "lottery");
+    expect_refusal(&["--clones", "sometimes"], "sometimes");
     expect_refusal(&["--elitism", "60"], "elitism");
     expect_refusal(&["--seconds", "0"], "seconds");
     expect_refusal(&["--max-tilt", "sideways"], "--max-tilt");

@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 use sinew_core::{Limit, TaskKind};
-use sinew_ga::SelectionKind;
+use sinew_ga::{ClonePolicy, SelectionKind};
 
 use crate::settings::{EvolveSettings, SettingsError};
 
@@ -54,6 +54,9 @@ pub struct SettingsOptions {
     /// Probability of each of the four mutations, `[0, 1]`: per child, or per op-code with
     /// `ga.mutation.per = "opcode"` in the base settings.
     pub mutation: Option<f64>,
+    /// What to do with a child identical to a parent: `mutate` it until it differs (the
+    /// default) or `keep` it (the paper's GA).
+    pub clones: Option<String>,
     /// Parent selection: `roulette`, `tournament` or `rank`.
     pub selection: Option<String>,
     /// Best programs copied unchanged into the next generation, `< population`.
@@ -164,6 +167,11 @@ impl SettingsOptions {
             s.ga.mutation.remove = p;
             s.ga.mutation.replace = p;
             s.ga.mutation.swap = p;
+        }
+        if let Some(policy) = &self.clones {
+            s.ga.clones = Some(policy.parse::<ClonePolicy>().map_err(|e| {
+                OptionError::new("clones", e.to_string(), "mutate (the default) or keep")
+            })?);
         }
         if let Some(sel) = &self.selection {
             s.ga.selection = sel.parse::<SelectionKind>().map_err(|e| {

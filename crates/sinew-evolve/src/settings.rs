@@ -251,6 +251,8 @@ impl EvolveSettings {
         ga.conditional_ratio = ga
             .conditional_ratio
             .or(Some(sinew_ga::DEFAULT_CONDITIONAL_RATIO));
+        // Likewise: a run stored without `clones` keeps its clones.
+        ga.clones = ga.clones.or(Some(sinew_ga::ClonePolicy::Mutate));
         Self {
             ga,
             seconds: Some(self.resolved_seconds()),
@@ -404,6 +406,26 @@ mod tests {
         given.ga.conditional_ratio = Some(1.5);
         let err = given.validate().expect_err("out of range");
         assert!(err.to_string().contains("conditional_ratio"), "{err}");
+    }
+
+    #[test]
+    fn a_new_run_mutates_clones_and_a_run_stored_before_keeps_them() {
+        use sinew_ga::ClonePolicy;
+        // A config file that does not name `clones` gets the default.
+        let given = EvolveSettings::from_toml("[ga]\ncrossover_rate = 0.9\n").unwrap();
+        assert_eq!(given.ga.clones, None);
+        assert_eq!(given.resolved().ga.clones, Some(ClonePolicy::Mutate));
+        let kept = EvolveSettings::from_toml("[ga]\nclones = \"keep\"\n").unwrap();
+        assert_eq!(kept.resolved().ga.resolved_clones(), ClonePolicy::Keep);
+        let err = EvolveSettings::from_toml("[ga]\nclones = \"maybe\"\n").unwrap_err();
+        assert!(err.to_string().contains("keep"), "{err}");
+        // A new run stores the policy; settings stored without it (a run from
+        // before it existed) resume keeping clones, as that run did.
+        let stored = serde_json::to_string(&EvolveSettings::default().resolved()).unwrap();
+        assert!(stored.contains("\"clones\":\"mutate\""), "{stored}");
+        let old: EvolveSettings =
+            serde_json::from_str(&stored.replace(",\"clones\":\"mutate\"", "")).unwrap();
+        assert_eq!(old.resolved_ga().resolved_clones(), ClonePolicy::Keep);
     }
 
     #[test]

@@ -165,11 +165,11 @@ fn runs_with_a_gate_a_froude_limit_an_effort_term_or_a_speed_target_resume_bit_i
                 .expect("settings JSON");
         assert_eq!(stored.scoring(), settings.scoring(), "{name}");
         assert_eq!(stored, settings.resolved(), "{name}");
-        assert_ne!(
-            whole.best_fitness.to_bits(),
-            plain.best_fitness.to_bits(),
-            "{name} changes the result"
-        );
+        let bits = |o: &sinew_evolve::Outcome| -> Vec<u64> {
+            o.history.iter().map(|g| g.mean.to_bits()).collect()
+        };
+        // Some program of the run scores differently (the best need not).
+        assert_ne!(bits(&whole), bits(&plain), "{name} changes the result");
         let mut stopper = StopAfter { after: 2, seen: 0 };
         let partial = start(&mut store, &text, &settings, &mut stopper).expect("runs");
         assert_eq!(partial.status, RunStatus::Interrupted);
@@ -180,9 +180,6 @@ fn runs_with_a_gate_a_froude_limit_an_effort_term_or_a_speed_target_resume_bit_i
             whole.best_fitness.to_bits(),
             "{name}"
         );
-        let bits = |o: &sinew_evolve::Outcome| -> Vec<u64> {
-            o.history.iter().map(|g| g.mean.to_bits()).collect()
-        };
         assert_eq!(bits(&resumed), bits(&whole), "{name}");
     }
 }

@@ -2,6 +2,7 @@
 
 use sinew_rng::SinewRng;
 
+use crate::clones::{ClonePolicy, mutate_clone};
 use crate::config::GaConfig;
 use crate::crossover::{Crossover, OnePointCrossover};
 use crate::error::GaError;
@@ -58,7 +59,10 @@ where
 /// brought within `min_length..=max_length` by
 /// [`LengthBounds::repair`](crate::LengthBounds::repair) (truncating the tail,
 /// or padding with random genes at the end) and mutated by
-/// [`MutationRates::apply`](crate::MutationRates::apply). With an odd number
+/// [`MutationRates::apply`](crate::MutationRates::apply); with
+/// [`ClonePolicy::Mutate`] a child still identical to either parent of its
+/// pair is then mutated until it differs ([`mutate_clone`]), so no
+/// evaluation is spent on a program already scored. With an odd number
 /// of children to make, the second child of the last pair is dropped.
 ///
 /// Fitness may be any `f64`; non-finite values are the worst possible. The
@@ -97,6 +101,7 @@ where
     }
     let bounds = config.length_bounds()?;
     let selection = config.selection_strategy()?;
+    let clones = config.resolved_clones();
     let size = parents.len();
 
     let mut next: Vec<G> = Vec::with_capacity(size);
@@ -122,6 +127,9 @@ where
             }
             bounds.repair(&mut child, sampler, rng);
             config.mutation.apply(&mut child, bounds, sampler, rng);
+            if clones == ClonePolicy::Mutate {
+                mutate_clone(&mut child, a, b, &config.mutation, bounds, sampler, rng);
+            }
             next.push(child);
         }
     }
@@ -270,6 +278,43 @@ mod tests {
         c2.extend_from_slice(&a[i..]);
         assert_eq!(next, vec![c1, c2]);
         assert_eq!(rng.state(), probe.state());
+    }
+
+    #[test]
+    fn clones_are_mutated_or_kept_as_configured() {
+        // No crossover: every child starts as a copy of a parent, and the
+        // default rates leave about 77 % of them unchanged.
+        let parents: Vec<Vec<u32>> = {
+            let config = GaConfig {
+                population_size: 40,
+                ..small_config()
+            };
+            initial_population(&config, &sampler(), &mut SinewRng::from_seed(12)).unwrap()
+        };
+        let fitness: Vec<f64> = (0..40).map(f64::from).collect();
+        let clones_of = |clones: ClonePolicy| {
+            let config = GaConfig {
+                population_size: 40,
+                crossover_rate: 0.0,
+                clones: Some(clones),
+                ..small_config()
+            };
+            let next = next_generation(
+                &config,
+                &parents,
+                &fitness,
+                &sampler(),
+                &mut SinewRng::from_seed(13),
+            )
+            .unwrap();
+            next[config.elitism..]
+                .iter()
+                .filter(|child| parents.contains(child))
+                .count()
+        };
+        let kept = clones_of(ClonePolicy::Keep);
+        assert!(kept > 20, "{kept} of 38 children are clones when kept");
+        assert_eq!(clones_of(ClonePolicy::Mutate), 0);
     }
 
     #[test]

@@ -6,6 +6,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use crate::bounds::LengthBounds;
+use crate::clones::ClonePolicy;
 use crate::error::GaConfigError;
 use crate::mutation::{MutationRates, check_rate};
 use crate::scaling::{LinearScaling, NoScaling};
@@ -206,9 +207,20 @@ pub struct GaConfig {
     pub linear_scaling_multiplier: f64,
     /// Contestants per tournament, `>= 1`; default 3. Used by tournament selection only.
     pub tournament_size: usize,
-    /// Probability that a selected pair is crossed, `0..=1`; default 0.9 (the
-    /// paper: "usually 80% or more"). Uncrossed pairs are copied.
+    /// Probability that a selected pair is crossed, `0..=1`; default 0.7
+    /// (measured with [`ClonePolicy::Mutate`]; the paper advises "usually 80%
+    /// or more", see `docs/paper.md`). Uncrossed pairs are copied, then
+    /// mutated.
     pub crossover_rate: f64,
+    /// What to do with a child identical to one of its parents (an uncrossed
+    /// pair that no mutator changed, say): [`ClonePolicy::Mutate`] it again
+    /// until it differs, or [`ClonePolicy::Keep`] it. Default
+    /// `Some(Mutate)`; `None`, which a stored run or a config file without
+    /// the key reads as, means `Keep`, the GA of runs stored before this
+    /// setting (sinew fills in `Mutate` for a new run). See
+    /// [`resolved_clones`](Self::resolved_clones).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clones: Option<ClonePolicy>,
     /// Per-child mutator probabilities, each `0..=1`; defaults insert 0.05,
     /// remove 0.05, replace 0.1, swap 0.05.
     pub mutation: MutationRates,
@@ -258,7 +270,8 @@ impl Default for GaConfig {
             scaling: ScalingKind::Linear,
             linear_scaling_multiplier: 1.2,
             tournament_size: 3,
-            crossover_rate: 0.9,
+            crossover_rate: 0.7,
+            clones: Some(ClonePolicy::Mutate),
             mutation: MutationRates::default(),
             min_length: 1,
             max_length: None,
@@ -336,6 +349,12 @@ impl GaConfig {
     #[must_use]
     pub fn resolved_first_generation_size(&self) -> usize {
         self.first_generation_size.unwrap_or(self.population_size)
+    }
+
+    /// What breeding does with a clone: `clones`, else [`ClonePolicy::Keep`].
+    #[must_use]
+    pub fn resolved_clones(&self) -> ClonePolicy {
+        self.clones.unwrap_or(ClonePolicy::Keep)
     }
 
     /// The genome length bounds `min_length..=max_length`.
@@ -455,8 +474,9 @@ mod tests {
         assert_eq!(c.elitism, 2);
         assert_eq!(c.selection, SelectionKind::Tournament);
         assert_eq!(c.tournament_size, 3);
-        assert_eq!(c.crossover_rate, 0.9);
-        assert!(c.crossover_rate >= 0.8);
+        assert_eq!(c.crossover_rate, 0.7);
+        assert_eq!(c.clones, Some(ClonePolicy::Mutate));
+        assert_eq!(c.resolved_clones(), ClonePolicy::Mutate);
         assert_eq!(c.linear_scaling_multiplier, 1.2);
         let m = c.mutation;
         assert_eq!(
@@ -697,6 +717,10 @@ mod tests {
         assert_eq!(c.population_size, 7);
         assert_eq!(c.max_length, None);
         assert_eq!(c.resolved_max_length(), 256);
+        // A config without `clones` (a run stored before it existed) keeps
+        // clones, where a config built in code mutates them.
+        assert_eq!(c.clones, None);
+        assert_eq!(c.resolved_clones(), ClonePolicy::Keep);
 
         let unknown = vec![("populaton_size", 7u32.into_deserializer())];
         let err = GaConfig::deserialize(MapDeserializer::<_, DeError>::new(unknown.into_iter()))

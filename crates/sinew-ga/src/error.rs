@@ -72,6 +72,12 @@ pub enum GaConfigError {
         /// The rejected name.
         name: String,
     },
+    /// A clone policy other than `mutate` or `keep`.
+    #[error("unknown `clones` \"{name}\": expected one of \"mutate\", \"keep\"")]
+    UnknownClonePolicy {
+        /// The rejected name.
+        name: String,
+    },
 }
 
 impl GaConfigError {

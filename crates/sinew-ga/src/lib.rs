@@ -78,6 +78,10 @@
 //!    `chance(rate)` followed, if it fires and applies, by its position and
 //!    gene draws (see each mutator). When the offspring count is odd the
 //!    second child of the last pair is discarded before step 4, without draws.
+//! 5. With [`ClonePolicy::Mutate`], if the child equals either parent of its
+//!    pair: [`mutate_clone`]'s rounds, each the mutators of step 4 at
+//!    [`CLONE_RATE_FACTOR`] times their rates, until it differs. Then the
+//!    next child's step 4.
 //!
 //! [`SinewRng::chance`](sinew_rng::SinewRng::chance) consumes no draw when the
 //! probability is exactly 0 or 1.
@@ -85,6 +89,7 @@
 
 mod bounds;
 mod breed;
+mod clones;
 mod config;
 mod crossover;
 mod error;
@@ -100,6 +105,7 @@ mod stats;
 
 pub use bounds::LengthBounds;
 pub use breed::{initial_population, next_generation, random_genome};
+pub use clones::{CLONE_RATE_FACTOR, ClonePolicy, MAX_CLONE_ROUNDS, mutate_clone};
 pub use config::{
     DEFAULT_CONDITIONAL_RATIO, DEFAULT_INITIAL_LENGTHS, DEFAULT_MAX_LENGTH, GaConfig, ScalingKind,
     SelectionKind, Termination,

@@ -13,7 +13,7 @@ use sinew_evolve::EvolveSettings;
 use crate::errors::{About, problems_error};
 
 /// Every keyword, in `sinew evolve --help` order.
-pub const SETTING_NAMES: [&str; 19] = [
+pub const SETTING_NAMES: [&str; 20] = [
     "task",
     "population",
     "generations",
@@ -27,6 +27,7 @@ pub const SETTING_NAMES: [&str; 19] = [
     "seed",
     "threads",
     "crossover",
+    "clones",
     "mutation",
     "selection",
     "elitism",
@@ -126,6 +127,7 @@ pub fn settings_args(
             "seed" => args.seed = opt(v, "seed", "an integer >= 0")?,
             "threads" => args.threads = opt(v, "threads", "an integer >= 0 (0: one per core)")?,
             "crossover" => args.crossover = opt(v, "crossover", "a probability")?,
+            "clones" => args.clones = opt(v, "clones", "\"mutate\" or \"keep\"")?,
             "mutation" => args.mutation = opt(v, "mutation", "a probability")?,
             "selection" => {
                 args.selection = opt(v, "selection", "\"tournament\", \"roulette\" or \"rank\"")?;
