@@ -261,6 +261,24 @@ mod tests {
             ..SettingsOptions::default()
         });
         assert!(e.contains("seconds is -1"), "{e}");
+        let e = bad(SettingsOptions {
+            clones: Some("sometimes".to_owned()),
+            ..SettingsOptions::default()
+        });
+        assert!(
+            e.starts_with("clones: unknown `clones` \"sometimes\""),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_web_form_may_keep_clones() {
+        let options: SettingsOptions =
+            serde_json::from_str(r#"{"clones": "keep", "crossover": 0.9}"#).expect("valid JSON");
+        let mut s = EvolveSettings::default();
+        options.apply(&mut s).expect("valid");
+        assert_eq!(s.ga.clones, Some(ClonePolicy::Keep));
+        assert_eq!(s.ga.crossover_rate, 0.9);
     }
 
     #[test]
