@@ -6,6 +6,7 @@ mod error;
 mod file;
 mod model;
 mod parse;
+mod random;
 mod terrain;
 
 pub use error::{CreatureError, Problem, ProblemKind, line_column};
@@ -15,5 +16,11 @@ pub use model::{
     DEFAULT_PHYSICS_HZ, DEFAULT_STRETCHED_RATIO, DEFAULT_TORSION_SWING_DEGREES, Joint,
     MAX_CONTRACTION_TIME, Particle, Segment, Senses, SimulationSettings, Spring, TorsionSpring,
     World, bend_angle,
+};
+pub use random::{
+    BodyKind, BodyPlan, MAX_ATTEMPTS, MAX_LEGS, MAX_SEGMENTS, MAX_SIZE, MIN_LEGS, MIN_SEGMENTS,
+    MIN_SIZE, RandomCreature, RandomCreatureError, RandomOptions, STAND_DRIFT, STAND_FRACTION,
+    STAND_SECONDS, SegmentClaws, SegmentMuscles, Standing, random_creature,
+    random_creature_from_seed, standing,
 };
 pub use terrain::{GroundProfile, MAX_TERRAIN_VERTICES, Terrain, TerrainFeature};
