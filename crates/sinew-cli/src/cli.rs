@@ -18,6 +18,7 @@ use sinew_evolve::SettingsOptions;
   sinew runs list
   sinew check examples/creatures/inchworm.toml
   sinew program random examples/creatures/inchworm.toml --length 12 --seed 7
+  sinew creature random --seed 7 --kind legged -o random.toml
 
 Docs: docs/creature-format.md, docs/programs.md, docs/physics.md, docs/evolution.md,
 docs/rendering.md, docs/export.md, docs/web.md, docs/python.md, docs/embedding.md, BENCHMARKS.md.
@@ -109,6 +110,10 @@ pub enum Command {
     #[command(subcommand)]
     #[command(display_order = 9)]
     Program(ProgramCommand),
+    /// Make creatures: a random, plausible body that stands at rest.
+    #[command(subcommand)]
+    #[command(display_order = 9)]
+    Creature(CreatureCommand),
     /// Evolve a program for a creature with a genetic algorithm (the main job).
     #[command(after_help = "Examples:
   sinew evolve examples/creatures/inchworm.toml --out best.json
@@ -518,6 +523,46 @@ pub enum ProgramCommand {
         creature: PathBuf,
         /// The program file (JSON).
         program: PathBuf,
+    },
+}
+
+/// `sinew creature ...`
+#[derive(Debug, Subcommand)]
+pub enum CreatureCommand {
+    /// Print a random creature (TOML) that stands at rest: a legged walker, a
+    /// segmented worm or a crab, with knees that bend one way, limited hips and
+    /// muscles across the joints.
+    #[command(after_help = "Examples:
+  sinew creature random --seed 7                      # any kind, drawn
+  sinew creature random --seed 3 --kind legged --legs 4 --size 0.8 -o dog.toml
+  sinew creature random --seed 5 --kind segmented --segments 6
+  sinew creature random --seed 1 --kind crab
+
+Whatever is left out is drawn: legs 2 to 6 (a crab 4 or 6), segments 3 to 8,
+size 0.3 to 1.2 m (a segmented body 0.3 to 1.5 m). The same seed and flags
+give the same file on every machine; its header says how it was made. Every
+body passes `sinew check` and stands for 3 s with the empty program (a draw
+that does not is drawn again). See docs/creature-format.md#random-creatures.")]
+    Random {
+        /// Random seed; the same seed (and flags) gives the same creature.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// The kind of body: legged (a braced trunk on legs), segmented (a worm
+        /// or caterpillar), crab (legs fanned out at both ends), or any.
+        #[arg(long, default_value = "any", value_parser = ["legged", "segmented", "crab", "any"])]
+        kind: String,
+        /// Number of legs, 2 to 8 (legged, crab). Default: drawn.
+        #[arg(long, value_name = "N")]
+        legs: Option<u32>,
+        /// Number of segments, 2 to 16 (segmented). Default: drawn.
+        #[arg(long, value_name = "N")]
+        segments: Option<u32>,
+        /// Body length in metres, 0.1 to 10 (the width of the rest pose). Default: drawn.
+        #[arg(long, value_name = "M", allow_negative_numbers = true)]
+        size: Option<f64>,
+        /// Write the creature to this file instead of stdout.
+        #[arg(long, short = 'o', value_name = "FILE.toml")]
+        output: Option<PathBuf>,
     },
 }
 

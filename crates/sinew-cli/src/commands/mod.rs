@@ -2,6 +2,7 @@
 
 mod bench;
 mod check;
+mod creature;
 pub mod evolve;
 mod export;
 mod plot;
@@ -17,7 +18,7 @@ use std::ffi::OsString;
 
 use clap::{CommandFactory, FromArgMatches};
 
-use crate::cli::{Cli, Command, ProgramCommand};
+use crate::cli::{Cli, Command, CreatureCommand, ProgramCommand};
 use crate::embed::EvolveHost;
 use crate::error::{CliError, CliResult};
 
@@ -98,6 +99,21 @@ pub fn run(argv: Vec<OsString>, host: Option<&mut dyn EvolveHost>) -> CliResult 
         Command::Program(ProgramCommand::Explain { creature, program }) => {
             program::explain(&creature, &program)
         }
+        Command::Creature(CreatureCommand::Random {
+            seed,
+            kind,
+            legs,
+            segments,
+            size,
+            output,
+        }) => creature::random(&creature::RandomArgs {
+            seed,
+            kind: &kind,
+            legs,
+            segments,
+            size,
+            output: output.as_deref(),
+        }),
         Command::Evolve(args) => match host {
             Some(h) => {
                 let sub = matches.subcommand_matches("evolve");
