@@ -270,7 +270,7 @@ pub struct EvolveArgs {
     #[arg(long, value_name = "RUN_ID", conflicts_with_all = [
         "creature", "task", "population", "generations", "target", "seconds", "seed",
         "crossover", "clones", "mutation", "selection", "elitism", "config", "max_tilt", "max_froude",
-        "count_flight", "effort", "target_speed",
+        "count_flight", "effort", "target_speed", "steady",
     ])]
     pub resume: Option<String>,
     /// Every setting of the run.
@@ -402,6 +402,13 @@ pub struct ScoringArgs {
     /// nothing, for a stroll or a trot instead of a sprint. Default none.
     #[arg(long, value_name = "V", allow_negative_numbers = true)]
     pub target_speed: Option<f64>,
+    /// Walk and climb: `on` scores the gait the body settles into: the
+    /// pace over the playback's last whole program periods (at least 1 s),
+    /// paid in proportion to how nearly that span repeats itself, so a
+    /// lunge, a fall or a walk that stops earns little. `off` scores the
+    /// whole playback (as sinew did before). Default on.
+    #[arg(long, value_name = "on|off")]
+    pub steady: Option<String>,
 }
 
 impl ScoringArgs {
@@ -412,6 +419,7 @@ impl ScoringArgs {
         options.count_flight = self.count_flight.then_some(true);
         options.effort = self.effort;
         options.target_speed = self.target_speed;
+        options.steady.clone_from(&self.steady);
     }
 }
 

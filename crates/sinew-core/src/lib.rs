@@ -10,6 +10,8 @@
 //!   [`GameTick`] for real-time viewers.
 //! - [`Motion`]: how a playback moved (tilt, turns, airborne share, Froude
 //!   number, muscle work, cost of transport), measured after every step.
+//! - [`Closure`]: whether a looped playback has settled into a cycle that
+//!   goes on (the loop closure), and the pace it keeps.
 //! - [`Task`]: what a program is evolved for ([`Walk`], [`Jump`], [`Climb`]),
 //!   judged by a [`Scoring`], and [`evaluate`], the pure function any worker
 //!   calls to score a program.
@@ -25,15 +27,19 @@ mod opcode;
 pub mod physics;
 mod playback;
 mod program;
+mod steady;
 mod task;
 mod vec2;
 
 pub use creature::{Creature, CreatureError, Problem, ProblemKind, line_column};
-pub use motion::Motion;
+pub use motion::{MAX_SAMPLES, Motion, SAMPLE_STEPS, STILL_DISTANCE};
 pub use opcode::{Action, ClawCommand, Condition, Decoded, MuscleState, OpcodeTable, Sense};
 pub use physics::{LANE_WIDTH, LaneBuffers, Simulation};
 pub use playback::{GameTick, Playback, RunReport, play, steps_for_seconds};
 pub use program::{Program, ProgramError};
+pub use steady::{
+    CLOSURE_HALF, Closure, MIN_SPAN_SECONDS, POSTURE_FLOOR, REST_SECONDS, VELOCITY_TIME, span_steps,
+};
 pub use task::{
     BadLimit, Climb, DEFAULT_EFFORT, DEFAULT_MAX_FROUDE, DEFAULT_MAX_TILT_DEG, Evaluation,
     Evaluator, Jump, Limit, Scoring, Task, TaskKind, UNSTABLE_FITNESS, UnknownTask, Walk, evaluate,

@@ -57,6 +57,45 @@ pub struct Motion {
     /// Largest muscle force as a multiple of body weight, `>= 0`; `None` without weight.
     /// A torsion spring counts as the force at the end of its shorter rest arm.
     pub peak_muscle_force: Option<f64>,
+    /// Persistence: the mean horizontal velocity of the centre of mass after
+    /// the first quarter of the time played over its mean velocity in that
+    /// first quarter (so played for 20 s, the pace from 5 s to 20 s over the
+    /// pace of the first 5 s). 1 for a steady gait, near 0 for a walk that
+    /// stops, negative for one that turns back. `None` when the first
+    /// quarter moved the centre of mass less than [`STILL_DISTANCE`] or the
+    /// playback is shorter than two samples ([`SAMPLE_STEPS`]). The quarter
+    /// is taken at the sample nearest it.
+    pub persistence: Option<f64>,
+    /// Posture, low: the lowest height of the centre of mass above the
+    /// ground (at the samples of [`SAMPLE_STEPS`]) over its starting
+    /// height, `>= 0`; a collapse shows as a small value. `None` when the
+    /// centre of mass starts on the ground.
+    pub height_low: Option<f64>,
+    /// Posture, mean: the mean height of the centre of mass above the ground
+    /// over the second half of the time played, over its starting height,
+    /// `>= 0` (played for 20 s: the mean from 10 s to 20 s). `None` as
+    /// for `height_low`.
+    pub height_mean: Option<f64>,
+}
+
+/// Steps between two samples of the centre of mass for persistence and
+/// posture, at first: a playback keeps at most [`MAX_SAMPLES`] samples, and
+/// each time they fill up it drops every other one and samples half as often
+/// (so the step loop never allocates, and a playback of any length is
+/// sampled at least [`MAX_SAMPLES`]` / 2` times).
+pub const SAMPLE_STEPS: u64 = 10;
+/// Most samples of the centre of mass a playback keeps (see [`SAMPLE_STEPS`]).
+pub const MAX_SAMPLES: usize = 256;
+/// A first quarter that moves the centre of mass less than this, m, has no persistence.
+pub const STILL_DISTANCE: f64 = 1e-6;
+
+/// The centre of mass after a multiple of [`SAMPLE_STEPS`] steps.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    /// Horizontal displacement from the start, m.
+    dx: f64,
+    /// Height above the ground under it, m.
+    height: f64,
 }
 
 /// Running state of the motion measures, allocated once per playback.
@@ -67,7 +106,8 @@ pub(crate) struct MotionTracker {
     /// Creature weight `m·|g|`, N, and `|g|`, m/s².
     weight: f64,
     gravity: f64,
-    /// Starting height of the centre of mass above the floor, m.
+    /// Starting position of the centre of mass, and its height above the floor, m.
+    start_x: f64,
     start_height: f64,
     body_length: f64,
     /// `1 / shorter rest arm` of each torsion spring, 1/m.
@@ -94,6 +134,10 @@ pub(crate) struct MotionTracker {
     last_length: Vec<f64>,
     last_torque: Vec<f64>,
     last_angle: Vec<f64>,
+    /// The centre of mass at the start and after every `sample_every` steps
+    /// (sample `j` after `j · sample_every` steps), at most [`MAX_SAMPLES`].
+    samples: Vec<Sample>,
+    sample_every: u64,
 }
 
 impl MotionTracker {
@@ -110,7 +154,8 @@ impl MotionTracker {
                 .collect(),
             weight,
             gravity: creature.world().gravity.length(),
-            start_height: start.y - creature.world().ground_height_at(start.x),
+            start_x: start.x,
+            start_height: start.y - sim.ground_height_at(start.x),
             body_length: creature.body_length(),
             torsion_inv_arm: creature
                 .torsion_springs()
@@ -134,7 +179,18 @@ impl MotionTracker {
             last_length: vec![0.0; springs],
             last_torque: vec![0.0; torsions],
             last_angle: vec![0.0; torsions],
+            samples: Vec::with_capacity(MAX_SAMPLES),
+            sample_every: SAMPLE_STEPS,
         }
+        .with_start_sample()
+    }
+
+    fn with_start_sample(mut self) -> Self {
+        self.samples.push(Sample {
+            dx: 0.0,
+            height: self.start_height,
+        });
+        self
     }
 
     /// Back to the start, without allocating.
@@ -149,6 +205,13 @@ impl MotionTracker {
         self.flight_distance = 0.0;
         self.muscle_work = 0.0;
         self.peak_force = 0.0;
+        self.samples.truncate(1);
+        self.sample_every = SAMPLE_STEPS;
+    }
+
+    /// Horizontal distance covered in flight so far, m.
+    pub(crate) fn flight_distance(&self) -> f64 {
+        self.flight_distance
     }
 
     /// Largest absolute rotation so far, radians.
@@ -157,8 +220,8 @@ impl MotionTracker {
     }
 
     /// Takes the measures of the step `sim` has just taken, in which the
-    /// centre of mass moved `advance` m horizontally.
-    pub(crate) fn after_step(&mut self, sim: &Simulation, advance: f64) {
+    /// centre of mass moved `advance` m horizontally, to `com`.
+    pub(crate) fn after_step(&mut self, sim: &Simulation, advance: f64, com: Vec2) {
         self.track_rotation(sim.positions());
         if !sim.touches_a_surface() {
             self.airborne_steps += 1;
@@ -166,6 +229,62 @@ impl MotionTracker {
         }
         self.track_muscles(sim);
         self.steps += 1;
+        if self.steps % self.sample_every == 0 {
+            if self.samples.len() == MAX_SAMPLES {
+                // Keep the samples at multiples of twice the interval, in place.
+                let kept = MAX_SAMPLES.div_ceil(2);
+                for j in 1..kept {
+                    self.samples[j] = self.samples[2 * j];
+                }
+                self.samples.truncate(kept);
+                self.sample_every *= 2;
+            }
+            if self.steps % self.sample_every == 0 {
+                self.samples.push(Sample {
+                    dx: com.x - self.start_x,
+                    height: com.y - sim.ground_height_at(com.x),
+                });
+            }
+        }
+    }
+
+    /// Persistence (see [`Motion::persistence`]) of a playback whose centre
+    /// of mass ended `displacement` m from its start.
+    fn persistence(&self, displacement: f64) -> Option<f64> {
+        // The sample nearest the first quarter; at least one, and before the end.
+        let every = self.sample_every;
+        let quarter = ((self.steps + 2 * every) / (4 * every)).max(1);
+        let split = self.samples.get(usize::try_from(quarter).ok()?)?;
+        let split_steps = quarter * every;
+        if split_steps >= self.steps || split.dx.abs() < STILL_DISTANCE {
+            return None;
+        }
+        let earlier = split.dx / split_steps as f64;
+        let later = (displacement - split.dx) / (self.steps - split_steps) as f64;
+        Some(later / earlier)
+    }
+
+    /// Posture (see [`Motion::height_low`] and [`Motion::height_mean`]): the
+    /// lowest sampled height, and the mean of the samples of the second half,
+    /// over the starting height.
+    fn posture(&self) -> (Option<f64>, Option<f64>) {
+        if self.start_height <= 0.0 || self.steps == 0 {
+            return (None, None);
+        }
+        let low = self
+            .samples
+            .iter()
+            .map(|s| s.height)
+            .fold(f64::INFINITY, f64::min);
+        // Samples at or after half the steps played (sample j is after j·sample_every steps).
+        let from =
+            usize::try_from(self.steps.div_ceil(2 * self.sample_every)).unwrap_or(usize::MAX);
+        let later = self.samples.get(from..).filter(|s| !s.is_empty());
+        let mean = later.map(|s| s.iter().map(|s| s.height).sum::<f64>() / s.len() as f64);
+        (
+            Some(low / self.start_height),
+            mean.map(|m| m / self.start_height),
+        )
     }
 
     fn track_rotation(&mut self, positions: &[Vec2]) {
@@ -277,6 +396,7 @@ impl MotionTracker {
             self.muscle_work + self.last_step_work(sim)
         };
         let distance = displacement.abs();
+        let (height_low, height_mean) = self.posture();
         Motion {
             max_tilt_deg: self.max_tilt.to_degrees(),
             turns: if self.steps == 0 {
@@ -304,6 +424,9 @@ impl MotionTracker {
             cost_of_transport: (self.weight > 0.0 && distance > 0.0)
                 .then(|| muscle_work / (self.weight * distance)),
             peak_muscle_force: (self.weight > 0.0).then(|| self.peak_force / self.weight),
+            persistence: self.persistence(displacement),
+            height_low,
+            height_mean,
         }
     }
 }

@@ -31,6 +31,7 @@ use crate::motion::{Motion, MotionTracker};
 use crate::opcode::{Decoded, OpcodeTable};
 use crate::physics::{LaneBuffers, Simulation};
 use crate::program::Program;
+use crate::steady::{Closure, ClosureWatch};
 use crate::vec2::Vec2;
 
 /// Measures of a finished (or stopped) playback.
@@ -57,6 +58,11 @@ pub struct RunReport {
     pub tilted_at: Option<f64>,
     /// How the body moved: tilt, turns, airborne share, speed, effort ([`Motion`]).
     pub motion: Motion,
+    /// How nearly the end of a looped playback repeats its state one span
+    /// earlier, and the pace over that span ([`Closure`]); `None` unless the
+    /// playback was asked for it ([`Playback::set_closure_end`]) and reached
+    /// that step with a looped, non-empty program.
+    pub closure: Option<Closure>,
     /// Hash of the full final state ([`Simulation::state_hash`]).
     pub state_hash: u64,
     /// The centre of mass at the end (of the last stable step), m.
@@ -100,6 +106,9 @@ pub struct Playback {
     /// Largest tilt allowed, radians; `None`: no gate.
     tilt_gate: Option<f64>,
     tilted_at: Option<u64>,
+    /// The step at which the loop closure is read ([`Playback::set_closure_end`]).
+    closure_end: Option<u64>,
+    closure: ClosureWatch,
 }
 
 impl Playback {
@@ -126,6 +135,8 @@ impl Playback {
             motion: MotionTracker::new(creature, &sim),
             tilt_gate: None,
             tilted_at: None,
+            closure_end: None,
+            closure: ClosureWatch::new(&sim),
             sim,
         }
     }
@@ -134,6 +145,24 @@ impl Playback {
     /// exceeds `degrees` (`None`: never, the default). Holds across restarts.
     pub fn set_tilt_gate(&mut self, degrees: Option<f64>) {
         self.tilt_gate = degrees.map(f64::to_radians);
+    }
+
+    /// Reads the loop closure ([`RunReport::closure`]) after `steps` physics
+    /// steps (`None`: never, the default): the state then is compared with
+    /// the state a whole number of program periods earlier. Holds across
+    /// restarts; a playback reports a closure only at exactly that step.
+    pub fn set_closure_end(&mut self, steps: Option<u64>) {
+        self.closure_end = steps;
+        self.watch_closure();
+    }
+
+    fn watch_closure(&mut self) {
+        self.closure.watch(
+            self.closure_end,
+            (self.opcodes.len(), self.looped),
+            (self.physics_hz, self.opcode_hz),
+            &self.sim,
+        );
     }
 
     /// Restarts with another program on the same creature, reusing every buffer.
@@ -147,6 +176,7 @@ impl Playback {
         self.opcodes.extend_from_slice(opcodes);
         self.looped = looped;
         self.reset();
+        self.watch_closure();
     }
 
     /// Back to the starting pose at time 0, with the same program.
@@ -162,6 +192,7 @@ impl Playback {
         self.unstable_at = None;
         self.motion.reset();
         self.tilted_at = None;
+        self.closure.reset(&self.sim);
     }
 
     /// Plays `program` from its first op-code at the next op-code tick,
@@ -266,7 +297,10 @@ impl Playback {
         }
         let com = self.sim.center_of_mass();
         self.max_height = self.max_height.max(com.y - self.start_com.y);
-        self.motion.after_step(&self.sim, com.x - self.last_com.x);
+        self.motion
+            .after_step(&self.sim, com.x - self.last_com.x, com);
+        self.closure
+            .after_step(&self.sim, self.motion.flight_distance());
         self.last_com = com;
         if self
             .tilt_gate
@@ -350,6 +384,11 @@ impl Playback {
             motion: self
                 .motion
                 .measures(&self.sim, seconds, displacement, self.max_height),
+            closure: self.closure.closure(
+                &self.sim,
+                self.physics_hz,
+                self.motion.flight_distance(),
+            ),
             state_hash: self.sim.state_hash(),
             final_center_of_mass: self.last_com,
         }
@@ -360,13 +399,16 @@ fn simulation_of(p: &mut Playback) -> &mut Simulation {
     &mut p.sim
 }
 
-/// Plays `program` on `creature` for `seconds` of simulated time and reports the measures.
+/// Plays `program` on `creature` for `seconds` of simulated time and reports
+/// the measures, the loop closure at the end included.
 ///
 /// A pure function of its inputs: the same arguments give the bit-identical report on every run.
 #[must_use]
 pub fn play(creature: &Creature, program: &Program, seconds: f64) -> RunReport {
+    let steps = steps_for_seconds(seconds, creature.simulation().physics_hz);
     let mut playback = Playback::new(creature, program);
-    playback.run_steps(steps_for_seconds(seconds, creature.simulation().physics_hz));
+    playback.set_closure_end(Some(steps));
+    playback.run_steps(steps);
     playback.report()
 }
 

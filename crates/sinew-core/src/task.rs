@@ -46,6 +46,11 @@ pub trait Task: Send + Sync + fmt::Debug {
     fn tilt_gate(&self) -> Option<f64> {
         None
     }
+    /// `true` when the fitness reads the loop closure ([`RunReport::closure`]),
+    /// which the evaluator then asks the playback for at the end of the run.
+    fn reads_closure(&self) -> bool {
+        false
+    }
     /// The fitness of a finished run; higher is better. Never NaN.
     fn fitness(&self, report: &RunReport) -> f64;
     /// One sentence saying exactly what the fitness measures, with its unit.
@@ -157,6 +162,15 @@ pub struct Scoring {
     /// Walk and climb: progress beyond this speed times the time played
     /// earns nothing, m/s, `> 0`. Default `None` (no target).
     pub target_speed: Option<f64>,
+    /// Walk and climb: `true` scores the gait the body settles into, not the
+    /// whole playback: the progress over the last span of whole program
+    /// periods ([`Closure`](crate::Closure)) scaled to the task's time, paid
+    /// in proportion to how nearly that span repeats itself
+    /// ([`Closure::factor`](crate::Closure::factor)) and, for a walk, to the
+    /// posture held ([`Closure::posture_factor`](crate::Closure::posture_factor)).
+    /// A run the gate ended, or too short for a span, progresses nothing.
+    /// Default `true` for walk and climb; `false` for jump and in [`Scoring::PAPER`].
+    pub steady: bool,
 }
 
 /// The default upright gate of walk and jump, degrees.
@@ -174,6 +188,7 @@ impl Scoring {
         count_flight: true,
         effort: 0.0,
         target_speed: None,
+        steady: false,
     };
 
     /// `progress` (m), capped by the speed target for `seconds` played,
@@ -191,7 +206,10 @@ impl Scoring {
     /// covered at the Froude limit when it went faster. (Distance is
     /// proportional to speed and the Froude number to its square, so at `F`
     /// instead of `f` it is `d·√(F/f)`.)
-    fn walked(&self, report: &RunReport) -> f64 {
+    fn walked(&self, report: &RunReport, seconds: f64) -> f64 {
+        if self.steady {
+            return self.steady_walked(report, seconds);
+        }
         let d = if self.count_flight {
             report.displacement
         } else {
@@ -201,6 +219,36 @@ impl Scoring {
             (Limit::At(limit), Some(froude)) if froude > limit => d * (limit / froude).sqrt(),
             _ => d,
         }
+    }
+
+    /// A steady walk's progress: the distance the pace of the closure's span
+    /// covers in `seconds` (less flight unless flight counts), scaled to the
+    /// Froude limit by the span's own Froude number, times the closure's and
+    /// the posture's factors. 0 without a closure.
+    fn steady_walked(&self, report: &RunReport, seconds: f64) -> f64 {
+        let Some(c) = report.closure else {
+            return 0.0;
+        };
+        let d = if self.count_flight {
+            c.advance
+        } else {
+            c.advance - c.flight_distance
+        };
+        let mut distance = d * seconds / c.span_seconds;
+        if let (Limit::At(limit), Some(froude)) = (self.max_froude, c.froude) {
+            if froude > limit {
+                distance *= (limit / froude).sqrt();
+            }
+        }
+        distance * c.factor(true) * c.posture_factor()
+    }
+
+    /// A steady climb's progress: the rise over the closure's span scaled to
+    /// `seconds`, times the closure's factor (without the height term). 0 without a closure.
+    fn steady_climbed(report: &RunReport, seconds: f64) -> f64 {
+        report
+            .closure
+            .map_or(0.0, |c| c.rise * seconds / c.span_seconds * c.factor(false))
     }
 
     /// `effort × muscle work per weight`, m (0 without weight).
@@ -259,8 +307,16 @@ impl Task for Climb {
     fn tilt_gate(&self) -> Option<f64> {
         self.scoring.max_tilt.value()
     }
+    fn reads_closure(&self) -> bool {
+        self.scoring.steady
+    }
     fn fitness(&self, report: &RunReport) -> f64 {
-        unless_unstable(report, self.scoring.progress(report, report.height_gain))
+        let climbed = if self.scoring.steady {
+            Scoring::steady_climbed(report, self.seconds)
+        } else {
+            report.height_gain
+        };
+        unless_unstable(report, self.scoring.progress(report, climbed))
     }
     fn fitness_description(&self) -> &'static str {
         "height gain of the centre of mass at the end of the evaluation time, m (program looped), less the effort term and capped by the speed target, as set"
@@ -280,8 +336,11 @@ impl Task for Walk {
     fn tilt_gate(&self) -> Option<f64> {
         self.scoring.max_tilt.value()
     }
+    fn reads_closure(&self) -> bool {
+        self.scoring.steady
+    }
     fn fitness(&self, report: &RunReport) -> f64 {
-        let walked = self.scoring.walked(report);
+        let walked = self.scoring.walked(report, self.seconds);
         unless_unstable(report, self.scoring.progress(report, walked))
     }
     fn fitness_description(&self) -> &'static str {
@@ -353,12 +412,16 @@ impl TaskKind {
                 count_flight: false,
                 effort: DEFAULT_EFFORT,
                 target_speed: None,
+                steady: true,
             },
             Self::Jump => Scoring {
                 max_tilt: Limit::At(DEFAULT_MAX_TILT_DEG),
                 ..Scoring::PAPER
             },
-            Self::Climb => Scoring::PAPER,
+            Self::Climb => Scoring {
+                steady: true,
+                ..Scoring::PAPER
+            },
         }
     }
 
@@ -454,10 +517,12 @@ impl Evaluator {
 
     /// Scores `opcodes` for `task`. Bit-identical to [`evaluate`] with the same arguments.
     pub fn evaluate(&mut self, opcodes: &[u32], task: &dyn Task) -> Evaluation {
+        let steps = steps_for_seconds(task.seconds(), self.physics_hz);
         let lane = &mut self.lanes[0];
         lane.set_tilt_gate(task.tilt_gate());
+        lane.set_closure_end(task.reads_closure().then_some(steps));
         lane.restart_with(opcodes, task.looped());
-        lane.run_steps(steps_for_seconds(task.seconds(), self.physics_hz));
+        lane.run_steps(steps);
         let report = lane.report();
         Evaluation {
             fitness: task.fitness(&report),
@@ -480,6 +545,7 @@ impl Evaluator {
             let lanes = &mut self.lanes[..chunk.len()];
             for (lane, program) in lanes.iter_mut().zip(chunk) {
                 lane.set_tilt_gate(task.tilt_gate());
+                lane.set_closure_end(task.reads_closure().then_some(steps));
                 lane.restart_with(program.as_ref(), task.looped());
             }
             for _ in 0..steps {

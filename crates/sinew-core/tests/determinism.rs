@@ -134,11 +134,16 @@ fn restart_reuses_buffers_and_equals_a_fresh_playback() {
     let c = critter();
     let p = program();
     let other = Program::new(vec![0, 5, 9, 2, 7], true);
+    let steps = steps_for_seconds(5.0, 500);
     let mut playback = Playback::new(&c, &other);
+    // `play` reads the loop closure at its end: a restart must watch it for the new program.
+    playback.set_closure_end(Some(steps));
     playback.run_steps(777);
     playback.restart(&p);
-    playback.run_steps(steps_for_seconds(5.0, 500));
-    assert_eq!(playback.report(), play(&c, &p, 5.0));
+    playback.run_steps(steps);
+    let report = playback.report();
+    assert!(report.closure.is_some(), "the closure of the new program");
+    assert_eq!(report, play(&c, &p, 5.0));
 }
 
 #[test]

@@ -237,20 +237,50 @@ fn effort_and_speed_target_score_as_documented() {
     );
     assert_eq!(fast.fitness, d, "below the target nothing changes");
 
-    // The default walk: the 60° gate (the inchworm stays upright), the
-    // Froude limit 0.5 (it walks slower), flight not counted and the effort weight 0.1.
+    // The default walk without steady scoring: the 60° gate (the inchworm
+    // stays upright), the Froude limit 0.5 (it walks slower), flight not
+    // counted and the effort weight 0.1.
+    let whole = evaluate(
+        &worm,
+        &program.opcodes,
+        &walk(Scoring {
+            steady: false,
+            ..TaskKind::Walk.default_scoring()
+        }),
+    );
+    assert_eq!(TaskKind::Walk.build(None).tilt_gate(), Some(60.0));
+    assert_eq!(TaskKind::Climb.build(None).tilt_gate(), None);
+    assert!(whole.report.motion.froude.expect("h0 > 0") < 0.5);
+    // The inchworm hardly leaves the floor, but what it covers in flight does not count.
+    let flight = whole.report.motion.flight_distance;
+    assert!(flight.abs() < 0.1 * d, "{flight}");
+    assert_eq!(whole.fitness, (d - flight) - 0.1 * per_weight);
+
+    // The default walk is steady: the pace of the closure's span, less its
+    // flight, over the 5 s, paid by the closure's and the posture's factors.
     let default = evaluate(
         &worm,
         &program.opcodes,
         TaskKind::Walk.build(Some(5.0)).as_ref(),
     );
-    assert_eq!(TaskKind::Walk.build(None).tilt_gate(), Some(60.0));
-    assert_eq!(TaskKind::Climb.build(None).tilt_gate(), None);
-    assert!(default.report.motion.froude.expect("h0 > 0") < 0.5);
-    // The inchworm hardly leaves the floor, but what it covers in flight does not count.
-    let flight = default.report.motion.flight_distance;
-    assert!(flight.abs() < 0.1 * d, "{flight}");
-    assert_eq!(default.fitness, (d - flight) - 0.1 * per_weight);
+    assert!(TaskKind::Walk.default_scoring().steady);
+    let c = default
+        .report
+        .closure
+        .expect("a looped walk of 5 s closes a span");
+    assert!(c.froude.expect("h0 > 0") < 0.5);
+    let steady = (c.advance - c.flight_distance) * 5.0 / c.span_seconds
+        * c.factor(true)
+        * c.posture_factor();
+    assert_eq!(default.fitness, steady - 0.1 * per_weight);
+    // The hand-made inchworm gait repeats itself: nearly all of its pace is paid.
+    assert!(c.factor(true) > 0.95, "{c:?}");
+    assert!(
+        (default.fitness - whole.fitness).abs() < 0.2 * d,
+        "{} vs {}",
+        default.fitness,
+        whole.fitness
+    );
 
     // A Froude limit below the walk's Froude number scales the distance by √(F/f).
     let froude = plain.report.motion.froude.expect("h0 > 0");

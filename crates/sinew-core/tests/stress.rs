@@ -105,8 +105,10 @@ fn stress(what: &str, text: &str, programs: &[Vec<u32>], seconds: f64) -> usize 
         evaluator.evaluate_batch(programs, task.as_ref(), &mut batch);
         for (program, lanes) in programs.iter().zip(&batch) {
             let mut alone = Playback::new(&creature, &Program::new(program.clone(), task.looped()));
+            let steps = steps_for_seconds(seconds, creature.simulation().physics_hz);
             alone.set_tilt_gate(task.tilt_gate());
-            alone.run_steps(steps_for_seconds(seconds, creature.simulation().physics_hz));
+            alone.set_closure_end(task.reads_closure().then_some(steps));
+            alone.run_steps(steps);
             let report = alone.report();
             assert_sane(what, &report);
             assert_eq!(

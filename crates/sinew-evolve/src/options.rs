@@ -45,6 +45,9 @@ pub struct SettingsOptions {
     pub effort: Option<f64>,
     /// The speed target, m/s, `> 0`. Default none.
     pub target_speed: Option<f64>,
+    /// Walk and climb: `on` scores the gait the body settles into (the loop
+    /// closure; the default), `off` the whole playback.
+    pub steady: Option<String>,
     /// The run's seed, any `u64`. Default 1.
     pub seed: Option<u64>,
     /// Worker threads, 0 = one per core; never changes the result. Default 0.
@@ -153,6 +156,19 @@ impl SettingsOptions {
         if let Some(v) = self.target_speed {
             s.target_speed = Some(v);
         }
+        if let Some(word) = &self.steady {
+            s.steady = Some(match word.trim() {
+                "on" | "true" => true,
+                "off" | "false" => false,
+                other => {
+                    return Err(OptionError::new(
+                        "steady",
+                        format!("`{other}` is neither `on` nor `off`"),
+                        "on (score the gait the body settles into; the default) or off (the whole playback)",
+                    ));
+                }
+            });
+        }
         if let Some(seed) = self.seed {
             s.seed = seed;
         }
@@ -197,6 +213,7 @@ impl SettingsOptions {
             || self.count_flight == Some(true)
             || self.effort.is_some()
             || self.target_speed.is_some()
+            || self.steady.is_some()
     }
 }
 

@@ -320,7 +320,7 @@ impl<S: BorrowMut<Store>> Driver<S> {
                 "it has already finished; start a new run with `sinew evolve`".to_owned(),
             ));
         }
-        let mut settings: EvolveSettings = serde_json::from_str(&detail.settings_json)
+        let mut settings = EvolveSettings::from_stored_json(&detail.settings_json)
             .map_err(|e| not_resumable(format!("its stored settings cannot be read: {e}")))?;
         if let Some(t) = threads {
             settings.threads = t;

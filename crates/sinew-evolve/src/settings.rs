@@ -22,6 +22,7 @@ pub const MAX_TILT_DEG: f64 = 3600.0;
 /// count_flight = false # walk: distance covered in flight does not count
 /// effort = 0.1         # walk: fitness lost per metre of muscle work per body weight
 /// target_speed = 0.5   # m/s; progress beyond it earns nothing (walk, climb)
+/// steady = true        # walk, climb: score the gait the body settles into (the loop closure)
 /// seed = 1
 /// threads = 0          # 0 = one per core; never changes the result
 /// terrain_score = "mean" # with several terrains: "mean" or "min" of their fitness
@@ -53,6 +54,12 @@ pub struct EvolveSettings {
     /// The speed target of walk and climb, m/s, `> 0`: progress beyond it
     /// times the time played earns nothing. Default none.
     pub target_speed: Option<f64>,
+    /// Walk and climb: score the gait the body settles into, from the loop
+    /// closure of the playback's last span ([`Scoring::steady`]). Default:
+    /// the task's (`true` for walk and climb). A run stored before this
+    /// setting existed has none and resumes without it
+    /// ([`EvolveSettings::from_stored_json`]).
+    pub steady: Option<bool>,
     /// Seed of the run's one random generator, any `u64`. Default 1.
     pub seed: u64,
     /// Worker threads, `0..=1024`; 0 means one per core. Default 0. The result is the same for every value.
@@ -145,6 +152,7 @@ impl Default for EvolveSettings {
             count_flight: None,
             effort: None,
             target_speed: None,
+            steady: None,
             seed: 1,
             threads: 0,
             terrains: Vec::new(),
@@ -180,6 +188,9 @@ pub enum SettingsError {
     /// `target_speed` is out of range or set for a task that has none.
     #[error("{0}")]
     TargetSpeed(String),
+    /// `steady` is set for a task that plays once.
+    #[error("{0}")]
+    Steady(String),
     /// A terrain is invalid, or there are too many.
     #[error("{0}")]
     Terrain(String),
@@ -224,7 +235,23 @@ impl EvolveSettings {
             count_flight: self.count_flight.unwrap_or(default.count_flight),
             effort: self.effort.unwrap_or(default.effort),
             target_speed: self.target_speed.or(default.target_speed),
+            steady: self.steady.unwrap_or(default.steady),
         }
+    }
+
+    /// Reads the settings a run stored (JSON). A run stored before a
+    /// setting existed ran without it, so it resumes without it: such a
+    /// walk or climb has no `steady` key and reads as `steady = false`.
+    ///
+    /// # Errors
+    /// The JSON's own errors: not an object, unknown keys, wrong types.
+    pub fn from_stored_json(text: &str) -> Result<Self, serde_json::Error> {
+        let mut value: serde_json::Value = serde_json::from_str(text)?;
+        if let Some(map) = value.as_object_mut() {
+            map.entry("steady")
+                .or_insert(serde_json::Value::Bool(false));
+        }
+        serde_json::from_value(value)
     }
 
     /// The GA's settings with the task's program lengths filled in where
@@ -262,6 +289,8 @@ impl EvolveSettings {
             count_flight: (self.task == TaskKind::Walk).then_some(scoring.count_flight),
             effort: Some(scoring.effort),
             target_speed: scoring.target_speed,
+            // A jump plays once and has no loop to close; it stores none.
+            steady: (self.task != TaskKind::Jump).then_some(scoring.steady),
             ..self.clone()
         }
     }
@@ -306,6 +335,12 @@ impl EvolveSettings {
                 "count_flight applies to walk only, not to {}; remove it",
                 self.task
             )));
+        }
+        if self.steady == Some(true) && self.task == TaskKind::Jump {
+            return Err(SettingsError::Steady(
+                "steady applies to walk and climb, not to jump (a jump plays once and has no loop to close); remove it"
+                    .to_owned(),
+            ));
         }
         if !(scoring.effort.is_finite() && scoring.effort >= 0.0) {
             return Err(SettingsError::Effort(scoring.effort));
@@ -551,6 +586,24 @@ mod tests {
     }
 
     #[test]
+    fn a_run_stored_before_steady_scoring_resumes_without_it() {
+        let now = EvolveSettings::default().resolved();
+        let json = serde_json::to_string(&now).expect("encodes");
+        assert_eq!(
+            EvolveSettings::from_stored_json(&json).expect("reads"),
+            now,
+            "a stored steady setting is kept"
+        );
+        let mut old: serde_json::Value = serde_json::from_str(&json).expect("json");
+        old.as_object_mut().expect("an object").remove("steady");
+        let old = EvolveSettings::from_stored_json(&old.to_string()).expect("reads");
+        assert_eq!(old.steady, Some(false));
+        assert!(!old.scoring().steady);
+        assert!(old.build_task().reads_closure() != now.build_task().reads_closure());
+        assert!(EvolveSettings::from_stored_json("[1]").is_err());
+    }
+
+    #[test]
     fn scoring_settings_resolve_to_the_tasks_defaults_and_are_checked() {
         let walk = EvolveSettings::default();
         assert_eq!(walk.scoring(), TaskKind::Walk.default_scoring());
@@ -563,7 +616,28 @@ mod tests {
             task: TaskKind::Climb,
             ..EvolveSettings::default()
         };
-        assert_eq!(climb.scoring(), Scoring::PAPER);
+        assert_eq!(
+            climb.scoring(),
+            Scoring {
+                steady: true,
+                ..Scoring::PAPER
+            }
+        );
+        assert_eq!(resolved.steady, Some(true));
+        let jump = EvolveSettings {
+            task: TaskKind::Jump,
+            ..EvolveSettings::default()
+        };
+        assert_eq!(jump.resolved().steady, None, "a jump stores no steady");
+        assert!(!jump.scoring().steady);
+        let steady_jump = EvolveSettings {
+            steady: Some(true),
+            ..jump
+        };
+        assert!(matches!(
+            steady_jump.validate(),
+            Err(SettingsError::Steady(_))
+        ));
 
         let toml = EvolveSettings::from_toml("max_tilt = \"off\"\nmax_froude = 2\neffort = 0.5\n")
             .expect("valid");

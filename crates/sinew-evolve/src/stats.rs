@@ -532,7 +532,7 @@ pub fn stored_creature(detail: &RunDetail) -> Result<Creature, StatsError> {
 /// # Errors
 /// [`StatsError::Task`] when neither the settings nor the task name can be read.
 pub fn stored_task(detail: &RunDetail) -> Result<Box<dyn Task>, StatsError> {
-    if let Ok(settings) = serde_json::from_str::<EvolveSettings>(&detail.settings_json) {
+    if let Ok(settings) = EvolveSettings::from_stored_json(&detail.settings_json) {
         return Ok(settings.build_task());
     }
     detail

@@ -145,13 +145,14 @@ fn runs_with_a_gate_a_froude_limit_an_effort_term_or_a_speed_target_resume_bit_i
     let text = example("biped");
     /// A scoring setting to try: its name and how to set it.
     type Variant = (&'static str, fn(&mut EvolveSettings));
-    let variants: [Variant; 6] = [
+    let variants: [Variant; 7] = [
         ("gate 20", |s| s.max_tilt = Some(Limit::At(20.0))),
         ("gate 8", |s| s.max_tilt = Some(Limit::At(8.0))),
         ("froude 0.001", |s| s.max_froude = Some(Limit::At(0.001))),
         ("effort 2", |s| s.effort = Some(2.0)),
         ("flight counts", |s| s.count_flight = Some(true)),
-        ("speed 0.02", |s| s.target_speed = Some(0.02)),
+        ("speed 0.002", |s| s.target_speed = Some(0.002)),
+        ("steady off", |s| s.steady = Some(false)),
     ];
     let (_dir, mut store) = store();
     let plain = start(&mut store, &text, &small_settings(2), &mut Quiet).expect("runs");
@@ -236,23 +237,23 @@ fn random_search_best(text: &str, settings: &EvolveSettings, n: usize) -> f64 {
 
 #[test]
 fn the_ga_beats_random_search_at_equal_evaluations() {
+    // The default budget: the steady walk's landscape is flat for short
+    // runs (most random programs keep no pace), so a smaller one proves little.
     for (name, task) in [("inchworm", TaskKind::Walk), ("biped", TaskKind::Walk)] {
         let text = example(name);
-        let mut settings = EvolveSettings {
+        let settings = EvolveSettings {
             task,
             seed: 7,
             threads: 2,
             ..EvolveSettings::default()
         };
-        settings.ga.population_size = 30;
-        settings.ga.termination.max_generations = Some(19);
         let (_dir, mut store) = store();
         let ga = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
-        assert_eq!(ga.evaluations, 600);
-        let random = random_search_best(&text, &settings, 600);
+        assert_eq!(ga.evaluations, 3000);
+        let random = random_search_best(&text, &settings, 3000);
         assert!(
             ga.best_fitness > random,
-            "{name}: GA best {} should beat random search best {random} at 600 evaluations",
+            "{name}: GA best {} should beat random search best {random} at 3000 evaluations",
             ga.best_fitness
         );
     }

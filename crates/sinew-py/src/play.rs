@@ -232,7 +232,7 @@ impl PyTaskEvaluator {
     fn from_settings_json(creature_text: &str, settings_json: &str) -> PyResult<Self> {
         let (creature, text) = embed::parse_creature("<creature>", creature_text.as_bytes())
             .map_err(|p| problems_error(About::Creature, &p))?;
-        let settings: EvolveSettings = serde_json::from_str(settings_json)
+        let settings = EvolveSettings::from_stored_json(settings_json)
             .map_err(|e| PyValueError::new_err(format!("settings_json is not valid: {e}")))?;
         settings
             .validate()

@@ -13,7 +13,7 @@ use sinew_evolve::EvolveSettings;
 use crate::errors::{About, problems_error};
 
 /// Every keyword, in `sinew evolve --help` order.
-pub const SETTING_NAMES: [&str; 20] = [
+pub const SETTING_NAMES: [&str; 21] = [
     "task",
     "population",
     "generations",
@@ -24,6 +24,7 @@ pub const SETTING_NAMES: [&str; 20] = [
     "count_flight",
     "effort",
     "target_speed",
+    "steady",
     "seed",
     "threads",
     "crossover",
@@ -37,7 +38,7 @@ pub const SETTING_NAMES: [&str; 20] = [
 ];
 
 /// The keywords that describe the task alone (what `evaluate` takes).
-pub const TASK_NAMES: [&str; 10] = [
+pub const TASK_NAMES: [&str; 11] = [
     "task",
     "seconds",
     "max_tilt",
@@ -45,6 +46,7 @@ pub const TASK_NAMES: [&str; 10] = [
     "count_flight",
     "effort",
     "target_speed",
+    "steady",
     "terrains",
     "terrain_score",
     "config",
@@ -124,6 +126,10 @@ pub fn settings_args(
             }
             "effort" => args.scoring.effort = opt(v, "effort", "a number >= 0")?,
             "target_speed" => args.scoring.target_speed = opt(v, "target_speed", "a speed, m/s")?,
+            "steady" => {
+                let on: Option<bool> = opt(v, "steady", "True or False")?;
+                args.scoring.steady = on.map(|b| if b { "on" } else { "off" }.to_owned());
+            }
             "seed" => args.seed = opt(v, "seed", "an integer >= 0")?,
             "threads" => args.threads = opt(v, "threads", "an integer >= 0 (0: one per core)")?,
             "crossover" => args.crossover = opt(v, "crossover", "a probability")?,

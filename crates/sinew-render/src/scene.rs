@@ -129,6 +129,8 @@ impl Scene {
             return Err(RenderError::TooManyFrames { frames });
         }
         let mut playback = Playback::new(creature, program);
+        // The report of `sinew_core::play`, loop closure included.
+        playback.set_closure_end(Some(total_steps));
         let mut poses = Vec::with_capacity(frames as usize);
         poses.push(Pose::of(&playback, physics_hz));
         while playback.steps() < total_steps {

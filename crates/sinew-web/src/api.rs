@@ -111,7 +111,7 @@ fn run_json(summary: &RunSummary, settings: Option<&EvolveSettings>) -> RunJson 
 }
 
 fn settings_of(detail: &RunDetail) -> Option<EvolveSettings> {
-    serde_json::from_str(&detail.settings_json).ok()
+    EvolveSettings::from_stored_json(&detail.settings_json).ok()
 }
 
 /// `GET /api/runs`: every run, newest first; an empty list while the store does not exist.

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use serde::Serialize;
-use sinew_core::{Motion, Playback, RunReport, TaskKind, steps_for_seconds};
+use sinew_core::{Closure, Motion, Playback, RunReport, TaskKind, steps_for_seconds};
 use sinew_evolve::EvolveSettings;
 
 use super::{json_line, print_out, scoring};
@@ -24,6 +24,7 @@ pub struct ReportJson {
     pub unstable_at: Option<f64>,
     pub tilted_at: Option<f64>,
     pub motion: Motion,
+    pub closure: Option<Closure>,
     pub state_hash: String,
     pub final_center_of_mass: [f64; 2],
 }
@@ -41,6 +42,7 @@ impl From<&RunReport> for ReportJson {
             unstable_at: r.unstable_at,
             tilted_at: r.tilted_at,
             motion: r.motion,
+            closure: r.closure,
             state_hash: format!("{:016x}", r.state_hash),
             final_center_of_mass: [r.final_center_of_mass.x, r.final_center_of_mass.y],
         }
@@ -88,8 +90,10 @@ pub fn play(
     let seconds = check_seconds(seconds)?;
     let task = scored_task(task, scoring_args, seconds)?;
     let mut playback = Playback::new(creature, program);
+    let steps = steps_for_seconds(seconds, creature.simulation().physics_hz);
     playback.set_tilt_gate(task.as_ref().and_then(|(t, _)| t.tilt_gate()));
-    playback.run_steps(steps_for_seconds(seconds, creature.simulation().physics_hz));
+    playback.set_closure_end(Some(steps));
+    playback.run_steps(steps);
     let report = playback.report();
     let fitness = task.as_ref().map(|(t, _)| t.fitness(&report));
     Ok(Played {
@@ -168,6 +172,10 @@ pub fn run(
         scoring::motion_text(&report.motion),
         report.state_hash,
     );
+    out.push_str(&scoring::closure_text(
+        report.closure.as_ref(),
+        program.looped,
+    ));
     if let (Some((t, settings)), Some(f)) = (&task, fitness) {
         out.push_str(&format!(
             "  {} fitness {f:.4} ({})\n",

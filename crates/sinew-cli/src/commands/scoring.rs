@@ -1,6 +1,6 @@
 //! The upright gate, Froude limit, flight, effort and speed target flags, and the motion measures as text: shared by `evolve`, `run` and `runs show`.
 
-use sinew_core::{Limit, Motion};
+use sinew_core::{Closure, Limit, Motion};
 use sinew_evolve::{EvolveSettings, SettingsOptions};
 
 use crate::cli::ScoringArgs;
@@ -67,7 +67,7 @@ pub fn motion_text(m: &Motion) -> String {
         None => "-".to_owned(),
     };
     format!(
-        "  max tilt {:.1}°, turns {:+.3}, airborne {:.0} %, peak rise {:.4} m\n  speed {:.4} m/s = {:.3} body lengths/s, Froude {}\n  muscle work {:.3} J, cost of transport {}, peak muscle force {} × body weight\n",
+        "  max tilt {:.1}°, turns {:+.3}, airborne {:.0} %, peak rise {:.4} m\n  speed {:.4} m/s = {:.3} body lengths/s, Froude {}\n  muscle work {:.3} J, cost of transport {}, peak muscle force {} × body weight\n  persistence {} (pace after the first quarter over the pace in it), height low {}, mean over the second half {} (of the starting height)\n",
         m.max_tilt_deg,
         m.turns,
         100.0 * m.airborne_share,
@@ -78,5 +78,24 @@ pub fn motion_text(m: &Motion) -> String {
         m.muscle_work,
         optional(m.cost_of_transport, 3),
         optional(m.peak_muscle_force, 2),
+        optional(m.persistence, 2),
+        optional(m.height_low, 2),
+        optional(m.height_mean, 2),
     )
+}
+
+/// The loop closure as an indented line of text (empty for a program played once).
+pub fn closure_text(c: Option<&Closure>, looped: bool) -> String {
+    match c {
+        _ if !looped => String::new(),
+        None => "  loop closure: none (the run stopped early, or is shorter than a whole span of program periods)\n".to_owned(),
+        Some(c) => format!(
+            "  loop closure over the last {:.2} s: shape error {:.3}, height change {:+.3} (body sizes), pace {:+.4} m/s, posture {} of the resting height\n",
+            c.span_seconds,
+            c.shape_error,
+            c.height_change,
+            c.advance / c.span_seconds,
+            c.posture.map_or_else(|| "-".to_owned(), |p| format!("{p:.2}")),
+        ),
+    }
 }

@@ -537,6 +537,29 @@ impl Simulation {
             .map(|(p, q)| (*p - *q) * self.model.inv_dt)
     }
 
+    /// The height of the ground's surface at `x`, m: the flat floor, or the
+    /// terrain's solid ground there ([`World::ground_height_at`](crate::creature::World::ground_height_at)
+    /// without building the profile again).
+    #[must_use]
+    pub fn ground_height_at(&self, x: f64) -> f64 {
+        self.model
+            .terrain
+            .as_ref()
+            .map_or(self.model.ground, |g| g.height_at(x))
+    }
+
+    /// Gravitational acceleration, m/s².
+    #[must_use]
+    pub fn gravity(&self) -> Vec2 {
+        self.model.gravity
+    }
+
+    /// Particle masses, kg, in creature file order.
+    #[must_use]
+    pub fn masses(&self) -> &[f64] {
+        &self.model.mass
+    }
+
     /// The centre of mass, m.
     #[must_use]
     pub fn center_of_mass(&self) -> Vec2 {
