@@ -6,53 +6,8 @@ use sinew_core::{Creature, GameTick, Playback, Program, play, steps_for_seconds}
 use sinew_rng::SinewRng;
 
 /// Exercises every part kind: bones, joint, spring, torsion spring, claws, a wall segment.
-const CRITTER: &str = r#"
-name = "critter"
-[world]
-friction = 0.9
-air_damping = 0.1
-[[world.segment]]
-from = [1.5, 0.0]
-to = [1.5, 2.0]
-[[particle]]
-name = "back"
-position = [0.0, 0.05]
-[[particle]]
-name = "hip"
-position = [0.2, 0.3]
-mass = 1.5
-[[particle]]
-name = "shoulder"
-position = [0.5, 0.3]
-mass = 1.5
-[[particle]]
-name = "front"
-position = [0.7, 0.05]
-[[bone]]
-between = ["back", "hip"]
-[[bone]]
-between = ["hip", "shoulder"]
-[[bone]]
-between = ["shoulder", "front"]
-[[joint]]
-particles = ["back", "hip", "shoulder"]
-min_angle = -90.0
-max_angle = 90.0
-[[spring]]
-name = "belly"
-between = ["back", "front"]
-stiffness = 400.0
-damping = 1.0
-[[torsion_spring]]
-name = "neck"
-particles = ["hip", "shoulder", "front"]
-stiffness = 20.0
-damping = 0.2
-[[claw]]
-particle = "back"
-[[claw]]
-particle = "front"
-"#;
+/// Shared with `crates/sinew-evolve/tests/preset.rs`, which plays it through `--preset paper`.
+const CRITTER: &str = include_str!("../../../tests/fixtures/critter.toml");
 
 fn critter() -> Creature {
     Creature::from_toml(CRITTER).expect("valid test creature")
@@ -127,6 +82,29 @@ fn the_papers_muscles_reproduce_the_hash_of_sinew_before_muscle_dynamics() {
     let default = play(&critter(), &program(), 5.0);
     assert_ne!(capped.state_hash, default.state_hash);
     assert_ne!(default.state_hash, report.state_hash);
+}
+
+#[test]
+fn uncapped_instant_muscles_are_the_papers_whatever_the_file_says() {
+    // What an evolve run's `contraction_time = 0` and `force_caps = "off"` do
+    // (`--preset paper`): the creature as if its file asked for the paper's muscles.
+    for c in [critter(), capped_critter()] {
+        let paper = c.with_muscles(Some(0.0), true).expect("in range");
+        assert_eq!(paper, paper_critter());
+        assert_eq!(play(&paper, &program(), 5.0).state_hash, GOLDEN_HASH_PAPER);
+    }
+    assert_eq!(
+        critter().with_muscles(None, false).expect("unchanged"),
+        critter()
+    );
+    let capped_only = capped_critter().with_muscles(None, true).expect("in range");
+    assert_eq!(capped_only.world().contraction_time, 0.05);
+    assert!(capped_only.springs().iter().all(|s| s.max_force.is_none()));
+    let e = critter()
+        .with_muscles(Some(61.0), false)
+        .expect_err("out of range");
+    assert!(e.to_string().contains("contraction_time is 61 s"), "{e}");
+    assert!(critter().with_muscles(Some(f64::NAN), false).is_err());
 }
 
 #[test]

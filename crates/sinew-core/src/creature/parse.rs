@@ -109,6 +109,57 @@ impl Terrain {
 }
 
 impl Creature {
+    /// This creature with its muscles changed as an evolve run may ask
+    /// (`contraction_time` and `force_caps` of the run's settings):
+    /// `contraction_time` (s, `0..=60`), if given, replaces `[world]
+    /// contraction_time` and every spring's and torsion spring's own;
+    /// `uncapped` removes every force cap (`max_force`, `max_torque` and
+    /// `[world] muscle_strength`). With `Some(0.0)` and `true` the muscles
+    /// are the paper's: the creature equals one whose file says
+    /// `contraction_time = 0` and sets no cap.
+    ///
+    /// # Errors
+    /// A [`CreatureError`] for a `contraction_time` outside `0..=60` s.
+    pub fn with_muscles(
+        &self,
+        contraction_time: Option<f64>,
+        uncapped: bool,
+    ) -> Result<Self, CreatureError> {
+        let mut out = self.clone();
+        if let Some(t) = contraction_time {
+            if !(0.0..=MAX_CONTRACTION_TIME).contains(&t) {
+                return Err(CreatureError {
+                    problems: vec![
+                        Problem::new(
+                            ProblemKind::OutOfRange,
+                            format!(
+                                "contraction_time is {t} s, but it must be from 0 to {MAX_CONTRACTION_TIME} s"
+                            ),
+                        )
+                        .help("0 is the paper's instant switch; the default is 0.15"),
+                    ],
+                });
+            }
+            out.world.contraction_time = t;
+            for s in &mut out.springs {
+                s.contraction_time = t;
+            }
+            for s in &mut out.torsion_springs {
+                s.contraction_time = t;
+            }
+        }
+        if uncapped {
+            out.world.muscle_strength = None;
+            for s in &mut out.springs {
+                s.max_force = None;
+            }
+            for s in &mut out.torsion_springs {
+                s.max_torque = None;
+            }
+        }
+        Ok(out)
+    }
+
     /// This creature on another ground: `terrain`'s features replace the
     /// world's `[[world.terrain]]` (segments, floor height and friction stay).
     ///
