@@ -95,6 +95,7 @@ def evaluate(
     programs: Sequence[ProgramLike],
     threads: int = 0,
     *,
+    preset: Literal["default", "paper"] | None = None,
     task: Task | None = None,
     seconds: float | None = None,
     max_tilt: Limit = None,
@@ -104,6 +105,8 @@ def evaluate(
     target_speed: float | None = None,
     terrains: Sequence[str | PathLike[str]] | None = None,
     terrain_score: str | None = None,
+    contraction_time: float | None = None,
+    force_caps: Literal["creature", "off"] | None = None,
     config: str | PathLike[str] | None = None,
 ) -> npt.NDArray[np.float64]: ...
 
@@ -112,6 +115,7 @@ class TaskEvaluator:
         self,
         creature: Creature,
         *,
+        preset: Literal["default", "paper"] | None = None,
         task: Task | None = None,
         seconds: float | None = None,
         max_tilt: Limit = None,
@@ -121,6 +125,8 @@ class TaskEvaluator:
         target_speed: float | None = None,
         terrains: Sequence[str | PathLike[str]] | None = None,
         terrain_score: str | None = None,
+        contraction_time: float | None = None,
+        force_caps: Literal["creature", "off"] | None = None,
         config: str | PathLike[str] | None = None,
     ) -> None: ...
     @staticmethod
@@ -137,6 +143,7 @@ class Evolution:
         creature: Creature,
         store: str | PathLike[str] | None = None,
         *,
+        preset: Literal["default", "paper"] | None = None,
         task: Task | None = None,
         population: int | None = None,
         generations: int | None = None,
@@ -156,6 +163,8 @@ class Evolution:
         mutation: float | None = None,
         selection: Literal["tournament", "roulette", "rank"] | None = None,
         elitism: int | None = None,
+        contraction_time: float | None = None,
+        force_caps: Literal["creature", "off"] | None = None,
         config: str | PathLike[str] | None = None,
     ) -> None: ...
     @staticmethod

@@ -270,7 +270,7 @@ pub struct EvolveArgs {
     #[arg(long, value_name = "RUN_ID", conflicts_with_all = [
         "creature", "task", "population", "generations", "target", "seconds", "seed",
         "crossover", "clones", "mutation", "selection", "elitism", "config", "max_tilt", "max_froude",
-        "count_flight", "effort", "target_speed",
+        "count_flight", "effort", "target_speed", "preset", "contraction_time", "force_caps",
     ])]
     pub resume: Option<String>,
     /// Every setting of the run.
@@ -295,6 +295,12 @@ pub struct EvolveArgs {
 /// arguments are these, by the same names.
 #[derive(Debug, Default, Clone, clap::Args)]
 pub struct SettingsArgs {
+    /// A named set of settings, under every other flag given: `default`
+    /// (sinew's own) or `paper` (the paper's model: instant uncapped muscles,
+    /// no upright gate, no Froude limit, flight counted, no effort, roulette
+    /// selection, crossover 0.9, clones kept, no elitism; docs/paper.md).
+    #[arg(long, value_name = "default|paper")]
+    pub preset: Option<String>,
     /// What to evolve for: walk (looped, fitness = distance, m), jump (played once, fitness = peak height gain, m) or climb (looped, fitness = final height gain, m).
     #[arg(long, value_parser = ["walk", "jump", "climb"])]
     pub task: Option<String>,
@@ -345,6 +351,16 @@ pub struct SettingsArgs {
     /// (the default) or the min (its worst ground).
     #[arg(long, value_parser = ["mean", "min"])]
     pub terrain_score: Option<String>,
+    /// Every muscle's contraction time, s (0..=60), replacing the creature's
+    /// `[world] contraction_time` and each muscle's own; 0 is the paper's
+    /// instant switch. Default: the creature's own.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub contraction_time: Option<f64>,
+    /// `off` removes every force cap the creature sets (`max_force`,
+    /// `max_torque`, `[world] muscle_strength`), as in the paper; `creature`
+    /// (the default) keeps them.
+    #[arg(long, value_name = "creature|off")]
+    pub force_caps: Option<String>,
     /// A TOML file with any of the settings (flags given here override it); see docs/evolution.md.
     #[arg(long, value_name = "FILE.toml")]
     pub config: Option<PathBuf>,
@@ -355,6 +371,7 @@ impl SettingsArgs {
     #[must_use]
     pub fn options(&self) -> SettingsOptions {
         let mut options = SettingsOptions {
+            preset: self.preset.clone(),
             task: self.task.clone(),
             population: self.population,
             generations: self.generations,
@@ -368,6 +385,8 @@ impl SettingsArgs {
             selection: self.selection.clone(),
             elitism: self.elitism,
             terrain_score: self.terrain_score.clone(),
+            contraction_time: self.contraction_time,
+            force_caps: self.force_caps.clone(),
             ..SettingsOptions::default()
         };
         self.scoring.add_to(&mut options);

@@ -108,11 +108,12 @@ fn wait_for_generations(store: &Path, n: u32, child: &mut std::process::Child) {
     }
 }
 
-fn spawn_evolve(store: &Path) -> std::process::Child {
+fn spawn_evolve(store: &Path, extra: &[&str]) -> std::process::Child {
     sinew()
         .arg("evolve")
         .arg(inchworm())
         .args(SMALL)
+        .args(extra)
         .arg("--store")
         .arg(store)
         .args(["--json", "--quiet"])
@@ -128,7 +129,7 @@ fn sigkill_loses_at_most_one_generation_and_resume_is_bit_identical() {
     let reference = evolve_json(&dir.path().join("reference.db"), &[]);
 
     let store = dir.path().join("killed.db");
-    let mut child = spawn_evolve(&store);
+    let mut child = spawn_evolve(&store, &[]);
     wait_for_generations(&store, 3, &mut child);
     child.kill().expect("SIGKILL");
     let _ = child.wait();
@@ -172,7 +173,7 @@ fn ctrl_c_stops_after_the_generation_marks_the_run_interrupted_and_resumes() {
     let dir = tempfile::tempdir().expect("temp dir");
     let reference = evolve_json(&dir.path().join("reference.db"), &[]);
     let store = dir.path().join("interrupted.db");
-    let mut child = spawn_evolve(&store);
+    let mut child = spawn_evolve(&store, &[]);
     wait_for_generations(&store, 2, &mut child);
     let pid = child.id().to_string();
     let sent = Command::new("kill")
@@ -276,7 +277,7 @@ fn the_best_program_plays_back_to_the_reported_fitness_and_exports() {
 fn a_reader_can_list_while_a_run_evolves() {
     let dir = tempfile::tempdir().expect("temp dir");
     let store = dir.path().join("shared.db");
-    let mut child = spawn_evolve(&store);
+    let mut child = spawn_evolve(&store, &[]);
     wait_for_generations(&store, 1, &mut child);
     let list = json(&run_ok(
         sinew()
@@ -332,6 +333,10 @@ fn bad_settings_are_refused_before_any_work() {
     expect_refusal(&["--task", "jump", "--target-speed", "1"], "not to jump");
     expect_refusal(&["--task", "climb", "--max-froude", "1"], "walk only");
     expect_refusal(&["--task", "jump", "--count-flight"], "walk only");
+    expect_refusal(&["--preset", "galib"], "--preset: unknown preset `galib`");
+    expect_refusal(&["--preset", "galib"], "use `default` or `paper`");
+    expect_refusal(&["--contraction-time", "61"], "contraction_time is 61 s");
+    expect_refusal(&["--force-caps", "some"], "--force-caps");
     expect_refusal(
         &["--config", "/nonexistent/run.toml"],
         "could not read config file",
@@ -377,4 +382,86 @@ fn a_file_that_is_not_a_store_is_refused_and_left_untouched() {
         !dir.path().join("missing.db").exists(),
         "reading commands never create a store"
     );
+}
+
+#[test]
+fn the_paper_preset_is_stored_shown_overridden_and_resumed_bit_identically() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let store = dir.path().join("paper.db");
+    let paper = evolve_json(&store, &["--preset", "paper"]);
+    // The result says the paper's scoring, and the run stores the preset's settings.
+    assert_eq!(paper["max_tilt"], "off");
+    assert_eq!(paper["max_froude"], "off");
+    assert_eq!(paper["count_flight"], true);
+    assert_eq!(paper["effort"], 0.0);
+    let shown = run_ok(
+        sinew()
+            .args(["runs", "show", "1", "--json", "--store"])
+            .arg(&store),
+    );
+    let settings = &json(&shown)["settings"];
+    assert_eq!(settings["preset"], "paper");
+    assert_eq!(settings["contraction_time"], 0.0);
+    assert_eq!(settings["force_caps"], "off");
+    assert_eq!(settings["ga"]["selection"], "roulette");
+    assert_eq!(settings["ga"]["crossover_rate"], 0.9);
+    assert_eq!(settings["ga"]["clones"], "keep");
+    assert_eq!(settings["ga"]["elitism"], 0);
+    let text = run_ok(sinew().args(["runs", "show", "1", "--store"]).arg(&store));
+    assert!(
+        String::from_utf8_lossy(&text.stdout).contains("\"preset\":\"paper\""),
+        "{}",
+        String::from_utf8_lossy(&text.stdout)
+    );
+    // Every flag the preset sets, given by hand, is the same run.
+    let by_hand = evolve_json(
+        &store,
+        &[
+            "--contraction-time",
+            "0",
+            "--force-caps",
+            "off",
+            "--max-tilt",
+            "off",
+            "--max-froude",
+            "off",
+            "--count-flight",
+            "--effort",
+            "0",
+            "--elitism",
+            "0",
+            "--selection",
+            "roulette",
+            "--crossover",
+            "0.9",
+            "--clones",
+            "keep",
+        ],
+    );
+    assert_eq!(essence(&by_hand), essence(&paper));
+    // A flag beside the preset wins over it.
+    let tilted = evolve_json(&store, &["--preset", "paper", "--max-tilt", "45"]);
+    assert_eq!(tilted["max_tilt"], 45.0);
+    assert_eq!(tilted["count_flight"], true);
+    // The default preset is sinew's defaults.
+    let default = evolve_json(&store, &["--preset", "default"]);
+    let plain = evolve_json(&store, &[]);
+    assert_eq!(essence(&default), essence(&plain));
+    assert_ne!(essence(&default), essence(&paper));
+
+    // Killed mid-run and resumed: the uninterrupted paper run, bit for bit.
+    let reference = evolve_json(&dir.path().join("reference.db"), &["--preset", "paper"]);
+    let killed = dir.path().join("killed.db");
+    let mut child = spawn_evolve(&killed, &["--preset", "paper"]);
+    wait_for_generations(&killed, 3, &mut child);
+    child.kill().expect("SIGKILL");
+    let _ = child.wait();
+    let resumed = json(&run_ok(
+        sinew()
+            .args(["evolve", "--resume", "1", "--json", "--quiet", "--store"])
+            .arg(&killed),
+    ));
+    assert_eq!(resumed["status"], "finished");
+    assert_eq!(resumed["max_tilt"], "off");
+    assert_eq!(essence(&resumed), essence(&reference));
 }

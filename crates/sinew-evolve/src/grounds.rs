@@ -18,12 +18,15 @@ pub struct Grounds {
 
 impl Grounds {
     /// The grounds of `settings` for `creature`: one per entry of
-    /// `settings.terrains`, or the creature's own world if there are none.
+    /// `settings.terrains`, or the creature's own world if there are none;
+    /// on each, the creature as the run plays it
+    /// ([`EvolveSettings::run_creature`]: the settings' muscles).
     ///
     /// # Errors
     /// [`EvolveError::Terrain`] if a terrain is invalid or the creature
-    /// would start inside it.
+    /// would start inside it; [`EvolveError::Creature`] for muscles out of range.
     pub fn new(creature: &Creature, settings: &EvolveSettings) -> Result<Self, EvolveError> {
+        let creature = &settings.run_creature(creature)?;
         if settings.terrains.is_empty() {
             return Ok(Self::single(creature.clone()));
         }

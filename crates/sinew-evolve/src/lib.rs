@@ -39,7 +39,8 @@ pub use run::{
     Told, best_generation, creature_hash, resume, resume_with, start, start_with,
 };
 pub use settings::{
-    EvolveSettings, MAX_TERRAINS, ProgramLengths, SettingsError, TerrainScore, TerrainSpec,
+    EvolveSettings, ForceCaps, MAX_TERRAINS, Preset, ProgramLengths, SettingsError, TerrainScore,
+    TerrainSpec,
 };
 pub use stats::{
     Bins, Counts, FENCE_IQR, GenerationMeasures, MAX_BINS, MAX_MEASURED, MAX_MEASURED_STEPS,

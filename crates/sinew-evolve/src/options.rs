@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use sinew_core::{Limit, TaskKind};
 use sinew_ga::{ClonePolicy, SelectionKind};
 
-use crate::settings::{EvolveSettings, SettingsError};
+use crate::settings::{EvolveSettings, ForceCaps, Preset, SettingsError};
 
 /// Options on top of base settings (the defaults, or a config file); `None` keeps the base's.
 ///
@@ -21,9 +21,15 @@ use crate::settings::{EvolveSettings, SettingsError};
 /// {"task": "walk", "population": 100, "generations": 50, "seconds": 5, "seed": 1,
 ///  "max_tilt": "60", "effort": 0.1, "selection": "roulette"}
 /// ```
+///
+/// A `preset` ([`Preset`], `{"preset": "paper"}`) puts its options
+/// ([`Preset::options`]) under the others: every option given beside it wins.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SettingsOptions {
+    /// A named set of options under the others: `default` (none) or `paper`
+    /// (the paper's model, [`Preset::options`]). Default `default`.
+    pub preset: Option<String>,
     /// The task: `walk`, `jump` or `climb`. Default walk.
     pub task: Option<String>,
     /// Programs per generation, `>= 2`. Default 60. A population too small for the base's
@@ -63,6 +69,59 @@ pub struct SettingsOptions {
     pub elitism: Option<usize>,
     /// With several terrains: `mean` or `min` of their fitness.
     pub terrain_score: Option<String>,
+    /// Every muscle's contraction time, s, `0..=60`, replacing the creature's. Default: the
+    /// creature's own.
+    pub contraction_time: Option<f64>,
+    /// `off` removes every force cap of the creature; `creature` keeps them. Default
+    /// `creature`.
+    pub force_caps: Option<String>,
+}
+
+impl Preset {
+    /// The options this preset stands for, for `task` (the walk-only
+    /// settings are left out of other tasks, which refuse them).
+    ///
+    /// `paper`, each row of `docs/paper.md` whose paper's behaviour is a
+    /// setting: `contraction_time = 0` (1) and `force_caps = off` (2), the
+    /// paper's instant, uncapped muscles; `max_tilt = off` (3);
+    /// `max_froude = off`, `count_flight = true` (walk) and `effort = 0`
+    /// (4); `elitism = 0` (7); `selection = roulette` (14, with the default
+    /// linear scaling: the paper says nothing of scaling, and GALib, which
+    /// it used, scales linearly by default); `crossover = 0.9` and `clones =
+    /// keep` (15). What the paper leaves open (population, generations,
+    /// evaluation time, mutation rates) keeps sinew's defaults.
+    #[must_use]
+    pub fn options(self, task: TaskKind) -> SettingsOptions {
+        match self {
+            Self::Default => SettingsOptions::default(),
+            Self::Paper => {
+                let walk = task == TaskKind::Walk;
+                SettingsOptions {
+                    contraction_time: Some(0.0),
+                    force_caps: Some("off".to_owned()),
+                    max_tilt: Some("off".to_owned()),
+                    max_froude: walk.then(|| "off".to_owned()),
+                    count_flight: walk.then_some(true),
+                    effort: Some(0.0),
+                    elitism: Some(0),
+                    selection: Some("roulette".to_owned()),
+                    crossover: Some(0.9),
+                    clones: Some("keep".to_owned()),
+                    ..SettingsOptions::default()
+                }
+            }
+        }
+    }
+}
+
+/// Puts `preset`'s options for `settings.task` into `settings`, and records the preset.
+pub(crate) fn apply_preset(
+    preset: Preset,
+    settings: &mut EvolveSettings,
+) -> Result<(), OptionError> {
+    preset.options(settings.task).apply_fields(settings)?;
+    settings.preset = Some(preset);
+    Ok(())
 }
 
 /// An option whose value cannot be a setting.
@@ -102,6 +161,64 @@ impl SettingsOptions {
     }
 
     fn apply_unvalidated(&self, s: &mut EvolveSettings) -> Result<(), OptionError> {
+        let Some(name) = &self.preset else {
+            return self.apply_fields(s);
+        };
+        let preset = name.parse::<Preset>().map_err(|e| {
+            OptionError::new(
+                "preset",
+                e,
+                "default (sinew's own settings) or paper (the paper's model, docs/paper.md)",
+            )
+        })?;
+        // The task first: the preset's walk-only options depend on it.
+        let task = match &self.task {
+            Some(task) => task
+                .parse::<TaskKind>()
+                .map_err(|e| OptionError::new("task", e.to_string(), "walk, jump or climb"))?,
+            None => s.task,
+        };
+        self.over(preset.options(task)).apply_fields(s)?;
+        // `default` changes nothing, its name included (a run stores `default` when it names none).
+        if preset != Preset::Default {
+            s.preset = Some(preset);
+        }
+        Ok(())
+    }
+
+    /// These options with `base`'s filling every one not given.
+    fn over(&self, base: Self) -> Self {
+        macro_rules! or {
+            ($($field:ident),*) => {
+                Self { $($field: self.$field.clone().or(base.$field)),* }
+            };
+        }
+        or!(
+            preset,
+            task,
+            population,
+            generations,
+            target,
+            seconds,
+            max_tilt,
+            max_froude,
+            count_flight,
+            effort,
+            target_speed,
+            seed,
+            threads,
+            crossover,
+            mutation,
+            clones,
+            selection,
+            elitism,
+            terrain_score,
+            contraction_time,
+            force_caps
+        )
+    }
+
+    fn apply_fields(&self, s: &mut EvolveSettings) -> Result<(), OptionError> {
         if let Some(task) = &self.task {
             s.task = task
                 .parse::<TaskKind>()
@@ -185,6 +302,15 @@ impl SettingsOptions {
             s.terrain_score = rule
                 .parse()
                 .map_err(|e: String| OptionError::new("terrain_score", e, "mean or min"))?;
+        }
+        if let Some(t) = self.contraction_time {
+            s.contraction_time = Some(t);
+        }
+        if let Some(caps) = &self.force_caps {
+            s.force_caps =
+                Some(caps.parse::<ForceCaps>().map_err(|e| {
+                    OptionError::new("force_caps", e, "creature (the default) or off")
+                })?);
         }
         Ok(())
     }
@@ -279,6 +405,160 @@ mod tests {
         options.apply(&mut s).expect("valid");
         assert_eq!(s.ga.clones, Some(ClonePolicy::Keep));
         assert_eq!(s.ga.crossover_rate, 0.9);
+    }
+
+    fn paper(options: SettingsOptions) -> EvolveSettings {
+        let mut s = EvolveSettings::default();
+        SettingsOptions {
+            preset: Some("paper".to_owned()),
+            ..options
+        }
+        .apply(&mut s)
+        .expect("valid");
+        s
+    }
+
+    /// The paper's settings of a walk, written out by hand, as `docs/paper.md` lists them.
+    fn the_papers_walk() -> EvolveSettings {
+        let mut s = EvolveSettings {
+            preset: Some(Preset::Paper),
+            contraction_time: Some(0.0),
+            force_caps: Some(ForceCaps::Off),
+            max_tilt: Some(Limit::Off),
+            max_froude: Some(Limit::Off),
+            count_flight: Some(true),
+            effort: Some(0.0),
+            ..EvolveSettings::default()
+        };
+        s.ga.elitism = 0;
+        s.ga.selection = SelectionKind::Roulette;
+        s.ga.crossover_rate = 0.9;
+        s.ga.clones = Some(ClonePolicy::Keep);
+        s
+    }
+
+    #[test]
+    fn the_paper_preset_is_the_papers_settings_and_nothing_else() {
+        // Every field compared: the preset changes these and no other.
+        assert_eq!(paper(SettingsOptions::default()), the_papers_walk());
+        // Linear scaling and the per-child mutation rates stay (the paper is silent).
+        let s = paper(SettingsOptions::default());
+        assert_eq!(s.ga.scaling, sinew_ga::ScalingKind::Linear);
+        assert_eq!(s.ga.mutation, sinew_ga::GaConfig::default().mutation);
+        // A jump has no Froude limit or flight rule: the preset leaves them out.
+        let jump = paper(SettingsOptions {
+            task: Some("jump".to_owned()),
+            ..SettingsOptions::default()
+        });
+        assert_eq!(jump.count_flight, None);
+        assert_eq!(jump.max_froude, None);
+        assert_eq!(jump.scoring(), sinew_core::Scoring::PAPER);
+        assert_eq!(jump.contraction_time, Some(0.0));
+        // `default` is sinew's own settings.
+        let mut s = EvolveSettings::default();
+        SettingsOptions {
+            preset: Some("default".to_owned()),
+            ..SettingsOptions::default()
+        }
+        .apply(&mut s)
+        .expect("valid");
+        assert_eq!(s, EvolveSettings::default());
+        assert_eq!(s.resolved().preset, Some(Preset::Default));
+    }
+
+    #[test]
+    fn options_given_beside_the_preset_win() {
+        let s = paper(SettingsOptions {
+            crossover: Some(0.8),
+            max_tilt: Some("45".to_owned()),
+            selection: Some("tournament".to_owned()),
+            contraction_time: Some(0.05),
+            force_caps: Some("creature".to_owned()),
+            elitism: Some(1),
+            ..SettingsOptions::default()
+        });
+        let mut want = the_papers_walk();
+        want.ga.crossover_rate = 0.8;
+        want.max_tilt = Some(Limit::At(45.0));
+        want.ga.selection = SelectionKind::Tournament;
+        want.contraction_time = Some(0.05);
+        want.force_caps = Some(ForceCaps::Creature);
+        want.ga.elitism = 1;
+        assert_eq!(s, want);
+        // Over a config file, the preset sets its keys and keeps the file's others.
+        let mut base = EvolveSettings::from_toml(
+            "seed = 7
+[ga]
+crossover_rate = 0.6
+",
+        )
+        .expect("valid");
+        SettingsOptions {
+            preset: Some("paper".to_owned()),
+            ..SettingsOptions::default()
+        }
+        .apply(&mut base)
+        .expect("valid");
+        assert_eq!(base.seed, 7);
+        assert_eq!(base.ga.crossover_rate, 0.9);
+    }
+
+    #[test]
+    fn a_config_file_naming_the_preset_gets_it_under_its_own_keys() {
+        let s = EvolveSettings::from_toml("preset = \"paper\"\n[ga]\ncrossover_rate = 0.8\n")
+            .expect("valid");
+        let mut want = the_papers_walk();
+        want.ga.crossover_rate = 0.8;
+        assert_eq!(s, want);
+        let jump =
+            EvolveSettings::from_toml("preset = \"paper\"\ntask = \"jump\"\n").expect("valid");
+        assert_eq!(jump.count_flight, None);
+        jump.validate().expect("a paper jump is valid");
+        // Stored settings read back as they were, preset and all.
+        let stored = the_papers_walk().resolved();
+        let text = toml::to_string(&stored).expect("serializes");
+        assert_eq!(
+            EvolveSettings::from_toml(&text).expect("reads back"),
+            stored
+        );
+        let e = EvolveSettings::from_toml("preset = \"papr\"\n").expect_err("unknown preset");
+        assert!(e.to_string().contains("papr"), "{e}");
+    }
+
+    #[test]
+    fn an_unknown_preset_names_the_option_and_the_presets() {
+        let mut s = EvolveSettings::default();
+        let e = SettingsOptions {
+            preset: Some("galib".to_owned()),
+            ..SettingsOptions::default()
+        }
+        .apply(&mut s)
+        .expect_err("unknown");
+        let ApplyError::Option(o) = &e else {
+            panic!("{e}")
+        };
+        assert_eq!(o.option, "preset");
+        assert_eq!(
+            o.problem,
+            "unknown preset `galib`: use `default` or `paper`"
+        );
+        assert!(o.help.contains("paper"), "{}", o.help);
+        let e = bad_force_caps();
+        assert!(
+            e.starts_with("force_caps: unknown force caps `some`"),
+            "{e}"
+        );
+    }
+
+    fn bad_force_caps() -> String {
+        let mut s = EvolveSettings::default();
+        SettingsOptions {
+            force_caps: Some("some".to_owned()),
+            ..SettingsOptions::default()
+        }
+        .apply(&mut s)
+        .expect_err("unknown")
+        .to_string()
     }
 
     #[test]

@@ -1,8 +1,8 @@
 //! Every setting of an evolution run, with defaults that work on every example creature.
 
 use serde::{Deserialize, Serialize};
-use sinew_core::creature::Terrain;
-use sinew_core::{Limit, Scoring, TaskKind};
+use sinew_core::creature::{MAX_CONTRACTION_TIME, Terrain};
+use sinew_core::{Creature, CreatureError, Limit, Scoring, TaskKind};
 use sinew_ga::{GaConfig, GaConfigError};
 
 /// Most threads a run may ask for.
@@ -15,6 +15,7 @@ pub const MAX_TILT_DEG: f64 = 3600.0;
 /// The settings of one run. As TOML (`sinew evolve --config FILE`):
 ///
 /// ```toml
+/// preset = "default"   # default | paper: the paper's model, under this file's own keys
 /// task = "walk"        # walk | jump | climb
 /// seconds = 5.0        # evaluation time; default 5 for walk and climb, 3 for jump
 /// max_tilt = 60.0      # upright gate, degrees, or "off"; default 60 (walk, jump), off (climb)
@@ -24,6 +25,8 @@ pub const MAX_TILT_DEG: f64 = 3600.0;
 /// target_speed = 0.5   # m/s; progress beyond it earns nothing (walk, climb)
 /// seed = 1
 /// threads = 0          # 0 = one per core; never changes the result
+/// contraction_time = 0.0 # every muscle's, s, replacing the creature's; default: the creature's
+/// force_caps = "off"   # "off" removes every muscle's cap; default "creature": the creature's
 /// terrain_score = "mean" # with several terrains: "mean" or "min" of their fitness
 ///
 /// [ga]
@@ -35,6 +38,12 @@ pub const MAX_TILT_DEG: f64 = 3600.0;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EvolveSettings {
+    /// The preset the run started from (`--preset`): `default` or `paper`
+    /// ([`Preset`]). A record: the preset's settings are the other fields,
+    /// set by [`SettingsOptions::apply`](crate::SettingsOptions::apply) (or
+    /// [`EvolveSettings::from_toml`]), and a run stores it resolved
+    /// (`default` when none was named). `None`: a run stored before presets.
+    pub preset: Option<Preset>,
     /// What to evolve for. Default `walk`.
     pub task: TaskKind,
     /// Simulated time of one evaluation, s, `(0, 3600]`. Default: the task's (5 s walk, 3 s jump).
@@ -53,6 +62,14 @@ pub struct EvolveSettings {
     /// The speed target of walk and climb, m/s, `> 0`: progress beyond it
     /// times the time played earns nothing. Default none.
     pub target_speed: Option<f64>,
+    /// Every muscle's contraction time, s, `0..=60`, replacing the
+    /// creature's `[world] contraction_time` and each muscle's own; 0 is the
+    /// paper's instant switch. Default `None`: the creature's own.
+    pub contraction_time: Option<f64>,
+    /// Whether the creature's force caps (`max_force`, `max_torque`,
+    /// `[world] muscle_strength`) apply: `off` removes them all (the
+    /// paper's). Default `None`: the creature's own, as `creature`.
+    pub force_caps: Option<ForceCaps>,
     /// Seed of the run's one random generator, any `u64`. Default 1.
     pub seed: u64,
     /// Worker threads, `0..=1024`; 0 means one per core. Default 0. The result is the same for every value.
@@ -100,6 +117,75 @@ impl TerrainSpec {
     }
 }
 
+/// A named set of settings (`--preset`, `preset` in Python, the web form and
+/// a config file): the preset's settings first, then every option given
+/// beside it. What each sets is [`Preset::options`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Preset {
+    /// sinew's own defaults: changes nothing.
+    #[default]
+    Default,
+    /// The paper's model: instant muscles, no force caps, no upright gate,
+    /// no Froude limit, flight counted, no effort term, roulette selection,
+    /// crossover 0.9, clones kept, no elitism (`docs/paper.md`).
+    Paper,
+}
+
+impl Preset {
+    /// Every preset, in `--help` order.
+    pub const ALL: [Self; 2] = [Self::Default, Self::Paper];
+
+    /// The name as written in settings and flags: `default` or `paper`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Default => "default",
+            Self::Paper => "paper",
+        }
+    }
+}
+
+impl core::fmt::Display for Preset {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl core::str::FromStr for Preset {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| format!("unknown preset `{s}`: use `default` or `paper`"))
+    }
+}
+
+/// Whether a run keeps the creature's force caps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ForceCaps {
+    /// The creature's own caps, if it sets any (the default).
+    #[default]
+    Creature,
+    /// Every muscle uncapped, whatever the creature sets: the paper's.
+    Off,
+}
+
+impl core::str::FromStr for ForceCaps {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "creature" => Ok(Self::Creature),
+            "off" => Ok(Self::Off),
+            other => Err(format!(
+                "unknown force caps `{other}`: use `creature` (the creature's own) or `off`"
+            )),
+        }
+    }
+}
+
 /// How a program's fitness on several terrains becomes one number.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -138,6 +224,7 @@ impl core::str::FromStr for TerrainScore {
 impl Default for EvolveSettings {
     fn default() -> Self {
         Self {
+            preset: None,
             task: TaskKind::Walk,
             seconds: None,
             max_tilt: None,
@@ -145,6 +232,8 @@ impl Default for EvolveSettings {
             count_flight: None,
             effort: None,
             target_speed: None,
+            contraction_time: None,
+            force_caps: None,
             seed: 1,
             threads: 0,
             terrains: Vec::new(),
@@ -183,6 +272,11 @@ pub enum SettingsError {
     /// A terrain is invalid, or there are too many.
     #[error("{0}")]
     Terrain(String),
+    /// `contraction_time` is out of range.
+    #[error(
+        "contraction_time is {0} s, but it must be from 0 to {MAX_CONTRACTION_TIME} s (0: the paper's instant switch)"
+    )]
+    ContractionTime(f64),
     /// `threads` is out of range.
     #[error("threads is {0}, but it must be from 0 (one per core) to {MAX_THREADS}")]
     Threads(usize),
@@ -201,11 +295,49 @@ impl EvolveSettings {
     ///
     /// # Errors
     /// [`SettingsError::Parse`] for bad TOML, unknown keys or wrong types.
+    ///
+    /// A file naming a `preset` gets the preset's settings under its own
+    /// keys: the preset first, then every key the file gives.
     pub fn from_toml(text: &str) -> Result<Self, SettingsError> {
-        toml::from_str(text).map_err(|e| SettingsError::Parse {
+        let parse = |e: toml::de::Error| SettingsError::Parse {
             message: e.message().trim().to_owned(),
             span: e.span(),
-        })
+        };
+        let given: Self = toml::from_str(text).map_err(parse)?;
+        let Some(preset) = given.preset.filter(|p| *p != Preset::Default) else {
+            return Ok(given);
+        };
+        let mut base = Self {
+            task: given.task,
+            ..Self::default()
+        };
+        crate::options::apply_preset(preset, &mut base).map_err(|e| SettingsError::Parse {
+            message: e.to_string(),
+            span: None,
+        })?;
+        let unspanned = |message: String| SettingsError::Parse {
+            message,
+            span: None,
+        };
+        let mut table = toml::Table::try_from(&base).map_err(|e| unspanned(e.to_string()))?;
+        let file: toml::Table = toml::from_str(text).map_err(parse)?;
+        merge_tables(&mut table, file);
+        table
+            .try_into()
+            .map_err(|e: toml::de::Error| unspanned(e.message().trim().to_owned()))
+    }
+
+    /// The creature as this run plays it: `creature` with the settings'
+    /// muscles (`contraction_time`, `force_caps`), unchanged when neither is set.
+    ///
+    /// # Errors
+    /// A `contraction_time` outside `0..=60` s.
+    pub fn run_creature(&self, creature: &Creature) -> Result<Creature, CreatureError> {
+        let uncapped = self.force_caps == Some(ForceCaps::Off);
+        if self.contraction_time.is_none() && !uncapped {
+            return Ok(creature.clone());
+        }
+        creature.with_muscles(self.contraction_time, uncapped)
     }
 
     /// The evaluation time in seconds, resolved against the task's default.
@@ -255,6 +387,7 @@ impl EvolveSettings {
         ga.clones = ga.clones.or(Some(sinew_ga::ClonePolicy::Mutate));
         Self {
             ga,
+            preset: Some(self.preset.unwrap_or_default()),
             seconds: Some(self.resolved_seconds()),
             max_tilt: Some(scoring.max_tilt),
             max_froude: Some(scoring.max_froude),
@@ -323,6 +456,11 @@ impl EvolveSettings {
                 ));
             }
         }
+        if let Some(t) = self.contraction_time {
+            if !(0.0..=MAX_CONTRACTION_TIME).contains(&t) {
+                return Err(SettingsError::ContractionTime(t));
+            }
+        }
         if self.threads > MAX_THREADS {
             return Err(SettingsError::Threads(self.threads));
         }
@@ -339,6 +477,19 @@ impl EvolveSettings {
         }
         self.resolved_ga().validate()?;
         Ok(())
+    }
+}
+
+/// Puts every key of `over` into `base`, table by table (a value that is not
+/// a table, an array of tables included, replaces the base's whole).
+fn merge_tables(base: &mut toml::Table, over: toml::Table) {
+    for (key, value) in over {
+        match (base.get_mut(&key), value) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge_tables(b, o),
+            (_, value) => {
+                base.insert(key, value);
+            }
+        }
     }
 }
 

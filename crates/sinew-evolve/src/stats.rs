@@ -515,15 +515,23 @@ pub enum StatsError {
     },
 }
 
-/// The creature of a stored run, from the creature text recorded with it (on its own world).
+/// The creature of a stored run as the run played it (on its own world): the creature text
+/// recorded with it, with the muscles of its recorded settings
+/// ([`EvolveSettings::run_creature`]: a `--preset paper` run's instant, uncapped muscles).
+/// Settings that cannot be read leave the creature as written.
 ///
 /// # Errors
 /// [`StatsError::Creature`] if this sinew cannot read it.
 pub fn stored_creature(detail: &RunDetail) -> Result<Creature, StatsError> {
-    Creature::from_toml(&detail.creature_text).map_err(|e| StatsError::Creature {
+    let problem = |e: sinew_core::CreatureError| StatsError::Creature {
         run_id: detail.summary.run_id,
         message: e.to_string(),
-    })
+    };
+    let creature = Creature::from_toml(&detail.creature_text).map_err(problem)?;
+    match serde_json::from_str::<EvolveSettings>(&detail.settings_json) {
+        Ok(settings) => settings.run_creature(&creature).map_err(problem),
+        Err(_) => Ok(creature),
+    }
 }
 
 /// The task of a stored run with its evaluation time and scoring, from its recorded settings;

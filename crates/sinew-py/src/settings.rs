@@ -13,7 +13,8 @@ use sinew_evolve::EvolveSettings;
 use crate::errors::{About, problems_error};
 
 /// Every keyword, in `sinew evolve --help` order.
-pub const SETTING_NAMES: [&str; 20] = [
+pub const SETTING_NAMES: [&str; 23] = [
+    "preset",
     "task",
     "population",
     "generations",
@@ -33,11 +34,14 @@ pub const SETTING_NAMES: [&str; 20] = [
     "elitism",
     "terrains",
     "terrain_score",
+    "contraction_time",
+    "force_caps",
     "config",
 ];
 
 /// The keywords that describe the task alone (what `evaluate` takes).
-pub const TASK_NAMES: [&str; 10] = [
+pub const TASK_NAMES: [&str; 13] = [
+    "preset",
     "task",
     "seconds",
     "max_tilt",
@@ -47,6 +51,8 @@ pub const TASK_NAMES: [&str; 10] = [
     "target_speed",
     "terrains",
     "terrain_score",
+    "contraction_time",
+    "force_caps",
     "config",
 ];
 
@@ -111,6 +117,7 @@ pub fn settings_args(
         }
         let v = Some(value);
         match key.as_str() {
+            "preset" => args.preset = opt(v, "preset", "\"default\" or \"paper\"")?,
             "task" => args.task = opt(v, "task", "\"walk\", \"jump\" or \"climb\"")?,
             "population" => args.population = opt(v, "population", "an integer >= 2")?,
             "generations" => args.generations = opt(v, "generations", "an integer >= 1")?,
@@ -145,6 +152,10 @@ pub fn settings_args(
             "terrain_score" => {
                 args.terrain_score = opt(v, "terrain_score", "\"mean\" or \"min\"")?;
             }
+            "contraction_time" => {
+                args.contraction_time = opt(v, "contraction_time", "a number of seconds")?;
+            }
+            "force_caps" => args.force_caps = opt(v, "force_caps", "\"creature\" or \"off\"")?,
             "config" => args.config = opt::<PathBuf>(v, "config", "a path to a TOML file")?,
             _ => unreachable!("checked against the allowed names"),
         }

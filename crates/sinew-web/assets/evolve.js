@@ -24,6 +24,7 @@ const FIELDS = [
 ];
 /** The option menus: name, label, choices, help. */
 const MENUS = [
+  ["preset", "Preset", ["default", "paper"], "paper: the paper's model (docs/paper.md), under every field set here"],
   ["selection", "Selection", ["tournament", "roulette", "rank"], "how parents are chosen"],
   ["terrain_score", "Several terrains", ["mean", "min"], "a program's fitness: the mean over the terrains, or its worst"],
 ];

@@ -575,9 +575,10 @@ fn load_generation(
     Ok((detail, record))
 }
 
-/// The run's creature, parsed from the text recorded with it.
+/// The run's creature as the run played it: [`sinew_evolve::stored_creature`] (the text
+/// recorded with it, with its settings' muscles).
 pub(crate) fn creature_of(detail: &RunDetail) -> Result<Creature, ApiError> {
-    Creature::from_toml(&detail.creature_text).map_err(|e| {
+    sinew_evolve::stored_creature(detail).map_err(|e| {
         ApiError::internal(format!(
             "the creature recorded with run {} cannot be read by this sinew: {e}",
             detail.summary.run_id

@@ -66,6 +66,8 @@ struct DefaultsQuery {
 /// The settings a run of a task gets with no options, as the form's fields.
 #[derive(Serialize)]
 struct DefaultsJson {
+    /// The preset of a run that names none.
+    preset: &'static str,
     task: &'static str,
     population: usize,
     generations: Option<u32>,
@@ -109,6 +111,7 @@ async fn defaults(
     }
     let scoring = s.scoring();
     Ok(json(&DefaultsJson {
+        preset: s.resolved().preset.unwrap_or_default().name(),
         task: s.task.name(),
         population: s.ga.population_size,
         generations: s.ga.termination.max_generations.map(|g| g + 1),

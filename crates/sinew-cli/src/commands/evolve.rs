@@ -63,7 +63,7 @@ pub fn run(args: &EvolveArgs, evaluator: Option<&mut dyn PopulationEvaluator>) -
     let detail = store.run(outcome.run_id).map_err(store_error)?;
     let settings: EvolveSettings = serde_json::from_str(&detail.settings_json)
         .map_err(|e| CliError::failure(format!("stored settings cannot be read: {e}")))?;
-    let creature = sinew_core::Creature::from_toml(&detail.creature_text)
+    let creature = sinew_evolve::stored_creature(&detail)
         .map_err(|e| CliError::failure(format!("stored creature cannot be read: {e}")))?;
     let best = sinew_core::evaluate(
         &creature,
@@ -323,6 +323,14 @@ fn tell_how_to_watch(outcome: &Outcome, settings: &EvolveSettings, args: &Evolve
             "continue it with: sinew evolve --resume {}{store}",
             outcome.run_id
         );
+    }
+    if settings.contraction_time.is_some() || settings.force_caps.is_some() {
+        // `sinew run` plays the creature file's own muscles; the run's are in the store.
+        eprintln!(
+            "watch it:  sinew render --run {}{store} -o best.gif   (with the run's muscles)",
+            outcome.run_id
+        );
+        return;
     }
     let creature = args
         .creature

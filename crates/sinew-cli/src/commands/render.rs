@@ -144,7 +144,7 @@ fn from_store(
                 })?
         }
     };
-    let creature = Creature::from_toml(&detail.creature_text).map_err(|e| {
+    let creature = sinew_evolve::stored_creature(&detail).map_err(|e| {
         CliError::failure(format!(
             "the creature stored with run {run_id} is not valid: {e}"
         ))

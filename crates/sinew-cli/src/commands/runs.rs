@@ -143,7 +143,7 @@ fn best_evaluation(
 ) -> Option<(String, sinew_core::Evaluation)> {
     let settings: sinew_evolve::EvolveSettings =
         serde_json::from_str(&detail.settings_json).ok()?;
-    let creature = sinew_core::Creature::from_toml(&detail.creature_text).ok()?;
+    let creature = sinew_evolve::stored_creature(detail).ok()?;
     let best = sinew_evolve::best_generation(history)?;
     let program = sinew_core::Program::from_json(&best.best_program_json).ok()?;
     let evaluation =
