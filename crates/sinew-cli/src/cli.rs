@@ -567,6 +567,11 @@ pub struct ExportArgs {
     /// Export one loopable cycle of a looped program, found in its steady state.
     #[arg(long)]
     pub cycle: bool,
+    /// With --cycle: export a cycle even if the body stands still in it (an
+    /// idle animation). Without it, a cycle that moves the body less than 1 %
+    /// of its size per second is refused.
+    #[arg(long, requires = "cycle")]
+    pub allow_still: bool,
     /// Remove the root motion: the body moves on the spot (tracks relative to the centre of mass's x).
     #[arg(long)]
     pub in_place: bool,

@@ -99,6 +99,77 @@ fn a_cycle_reports_its_loop_error() {
         "the quadruped's cycle loops within 1 cm: {error} m"
     );
     assert!(said.contains("in place"), "{said}");
+    // Its speed, beside the pace over the time played, and their ratio.
+    let number_after = |text: &str, key: &str| -> f64 {
+        text.split(key)
+            .nth(1)
+            .and_then(|s| s.split([' ', ')']).next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("no {key:?} in: {text}"))
+    };
+    let speed = number_after(&said, "speed: ");
+    let pace = number_after(&said, "m/s over the cycle, ");
+    let ratio = number_after(&said, "(cycle / played ");
+    let motion = number_after(&said, "root motion ");
+    let period = number_after(&said, "cycle: ");
+    assert!(speed > 0.1, "the quadruped walks: {said}");
+    assert!((speed - motion.abs() / period).abs() < 0.01, "{said}");
+    assert!(said.contains("over the 10.000 s played"), "{said}");
+    assert!((ratio - speed / pace).abs() < 0.01, "{said}");
+}
+
+#[test]
+fn a_cycle_that_stands_still_is_refused_with_when_the_body_stopped() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_of = |name: &str| dir.path().join(name).to_str().unwrap().to_owned();
+    // All "nothing" op-codes (the quadruped has 24), and the empty program.
+    for (name, opcodes) in [("nothing.json", "[24, 30, 35, 26]"), ("empty.json", "[]")] {
+        let program = out_of(name);
+        std::fs::write(
+            &program,
+            format!("{{\"opcodes\": {opcodes}, \"loop\": true}}\n"),
+        )
+        .unwrap();
+        let out = sinew([
+            "export",
+            QUAD[0],
+            "-p",
+            &program,
+            "--cycle",
+            "-o",
+            &out_of("still.glb"),
+        ]);
+        refused(&out, "the cycle stands still");
+        refused(&out, "the body stands still from t = ");
+        refused(&out, "--allow-still");
+        refused(&out, "without --cycle");
+        assert!(!Path::new(&out_of("still.glb")).exists(), "nothing written");
+        // The escape hatch for idle animations.
+        let out = sinew([
+            "export",
+            QUAD[0],
+            "-p",
+            &program,
+            "--cycle",
+            "--allow-still",
+            "-o",
+            &out_of("idle.glb"),
+        ]);
+        let said = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{said}");
+        assert!(said.contains("speed: 0.0000 m/s over the cycle"), "{said}");
+    }
+    // --allow-still means nothing without --cycle.
+    let out = sinew([
+        "export",
+        QUAD[0],
+        QUAD[1],
+        QUAD[2],
+        "--allow-still",
+        "-o",
+        &out_of("a.glb"),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
 }
 
 #[test]

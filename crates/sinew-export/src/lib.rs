@@ -14,7 +14,7 @@ mod gltf;
 mod json;
 mod record;
 
-pub use cycle::Cycle;
+pub use cycle::{Cycle, STILL_FRACTION};
 pub use error::ExportError;
 pub use gltf::{GltfOptions, to_glb, to_gltf};
 pub use json::{FORMAT, VERSION, to_json};

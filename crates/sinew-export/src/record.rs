@@ -22,6 +22,9 @@ pub struct ExportOptions {
     /// The upright gate of the task the program was evolved for, degrees
     /// (the run stops where it tilts past it, as in evaluation); `None`: none.
     pub tilt_gate: Option<f64>,
+    /// With `cycle`: accept a cycle that stands still (an idle animation).
+    /// Default off: such a cycle is [`ExportError::StandsStill`].
+    pub allow_still: bool,
 }
 
 impl Default for ExportOptions {
@@ -32,6 +35,7 @@ impl Default for ExportOptions {
             cycle: false,
             in_place: false,
             tilt_gate: None,
+            allow_still: false,
         }
     }
 }
@@ -187,7 +191,9 @@ fn play_all(creature: &Creature, program: &Program, steps: u64, gate: Option<f64
 /// # Errors
 /// [`ExportError::Options`] for options out of range, [`ExportError::NotLooped`]
 /// for a cycle of a program played once, [`ExportError::NoCycle`] when the
-/// playback is too short (or stopped too early) to hold two cycles.
+/// playback is too short (or stopped too early) to hold two cycles,
+/// [`ExportError::StandsStill`] for a cycle of a body that has stopped
+/// (unless `allow_still`).
 pub fn record(
     creature: &Creature,
     program: &Program,
@@ -214,7 +220,13 @@ pub fn record(
     let samples = play_all(creature, program, total, options.tilt_gate);
     let last = (samples.positions.len() - 1) as u64;
     let (first, end, cycle) = if options.cycle {
-        let c = find_cycle(creature, program, &samples.positions, &samples.com)?;
+        let c = find_cycle(
+            creature,
+            program,
+            &samples.positions,
+            &samples.com,
+            options.allow_still,
+        )?;
         (c.start_step, c.start_step + c.period_steps, Some(c))
     } else {
         (0, last, None)

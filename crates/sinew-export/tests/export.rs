@@ -213,3 +213,92 @@ fn json_is_versioned_and_carries_the_measures() {
     );
     assert!(doc["actuators"].as_array().unwrap().len() >= 399);
 }
+
+/// A bar dropped from `height` (m) with a looped program of "nothing" op-codes.
+fn dropped_bar(height: f64) -> (Creature, Program) {
+    let text = format!(
+        "name = \"bar\"\n[[particle]]\nname = \"a\"\nposition = [0.0, {height}]\n\
+         [[particle]]\nname = \"b\"\nposition = [0.5, {height}]\n\
+         [[bone]]\nbetween = [\"a\", \"b\"]\n"
+    );
+    (
+        Creature::from_toml(&text).unwrap(),
+        Program::new(vec![5, 7, 9], true),
+    )
+}
+
+#[test]
+fn a_cycle_that_stands_still_is_an_error_that_says_when_the_body_stopped() {
+    let cycle = ExportOptions {
+        seconds: 6.0,
+        cycle: true,
+        ..ExportOptions::default()
+    };
+    let still_from = |height: f64| -> f64 {
+        let (c, p) = dropped_bar(height);
+        match record(&c, &p, &cycle) {
+            Err(ExportError::StandsStill {
+                still_from,
+                moved,
+                size,
+                played,
+                ..
+            }) => {
+                assert!(moved < 1e-6, "{moved}");
+                assert_eq!(size, 0.5);
+                assert_eq!(played, 6.0);
+                still_from
+            }
+            other => panic!("expected StandsStill, got {other:?}"),
+        }
+    };
+    // Resting on the floor it is still at once; dropped from 1 m it falls for
+    // √(2 × 1 / 9.81) = 0.45 s first (and stops within 5 % of 0.5 m of the floor).
+    let on_floor = still_from(0.0);
+    let dropped = still_from(1.0);
+    assert!(on_floor < 0.05, "{on_floor}");
+    let fall = libm::sqrt(2.0 * (1.0 - 0.025) / 9.81);
+    assert!((fall..fall + 0.1).contains(&dropped), "{dropped} vs {fall}");
+    // The message carries the time; `allow_still` takes the still cycle.
+    let (c, p) = dropped_bar(1.0);
+    let e = record(&c, &p, &cycle).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!(
+            "the body stands still from t = {dropped:.3} s of the 6.000 s played"
+        )),
+        "{e}"
+    );
+    let idle = record(
+        &c,
+        &p,
+        &ExportOptions {
+            allow_still: true,
+            ..cycle
+        },
+    )
+    .expect("allowed");
+    let found = idle.cycle.expect("a cycle");
+    assert_eq!(found.speed, 0.0);
+}
+
+#[test]
+fn a_walking_cycle_has_its_speed_and_the_pace_of_the_playback() {
+    let (c, p) = example("quadruped");
+    let a = record(
+        &c,
+        &p,
+        &ExportOptions {
+            seconds: 10.0,
+            cycle: true,
+            ..ExportOptions::default()
+        },
+    )
+    .expect("the quadruped walks");
+    let cycle = a.cycle.expect("a cycle");
+    let [dx, dy] = cycle.root_motion;
+    assert_eq!(cycle.speed, libm::sqrt(dx * dx + dy * dy) / cycle.period);
+    assert!(cycle.speed > sinew_export::STILL_FRACTION * c.body_length() * 10.0);
+    assert_eq!(cycle.played, 10.0);
+    // Its pace over the 10 s is the same walk: within 20 % of the cycle's speed.
+    assert!((cycle.speed / cycle.pace - 1.0).abs() < 0.2, "{cycle:?}");
+}

@@ -484,6 +484,7 @@ async fn export(
             cycle,
             in_place: query.in_place.unwrap_or(false),
             tilt_gate: task.tilt_gate(),
+            allow_still: false,
         };
         let bad = |e: sinew_export::ExportError| match e {
             sinew_export::ExportError::Encode(_) => ApiError::internal(e.to_string()),

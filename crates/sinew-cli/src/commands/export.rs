@@ -50,6 +50,7 @@ pub fn run(args: &ExportArgs) -> CliResult {
         cycle: args.cycle,
         in_place: args.in_place,
         tilt_gate: stored.as_ref().and_then(|s| s.build_task().tilt_gate()),
+        allow_still: args.allow_still,
     };
     let animation = sinew_export::record(&creature, &program, &options).map_err(export_error)?;
     let gltf = GltfOptions {
@@ -87,6 +88,15 @@ pub fn run(args: &ExportArgs) -> CliResult {
             c.loop_error,
             c.root_motion[0]
         );
+        let ratio = if c.pace > 0.0 {
+            format!("{:.2}", c.speed / c.pace)
+        } else {
+            "-".to_owned()
+        };
+        eprintln!(
+            "  speed: {:.4} m/s over the cycle, {:.4} m/s over the {:.3} s played (cycle / played {ratio})",
+            c.speed, c.pace, c.played
+        );
         if c.loop_error > 0.01 {
             eprintln!(
                 "  warning: the loop error is over 1 cm, so the loop will pop; the gait may not have settled: try more --seconds"
@@ -99,6 +109,17 @@ pub fn run(args: &ExportArgs) -> CliResult {
 fn export_error(e: ExportError) -> CliError {
     match e {
         ExportError::Encode(_) => CliError::failure(e.to_string()),
+        ExportError::StandsStill { still_from, .. } => CliError::input(
+            e.to_string(),
+            Some(format!(
+                "the body stops moving at about t = {still_from:.1} s, so its steady state is a \
+                 body standing still, not a walk cycle. Evolve a gait that keeps going (with a \
+                 longer `sinew evolve --seconds`, a gait that stops early scores less than one \
+                 that keeps walking), export the motion without --cycle (`--seconds \
+                 {still_from:.1}` ends it where the body stops), or give --allow-still for an \
+                 animation that is meant to stand still"
+            )),
+        ),
         _ => CliError::input(e.to_string(), None),
     }
 }
