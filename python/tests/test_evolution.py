@@ -125,3 +125,22 @@ def test_config_files_are_read_as_the_cli_reads_them(inchworm_path, tmp_path):
     with pytest.raises(ValueError, match=r"run\.toml:2:1"):
         sinew.Evolution(c, config=str(cfg))
     assert np.isfinite(evo.evaluate(evo.ask())).all()
+
+
+def test_the_paper_preset_gives_the_cli_run(inchworm_path, cli, tmp_path):
+    c = sinew.Creature.from_file(inchworm_path)
+    evo = sinew.Evolution(c, preset="paper", **SETTINGS).run()
+    shown = cli_evolve(cli, inchworm_path, str(tmp_path / "p.db"), "--preset", "paper")
+    assert evo.best_fitness == shown["best_fitness"]
+    assert evo.best_program.opcodes == shown["best_program"]["opcodes"]
+    assert without_wall_time(evo.history) == without_wall_time(shown["history"])
+    assert evo.settings["preset"] == "paper"
+    assert evo.settings["contraction_time"] == 0.0
+    assert evo.settings["force_caps"] == "off"
+    assert shown["max_tilt"] == "off"
+    # Not the default run, and an unknown preset is refused by the same rule as the CLI's.
+    plain = sinew.Evolution(c, **SETTINGS).run()
+    assert plain.settings["preset"] == "default"
+    assert [g["mean"] for g in plain.history] != [g["mean"] for g in evo.history]
+    with pytest.raises(ValueError, match="unknown preset `galib`: use `default` or `paper`"):
+        sinew.Evolution(c, preset="galib", **SETTINGS)
