@@ -96,6 +96,7 @@ def evaluate(
     programs: Sequence[ProgramLike],
     threads: int = 0,
     *,
+    preset: Literal["default", "paper"] | None = None,
     task: Task | None = None,
     seconds: float | None = None,
     max_tilt: Limit = None,
@@ -106,6 +107,8 @@ def evaluate(
     steady: bool | None = None,
     terrains: Sequence[str | PathLike[str]] | None = None,
     terrain_score: str | None = None,
+    contraction_time: float | None = None,
+    force_caps: Literal["creature", "off"] | None = None,
     config: str | PathLike[str] | None = None,
 ) -> npt.NDArray[np.float64]: ...
 
@@ -114,6 +117,7 @@ class TaskEvaluator:
         self,
         creature: Creature,
         *,
+        preset: Literal["default", "paper"] | None = None,
         task: Task | None = None,
         seconds: float | None = None,
         max_tilt: Limit = None,
@@ -124,6 +128,8 @@ class TaskEvaluator:
         steady: bool | None = None,
         terrains: Sequence[str | PathLike[str]] | None = None,
         terrain_score: str | None = None,
+        contraction_time: float | None = None,
+        force_caps: Literal["creature", "off"] | None = None,
         config: str | PathLike[str] | None = None,
     ) -> None: ...
     @staticmethod
@@ -140,6 +146,7 @@ class Evolution:
         creature: Creature,
         store: str | PathLike[str] | None = None,
         *,
+        preset: Literal["default", "paper"] | None = None,
         task: Task | None = None,
         population: int | None = None,
         generations: int | None = None,
@@ -160,6 +167,8 @@ class Evolution:
         mutation: float | None = None,
         selection: Literal["tournament", "roulette", "rank"] | None = None,
         elitism: int | None = None,
+        contraction_time: float | None = None,
+        force_caps: Literal["creature", "off"] | None = None,
         config: str | PathLike[str] | None = None,
     ) -> None: ...
     @staticmethod

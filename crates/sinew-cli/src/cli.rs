@@ -275,7 +275,7 @@ pub struct EvolveArgs {
     #[arg(long, value_name = "RUN_ID", conflicts_with_all = [
         "creature", "task", "population", "generations", "target", "seconds", "seed",
         "crossover", "clones", "mutation", "selection", "elitism", "config", "max_tilt", "max_froude",
-        "count_flight", "effort", "target_speed", "steady",
+        "count_flight", "effort", "target_speed", "steady", "preset", "contraction_time", "force_caps",
     ])]
     pub resume: Option<String>,
     /// Every setting of the run.
@@ -300,6 +300,12 @@ pub struct EvolveArgs {
 /// arguments are these, by the same names.
 #[derive(Debug, Default, Clone, clap::Args)]
 pub struct SettingsArgs {
+    /// A named set of settings, under every other flag given: `default`
+    /// (sinew's own) or `paper` (the paper's model: instant uncapped muscles,
+    /// no upright gate, no Froude limit, flight counted, no effort, roulette
+    /// selection, crossover 0.9, clones kept, no elitism; docs/paper.md).
+    #[arg(long, value_name = "default|paper")]
+    pub preset: Option<String>,
     /// What to evolve for: walk (looped, fitness = distance, m), jump (played once, fitness = peak height gain, m) or climb (looped, fitness = final height gain, m).
     #[arg(long, value_parser = ["walk", "jump", "climb"])]
     pub task: Option<String>,
@@ -350,6 +356,16 @@ pub struct SettingsArgs {
     /// (the default) or the min (its worst ground).
     #[arg(long, value_parser = ["mean", "min"])]
     pub terrain_score: Option<String>,
+    /// Every muscle's contraction time, s (0..=60), replacing the creature's
+    /// `[world] contraction_time` and each muscle's own; 0 is the paper's
+    /// instant switch. Default: the creature's own.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub contraction_time: Option<f64>,
+    /// `off` removes every force cap the creature sets (`max_force`,
+    /// `max_torque`, `[world] muscle_strength`), as in the paper; `creature`
+    /// (the default) keeps them.
+    #[arg(long, value_name = "creature|off")]
+    pub force_caps: Option<String>,
     /// A TOML file with any of the settings (flags given here override it); see docs/evolution.md.
     #[arg(long, value_name = "FILE.toml")]
     pub config: Option<PathBuf>,
@@ -360,6 +376,7 @@ impl SettingsArgs {
     #[must_use]
     pub fn options(&self) -> SettingsOptions {
         let mut options = SettingsOptions {
+            preset: self.preset.clone(),
             task: self.task.clone(),
             population: self.population,
             generations: self.generations,
@@ -373,6 +390,8 @@ impl SettingsArgs {
             selection: self.selection.clone(),
             elitism: self.elitism,
             terrain_score: self.terrain_score.clone(),
+            contraction_time: self.contraction_time,
+            force_caps: self.force_caps.clone(),
             ..SettingsOptions::default()
         };
         self.scoring.add_to(&mut options);
@@ -601,6 +620,11 @@ pub struct ExportArgs {
     /// Export one loopable cycle of a looped program, found in its steady state.
     #[arg(long)]
     pub cycle: bool,
+    /// With --cycle: export a cycle even if the body stands still in it (an
+    /// idle animation). Without it, a cycle that moves the body less than 1 %
+    /// of its size per second is refused.
+    #[arg(long, requires = "cycle")]
+    pub allow_still: bool,
     /// Remove the root motion: the body moves on the spot (tracks relative to the centre of mass's x).
     #[arg(long)]
     pub in_place: bool,
