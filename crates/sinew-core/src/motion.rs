@@ -135,8 +135,11 @@ pub(crate) struct MotionTracker {
     last_torque: Vec<f64>,
     last_angle: Vec<f64>,
     /// The centre of mass at the start and after every `sample_every` steps
-    /// (sample `j` after `j · sample_every` steps), at most [`MAX_SAMPLES`].
-    samples: Vec<Sample>,
+    /// (sample `j` after `j · sample_every` steps): the first `sample_count`
+    /// of a fixed buffer of [`MAX_SAMPLES`], which a clone copies whole (a
+    /// cloned `Vec` would keep only its length, and grow in the step loop).
+    samples: Box<[Sample]>,
+    sample_count: usize,
     sample_every: u64,
 }
 
@@ -179,18 +182,31 @@ impl MotionTracker {
             last_length: vec![0.0; springs],
             last_torque: vec![0.0; torsions],
             last_angle: vec![0.0; torsions],
-            samples: Vec::with_capacity(MAX_SAMPLES),
+            samples: vec![
+                Sample {
+                    dx: 0.0,
+                    height: 0.0
+                };
+                MAX_SAMPLES
+            ]
+            .into_boxed_slice(),
+            sample_count: 1,
             sample_every: SAMPLE_STEPS,
         }
         .with_start_sample()
     }
 
     fn with_start_sample(mut self) -> Self {
-        self.samples.push(Sample {
+        self.samples[0] = Sample {
             dx: 0.0,
             height: self.start_height,
-        });
+        };
         self
+    }
+
+    /// The samples taken so far.
+    fn samples(&self) -> &[Sample] {
+        &self.samples[..self.sample_count]
     }
 
     /// Back to the start, without allocating.
@@ -205,7 +221,7 @@ impl MotionTracker {
         self.flight_distance = 0.0;
         self.muscle_work = 0.0;
         self.peak_force = 0.0;
-        self.samples.truncate(1);
+        self.sample_count = 1;
         self.sample_every = SAMPLE_STEPS;
     }
 
@@ -230,20 +246,21 @@ impl MotionTracker {
         self.track_muscles(sim);
         self.steps += 1;
         if self.steps % self.sample_every == 0 {
-            if self.samples.len() == MAX_SAMPLES {
+            if self.sample_count == MAX_SAMPLES {
                 // Keep the samples at multiples of twice the interval, in place.
                 let kept = MAX_SAMPLES.div_ceil(2);
                 for j in 1..kept {
                     self.samples[j] = self.samples[2 * j];
                 }
-                self.samples.truncate(kept);
+                self.sample_count = kept;
                 self.sample_every *= 2;
             }
             if self.steps % self.sample_every == 0 {
-                self.samples.push(Sample {
+                self.samples[self.sample_count] = Sample {
                     dx: com.x - self.start_x,
                     height: com.y - sim.ground_height_at(com.x),
-                });
+                };
+                self.sample_count += 1;
             }
         }
     }
@@ -254,7 +271,7 @@ impl MotionTracker {
         // The sample nearest the first quarter; at least one, and before the end.
         let every = self.sample_every;
         let quarter = ((self.steps + 2 * every) / (4 * every)).max(1);
-        let split = self.samples.get(usize::try_from(quarter).ok()?)?;
+        let split = self.samples().get(usize::try_from(quarter).ok()?)?;
         let split_steps = quarter * every;
         if split_steps >= self.steps || split.dx.abs() < STILL_DISTANCE {
             return None;
@@ -272,14 +289,14 @@ impl MotionTracker {
             return (None, None);
         }
         let low = self
-            .samples
+            .samples()
             .iter()
             .map(|s| s.height)
             .fold(f64::INFINITY, f64::min);
         // Samples at or after half the steps played (sample j is after j·sample_every steps).
         let from =
             usize::try_from(self.steps.div_ceil(2 * self.sample_every)).unwrap_or(usize::MAX);
-        let later = self.samples.get(from..).filter(|s| !s.is_empty());
+        let later = self.samples().get(from..).filter(|s| !s.is_empty());
         let mean = later.map(|s| s.iter().map(|s| s.height).sum::<f64>() / s.len() as f64);
         (
             Some(low / self.start_height),

@@ -210,6 +210,7 @@ impl SettingsOptions {
             count_flight,
             effort,
             target_speed,
+            steady,
             seed,
             threads,
             crossover,

@@ -113,9 +113,9 @@ fn export_error(e: ExportError) -> CliError {
             e.to_string(),
             Some(format!(
                 "the body stops moving at about t = {still_from:.1} s, so its steady state is a \
-                 body standing still, not a walk cycle. Evolve a gait that keeps going (with a \
-                 longer `sinew evolve --seconds`, a gait that stops early scores less than one \
-                 that keeps walking), export the motion without --cycle (`--seconds \
+                 body standing still, not a walk cycle. Evolve a gait that keeps going (`sinew \
+                 evolve` scores the steady gait by default, `--steady on`; a run made with \
+                 `--steady off` or before it existed may stop after the time it was scored on), export the motion without --cycle (`--seconds \
                  {still_from:.1}` ends it where the body stops), or give --allow-still for an \
                  animation that is meant to stand still"
             )),
