@@ -436,6 +436,8 @@ fn the_paper_preset_is_stored_shown_overridden_and_resumed_bit_identically() {
             "0.9",
             "--clones",
             "keep",
+            "--steady",
+            "off",
         ],
     );
     assert_eq!(essence(&by_hand), essence(&paper));

@@ -448,6 +448,7 @@ mod tests {
             max_froude: Some(Limit::Off),
             count_flight: Some(true),
             effort: Some(0.0),
+            steady: Some(false),
             ..EvolveSettings::default()
         };
         s.ga.elitism = 0;
