@@ -167,6 +167,8 @@ class Evolution:
         mutation: float | None = None,
         selection: Literal["tournament", "roulette", "rank"] | None = None,
         elitism: int | None = None,
+        islands: int | None = None,
+        crossover_kind: Literal["one-point", "aligned"] | None = None,
         contraction_time: float | None = None,
         force_caps: Literal["creature", "off"] | None = None,
         config: str | PathLike[str] | None = None,

@@ -276,6 +276,7 @@ pub struct EvolveArgs {
         "creature", "task", "population", "generations", "target", "seconds", "seed",
         "crossover", "clones", "mutation", "selection", "elitism", "config", "max_tilt", "max_froude",
         "count_flight", "effort", "target_speed", "steady", "preset", "contraction_time", "force_caps",
+        "islands", "crossover_kind",
     ])]
     pub resume: Option<String>,
     /// Every setting of the run.
@@ -344,9 +345,21 @@ pub struct SettingsArgs {
     /// Parent selection: tournament (best of 3, the default), roulette (fitness-proportional, the paper's) or rank.
     #[arg(long, value_parser = ["roulette", "tournament", "rank"])]
     pub selection: Option<String>,
-    /// Best programs copied unchanged into the next generation. Default 2.
+    /// Best programs copied unchanged into the next generation (per island). Default 2.
     #[arg(long)]
     pub elitism: Option<usize>,
+    /// Islands: split each generation into N populations bred apart, each
+    /// island's best moving to the next every 10 generations, so one run
+    /// keeps several families of gaits alive. The population is split among
+    /// them. Default 1.
+    #[arg(long, value_name = "N")]
+    pub islands: Option<usize>,
+    /// Crossover: `one-point` cuts each parent at its own point (the
+    /// paper's), `aligned` cuts both at the same op-code, so the op-codes
+    /// after the cut play at the same time in the child as in its parent.
+    /// Default one-point.
+    #[arg(long, value_name = "one-point|aligned")]
+    pub crossover_kind: Option<String>,
     /// Evaluate every program on this ground (repeat for several): a
     /// terrain file of [[terrain]] tables (docs/terrain.md), or `flat`. Each
     /// replaces the creature's own [[world.terrain]]; see --terrain-score.
@@ -389,6 +402,8 @@ impl SettingsArgs {
             mutation: self.mutation,
             selection: self.selection.clone(),
             elitism: self.elitism,
+            islands: self.islands,
+            crossover_kind: self.crossover_kind.clone(),
             terrain_score: self.terrain_score.clone(),
             contraction_time: self.contraction_time,
             force_caps: self.force_caps.clone(),

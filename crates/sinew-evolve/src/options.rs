@@ -70,6 +70,11 @@ pub struct SettingsOptions {
     pub selection: Option<String>,
     /// Best programs copied unchanged into the next generation, `< population`.
     pub elitism: Option<usize>,
+    /// Islands bred apart, `>= 1` (`ga.islands`). Default 1.
+    pub islands: Option<usize>,
+    /// Which crossover: `one-point` (the paper's, the default) or `aligned`
+    /// (both parents cut at the same index) (`ga.crossover_kind`).
+    pub crossover_kind: Option<String>,
     /// With several terrains: `mean` or `min` of their fitness.
     pub terrain_score: Option<String>,
     /// Every muscle's contraction time, s, `0..=60`, replacing the creature's. Default: the
@@ -111,6 +116,7 @@ impl Preset {
                     elitism: Some(0),
                     selection: Some("roulette".to_owned()),
                     crossover: Some(0.9),
+                    crossover_kind: Some("one-point".to_owned()),
                     clones: Some("keep".to_owned()),
                     ..SettingsOptions::default()
                 }
@@ -218,6 +224,8 @@ impl SettingsOptions {
             clones,
             selection,
             elitism,
+            islands,
+            crossover_kind,
             terrain_score,
             contraction_time,
             force_caps
@@ -316,6 +324,14 @@ impl SettingsOptions {
         }
         if let Some(k) = self.elitism {
             s.ga.elitism = k;
+        }
+        if let Some(n) = self.islands {
+            s.ga.islands = Some(n);
+        }
+        if let Some(kind) = &self.crossover_kind {
+            s.ga.crossover_kind = Some(kind.parse().map_err(|e: String| {
+                OptionError::new("crossover_kind", e, "one-point (the default) or aligned")
+            })?);
         }
         if let Some(rule) = &self.terrain_score {
             s.terrain_score = rule
@@ -454,6 +470,7 @@ mod tests {
         s.ga.elitism = 0;
         s.ga.selection = SelectionKind::Roulette;
         s.ga.crossover_rate = 0.9;
+        s.ga.crossover_kind = Some(sinew_ga::CrossoverKind::OnePoint);
         s.ga.clones = Some(ClonePolicy::Keep);
         s
     }

@@ -239,9 +239,7 @@ fn random_search_best(text: &str, settings: &EvolveSettings, n: usize) -> f64 {
 fn the_ga_beats_random_search_at_equal_evaluations() {
     // The default budget: the steady walk's landscape is flat for short
     // runs (most random programs keep no pace), so a smaller one proves little.
-    // The biped at this seed does not (0.37 against 0.58 m with steady
-    // scoring): the spread between seeds that issue 28's item 2 is about.
-    for (name, task) in [("inchworm", TaskKind::Walk)] {
+    for (name, task) in [("inchworm", TaskKind::Walk), ("biped", TaskKind::Walk)] {
         let text = example(name);
         let settings = EvolveSettings {
             task,

@@ -4,7 +4,7 @@ use sinew_rng::SinewRng;
 
 use crate::clones::{ClonePolicy, mutate_clone};
 use crate::config::GaConfig;
-use crate::crossover::{Crossover, OnePointCrossover};
+
 use crate::error::GaError;
 use crate::fitness::rank_order;
 use crate::genome::Genome;
@@ -55,7 +55,8 @@ where
 /// parents unchanged (best first; ties broken by lower index; non-finite
 /// fitness last), then children. Children come in pairs from selected
 /// parents: with probability `crossover_rate` the pair is combined by
-/// [`OnePointCrossover`], otherwise both are copied; each child is then
+/// the configured crossover ([`GaConfig::crossover_kind`]: one-point by
+/// default), otherwise both are copied; each child is then
 /// brought within `min_length..=max_length` by
 /// [`LengthBounds::repair`](crate::LengthBounds::repair) (truncating the tail,
 /// or padding with random genes at the end) and mutated by
@@ -102,6 +103,7 @@ where
     let bounds = config.length_bounds()?;
     let selection = config.selection_strategy()?;
     let clones = config.resolved_clones();
+    let crossover = config.crossover_kind.unwrap_or_default();
     let size = parents.len();
 
     let mut next: Vec<G> = Vec::with_capacity(size);
@@ -117,7 +119,7 @@ where
     for pair in picks.chunks_exact(2) {
         let (a, b) = (&parents[pair[0]], &parents[pair[1]]);
         let (first, second) = if rng.chance(config.crossover_rate) {
-            OnePointCrossover.crossover(a, b, rng)
+            crossover.crossover(a, b, rng)
         } else {
             (a.clone(), b.clone())
         };

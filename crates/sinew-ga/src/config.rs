@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::bounds::LengthBounds;
 use crate::clones::ClonePolicy;
+use crate::crossover::CrossoverKind;
 use crate::error::GaConfigError;
 use crate::mutation::{MutationRates, check_rate};
 use crate::scaling::{LinearScaling, NoScaling};
@@ -258,6 +259,24 @@ pub struct GaConfig {
     /// When to stop; default after generation 49 (50 generations, 3,000
     /// evaluations at the default population), no target fitness.
     pub termination: Termination,
+    /// Islands the generation is split into, bred apart
+    /// ([`next_generation_of_islands`](crate::next_generation_of_islands)),
+    /// `1..`, each of at least 2 and more than `elitism` programs; `elitism`
+    /// is per island. `None` (the default here, and in runs stored before
+    /// this setting) means 1, one population; see
+    /// [`resolved_islands`](Self::resolved_islands).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub islands: Option<usize>,
+    /// With islands: generations between migrations, when each island's best
+    /// replaces the worst of the next island; 0 never migrates. Default 10.
+    pub migration_interval: u32,
+    /// Which crossover crosses a pair: [`CrossoverKind::OnePoint`] (each
+    /// parent cut at its own point, the paper's) or [`CrossoverKind::Aligned`]
+    /// (the same index in both, so the tails keep their timing). `None` (the
+    /// default here, and in runs stored before this setting) means
+    /// one-point; sinew fills in aligned for a new run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crossover_kind: Option<CrossoverKind>,
 }
 
 impl Default for GaConfig {
@@ -280,6 +299,9 @@ impl Default for GaConfig {
             nothing_ratio: 1.0 / 3.0,
             conditional_ratio: None,
             termination: Termination::default(),
+            islands: None,
+            migration_interval: 10,
+            crossover_kind: None,
         }
     }
 }
@@ -312,6 +334,16 @@ impl GaConfig {
                 elitism: self.elitism,
                 population_size: self.population_size,
             });
+        }
+        let islands = self.resolved_islands();
+        // The smallest island holds ⌊population / islands⌋ programs.
+        let smallest = self.population_size / islands.max(1);
+        if islands == 0 || smallest < 2 || smallest <= self.elitism {
+            return Err(GaConfigError::out_of_range(
+                "islands",
+                "from 1 to a number that leaves every island at least 2 programs and more than elitism",
+                islands,
+            ));
         }
         LinearScaling::new(self.linear_scaling_multiplier)?;
         TournamentSelection::new(self.tournament_size)?;
@@ -349,6 +381,12 @@ impl GaConfig {
     #[must_use]
     pub fn resolved_first_generation_size(&self) -> usize {
         self.first_generation_size.unwrap_or(self.population_size)
+    }
+
+    /// How many islands breed apart: `islands`, else 1.
+    #[must_use]
+    pub fn resolved_islands(&self) -> usize {
+        self.islands.unwrap_or(1)
     }
 
     /// What breeding does with a clone: `clones`, else [`ClonePolicy::Keep`].

@@ -5,11 +5,12 @@ use std::borrow::Cow;
 use serde::{Deserialize, Serialize};
 use sinew_rng::{RngState, SinewRng};
 
-use crate::breed::{initial_population, next_generation};
+use crate::breed::initial_population;
 use crate::config::GaConfig;
 use crate::error::GaError;
 use crate::fitness::rank_order;
 use crate::genome::Genome;
+use crate::islands::next_generation_of_islands;
 use crate::population::Population;
 use crate::sampler::GeneSampler;
 use crate::stats::GenerationStats;
@@ -163,7 +164,19 @@ where
         let fitness = evaluate(individuals);
         let evaluations = self.evaluations.saturating_add(individuals.len() as u64);
         let generation = self.population.generation;
-        let stats = GenerationStats::compute(generation, individuals, &fitness, evaluations)?;
+        let mut stats = GenerationStats::compute(generation, individuals, &fitness, evaluations)?;
+        stats.diversity = individuals
+            .iter()
+            .map(|g| {
+                G::from_genes(
+                    g.genes()
+                        .iter()
+                        .map(|x| self.sampler.canonical(x.clone()))
+                        .collect(),
+                )
+            })
+            .collect::<std::collections::BTreeSet<_>>()
+            .len();
         let next_number = generation.checked_add(1);
         match next_number {
             Some(number) if !self.config.termination.is_met(generation, stats.best) => {
@@ -180,10 +193,11 @@ where
                     } else {
                         (Cow::Borrowed(individuals), Cow::Borrowed(&fitness))
                     };
-                let next = next_generation(
+                let next = next_generation_of_islands(
                     &self.config,
                     &parents,
                     &parent_fitness,
+                    generation,
                     &self.sampler,
                     &mut self.rng,
                 )?;
@@ -224,6 +238,67 @@ mod tests {
 
     fn sampler() -> OpcodeSampler {
         OpcodeSampler::new(12, 1.0 / 3.0).unwrap()
+    }
+
+    #[test]
+    fn diversity_counts_programs_that_play_differently() {
+        // 12 valid op-codes: 12 and 17 are both "nothing", so the first two play alike.
+        let population = vec![
+            vec![1, 12, 3],
+            vec![1, 17, 3],
+            vec![1, 11, 3],
+            vec![1, 12, 3],
+        ];
+        let checkpoint = Checkpoint {
+            population: Population::new(population, 3),
+            rng: SinewRng::from_seed(1).state(),
+            evaluations: 0,
+            finished: false,
+        };
+        let config = GaConfig {
+            population_size: 4,
+            ..config()
+        };
+        let mut evolution: Evolution<Vec<u32>, _> =
+            Evolution::resume(config, sampler(), checkpoint).expect("resumes");
+        let stats = evolution.step(|p| vec![1.0; p.len()]).expect("steps");
+        assert_eq!(stats.diversity, 2);
+    }
+
+    #[test]
+    fn islands_resume_bit_identically_and_differ_from_one_population() {
+        let islands = GaConfig {
+            population_size: 24,
+            islands: Some(3),
+            migration_interval: 2,
+            ..config()
+        };
+        let run = |config: &GaConfig, stop: Option<u32>| {
+            let mut e: Evolution<Vec<u32>, _> =
+                Evolution::new(config.clone(), sampler(), SinewRng::from_seed(3)).expect("valid");
+            let mut bests = Vec::new();
+            while !e.is_finished() {
+                if stop == Some(e.population().generation) {
+                    e = Evolution::resume(config.clone(), sampler(), e.checkpoint())
+                        .expect("resumes");
+                }
+                bests.push(e.step(sevens).expect("steps").best.to_bits());
+            }
+            (bests, e.population().individuals.clone())
+        };
+        let whole = run(&islands, None);
+        assert_eq!(run(&islands, Some(3)), whole, "resumed after generation 2");
+        let one = GaConfig {
+            islands: None,
+            ..islands.clone()
+        };
+        assert_ne!(run(&one, None).1, whole.1);
+        // Islands too small for crossover and elitism are refused.
+        let tiny = GaConfig {
+            islands: Some(12),
+            ..islands
+        };
+        assert!(tiny.validate().is_err());
     }
 
     #[test]

@@ -20,6 +20,10 @@
 //!   next population of the same size. [`Evolution::step`] hands it the best
 //!   `population_size` of a larger generation 0.
 //!
+//! With [`GaConfig::islands`], [`next_generation_of_islands`] splits the
+//! generation into islands bred apart, each by [`next_generation`], with a
+//! ring migration now and then.
+//!
 //! [`Evolution`] wraps both, owning the configuration, the generator and the
 //! current [`Population`]; [`Evolution::step`] takes an evaluation closure.
 //!
@@ -96,6 +100,7 @@ mod error;
 mod evolution;
 mod fitness;
 mod genome;
+mod islands;
 mod mutation;
 mod population;
 mod sampler;
@@ -110,11 +115,12 @@ pub use config::{
     DEFAULT_CONDITIONAL_RATIO, DEFAULT_INITIAL_LENGTHS, DEFAULT_MAX_LENGTH, GaConfig, ScalingKind,
     SelectionKind, Termination,
 };
-pub use crossover::{Crossover, OnePointCrossover};
+pub use crossover::{AlignedCrossover, Crossover, CrossoverKind, OnePointCrossover};
 pub use error::{GaConfigError, GaError};
 pub use evolution::{Checkpoint, Evolution};
 pub use fitness::{compare_fitness, rank_order};
 pub use genome::{Genome, OpcodeGenome};
+pub use islands::{island_range, migrates, next_generation_of_islands};
 pub use mutation::{
     InsertMutation, MutationRates, MutationScope, Mutator, RemoveMutation, ReplaceMutation,
     SwapMutation,

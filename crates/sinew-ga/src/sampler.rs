@@ -12,6 +12,14 @@ use crate::mutation::check_rate;
 pub trait GeneSampler<T> {
     /// Draws one random gene from `rng`.
     fn sample(&self, rng: &mut SinewRng) -> T;
+
+    /// The one gene that stands for every gene that plays the same as
+    /// `gene` (for op-codes: every "nothing" op-code is one), so that
+    /// [`GenerationStats::diversity`](crate::GenerationStats::diversity)
+    /// counts programs that play differently. Default: `gene` itself.
+    fn canonical(&self, gene: T) -> T {
+        gene
+    }
 }
 
 impl<T, F: Fn(&mut SinewRng) -> T> GeneSampler<T> for F {
@@ -162,6 +170,11 @@ impl GeneSampler<u32> for OpcodeSampler {
         } else {
             u32::try_from(rng.below(u64::from(actuators))).unwrap_or(0)
         }
+    }
+
+    /// Every "nothing" op-code (`>= valid`) is `valid`.
+    fn canonical(&self, gene: u32) -> u32 {
+        gene.min(self.valid)
     }
 }
 

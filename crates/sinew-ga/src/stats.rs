@@ -33,7 +33,9 @@ pub struct GenerationStats {
     pub std_dev: f64,
     /// Mean genome length over all individuals, in genes (0 for an empty population).
     pub mean_length: f64,
-    /// Number of distinct genomes, `0..=population size`.
+    /// Number of distinct genomes, `0..=population size`; [`Evolution`](crate::Evolution)
+    /// counts genomes that play differently (every "nothing" op-code alike,
+    /// [`GeneSampler::canonical`](crate::GeneSampler::canonical)).
     pub diversity: usize,
     /// Cumulative fitness evaluations, as supplied by the caller.
     pub evaluations: u64,

@@ -13,7 +13,7 @@ use sinew_evolve::EvolveSettings;
 use crate::errors::{About, problems_error};
 
 /// Every keyword, in `sinew evolve --help` order.
-pub const SETTING_NAMES: [&str; 24] = [
+pub const SETTING_NAMES: [&str; 26] = [
     "preset",
     "task",
     "population",
@@ -33,6 +33,8 @@ pub const SETTING_NAMES: [&str; 24] = [
     "mutation",
     "selection",
     "elitism",
+    "islands",
+    "crossover_kind",
     "terrains",
     "terrain_score",
     "contraction_time",
@@ -146,6 +148,10 @@ pub fn settings_args(
                 args.selection = opt(v, "selection", "\"tournament\", \"roulette\" or \"rank\"")?;
             }
             "elitism" => args.elitism = opt(v, "elitism", "an integer >= 0")?,
+            "islands" => args.islands = opt(v, "islands", "an integer >= 1")?,
+            "crossover_kind" => {
+                args.crossover_kind = opt(v, "crossover_kind", "\"one-point\" or \"aligned\"")?;
+            }
             "terrains" => {
                 let paths: Option<Vec<PathBuf>> =
                     opt(v, "terrains", "a list of terrain file paths (or \"flat\")")?;
