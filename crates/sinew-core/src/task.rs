@@ -319,7 +319,11 @@ impl Task for Climb {
         unless_unstable(report, self.scoring.progress(report, climbed))
     }
     fn fitness_description(&self) -> &'static str {
-        "height gain of the centre of mass at the end of the evaluation time, m (program looped), less the effort term and capped by the speed target, as set"
+        if self.scoring.steady {
+            "height the climb the body settles into gains in the evaluation time, m (program looped): the rise over the playback's last whole program periods, paid by how nearly they repeat, less the effort term and capped by the speed target, as set"
+        } else {
+            "height gain of the centre of mass at the end of the evaluation time, m (program looped), less the effort term and capped by the speed target, as set"
+        }
     }
 }
 
@@ -344,7 +348,11 @@ impl Task for Walk {
         unless_unstable(report, self.scoring.progress(report, walked))
     }
     fn fitness_description(&self) -> &'static str {
-        "horizontal displacement of the centre of mass, m (program looped), judged by the task's scoring: ended by the upright gate, without flight, scaled to the Froude limit, less the effort term, as set"
+        if self.scoring.steady {
+            "distance the gait the body settles into covers in the evaluation time, m (program looped): the pace over the playback's last whole program periods, paid by how nearly they repeat and by the posture held, nothing if the upright gate ended the run, without flight, scaled to the Froude limit, less the effort term, as set"
+        } else {
+            "horizontal displacement of the centre of mass, m (program looped), judged by the task's scoring: ended by the upright gate, without flight, scaled to the Froude limit, less the effort term, as set"
+        }
     }
 }
 

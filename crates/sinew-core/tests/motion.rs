@@ -6,15 +6,8 @@ use sinew_core::{
     Creature, Jump, Limit, Playback, Program, Scoring, TaskKind, Walk, evaluate, play,
 };
 
-/// An example creature and its program.
-fn example(name: &str) -> (Creature, Program) {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
-    let read = |path: String| std::fs::read_to_string(&path).expect("example exists");
-    let creature =
-        Creature::from_toml(&read(format!("{dir}/creatures/{name}.toml"))).expect("valid");
-    let program = Program::from_json(&read(format!("{dir}/programs/{name}.json"))).expect("valid");
-    (creature, program)
-}
+mod common;
+use common::example;
 
 /// One particle and gravity pointing up at 1 m/s²: it rises `½·t²` and never touches the floor.
 #[test]

@@ -5,14 +5,8 @@ use sinew_core::{
     steps_for_seconds,
 };
 
-fn example(name: &str) -> (Creature, Program) {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
-    let read = |path: String| std::fs::read_to_string(&path).expect("example exists");
-    let creature =
-        Creature::from_toml(&read(format!("{dir}/creatures/{name}.toml"))).expect("valid");
-    let program = Program::from_json(&read(format!("{dir}/programs/{name}.json"))).expect("valid");
-    (creature, program)
-}
+mod common;
+use common::example;
 
 /// The tail hopper, and a walk evolved for it with the whole playback scored
 /// (`sinew evolve tests/creatures/tail_hopper.toml --steady off`, seed 1):
