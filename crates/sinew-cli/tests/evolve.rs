@@ -438,8 +438,6 @@ fn the_paper_preset_is_stored_shown_overridden_and_resumed_bit_identically() {
             "keep",
             "--steady",
             "off",
-            "--crossover-kind",
-            "one-point",
         ],
     );
     assert_eq!(essence(&by_hand), essence(&paper));

@@ -116,7 +116,6 @@ impl Preset {
                     elitism: Some(0),
                     selection: Some("roulette".to_owned()),
                     crossover: Some(0.9),
-                    crossover_kind: Some("one-point".to_owned()),
                     clones: Some("keep".to_owned()),
                     ..SettingsOptions::default()
                 }
@@ -470,7 +469,6 @@ mod tests {
         s.ga.elitism = 0;
         s.ga.selection = SelectionKind::Roulette;
         s.ga.crossover_rate = 0.9;
-        s.ga.crossover_kind = Some(sinew_ga::CrossoverKind::OnePoint);
         s.ga.clones = Some(ClonePolicy::Keep);
         s
     }

@@ -412,8 +412,6 @@ impl EvolveSettings {
             .or(Some(sinew_ga::DEFAULT_CONDITIONAL_RATIO));
         // Likewise: a run stored without `clones` keeps its clones.
         ga.clones = ga.clones.or(Some(sinew_ga::ClonePolicy::Mutate));
-        // And one stored without `crossover_kind` crosses at one point each.
-        ga.crossover_kind = ga.crossover_kind.or(Some(sinew_ga::CrossoverKind::Aligned));
         Self {
             ga,
             preset: Some(self.preset.unwrap_or_default()),

@@ -239,22 +239,32 @@ fn random_search_best(text: &str, settings: &EvolveSettings, n: usize) -> f64 {
 fn the_ga_beats_random_search_at_equal_evaluations() {
     // The default budget: the steady walk's landscape is flat for short
     // runs (most random programs keep no pace), so a smaller one proves little.
+    // Judged by the median over seeds 1 to 3, as docs/evolution.md judges
+    // defaults: one seed is one draw (the biped's seed 2 stays near its start).
     for (name, task) in [("inchworm", TaskKind::Walk), ("biped", TaskKind::Walk)] {
         let text = example(name);
-        let settings = EvolveSettings {
-            task,
-            seed: 7,
-            threads: 2,
-            ..EvolveSettings::default()
+        let (mut ga, mut random) = (Vec::new(), Vec::new());
+        for seed in 1..=3 {
+            let settings = EvolveSettings {
+                task,
+                seed,
+                threads: 2,
+                ..EvolveSettings::default()
+            };
+            let (_dir, mut store) = store();
+            let run = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
+            assert_eq!(run.evaluations, 3000);
+            ga.push(run.best_fitness);
+            random.push(random_search_best(&text, &settings, 3000));
+        }
+        let median = |v: &mut Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v[1]
         };
-        let (_dir, mut store) = store();
-        let ga = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
-        assert_eq!(ga.evaluations, 3000);
-        let random = random_search_best(&text, &settings, 3000);
+        let (ga, random) = (median(&mut ga), median(&mut random));
         assert!(
-            ga.best_fitness > random,
-            "{name}: GA best {} should beat random search best {random} at 3000 evaluations",
-            ga.best_fitness
+            ga > random,
+            "{name}: the GA's median best {ga} should beat random search's {random} at 3000 evaluations"
         );
     }
 }

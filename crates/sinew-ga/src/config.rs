@@ -273,8 +273,7 @@ pub struct GaConfig {
     /// Which crossover crosses a pair: [`CrossoverKind::OnePoint`] (each
     /// parent cut at its own point, the paper's) or [`CrossoverKind::Aligned`]
     /// (the same index in both, so the tails keep their timing). `None` (the
-    /// default here, and in runs stored before this setting) means
-    /// one-point; sinew fills in aligned for a new run.
+    /// default) means one-point.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub crossover_kind: Option<CrossoverKind>,
 }
