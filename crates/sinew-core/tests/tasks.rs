@@ -228,9 +228,19 @@ fn a_jump_pays_for_its_effort_and_a_climb_can_be_gated() {
 #[test]
 fn each_task_says_what_its_fitness_measures_and_how_long_it_plays() {
     let says = |kind: TaskKind| kind.build(None).fitness_description();
-    assert!(says(TaskKind::Walk).starts_with("horizontal displacement of the centre of mass, m"));
+    // By default walk and climb score the steady gait; without it, the whole playback.
+    let whole = |kind: TaskKind| {
+        let scoring = Scoring {
+            steady: false,
+            ..kind.default_scoring()
+        };
+        kind.build_with(None, scoring).fitness_description()
+    };
+    assert!(says(TaskKind::Walk).starts_with("distance the gait the body settles into covers"));
+    assert!(whole(TaskKind::Walk).starts_with("horizontal displacement of the centre of mass, m"));
     assert!(says(TaskKind::Jump).starts_with("peak height gain of the centre of mass"));
-    assert!(says(TaskKind::Climb).starts_with("height gain of the centre of mass at the end"));
+    assert!(says(TaskKind::Climb).starts_with("height the climb the body settles into gains"));
+    assert!(whole(TaskKind::Climb).starts_with("height gain of the centre of mass at the end"));
     assert_eq!(TaskKind::Walk.default_seconds(), 5.0);
     assert_eq!(TaskKind::Jump.default_seconds(), 3.0);
     assert_eq!(TaskKind::Climb.default_seconds(), 5.0);
