@@ -85,7 +85,7 @@ fn run_detail_and_history() {
     assert!(
         detail["fitness_description"]
             .as_str()
-            .is_some_and(|s| s.contains("displacement"))
+            .is_some_and(|s| s.contains("the gait the body settles into"))
     );
 
     let history = get(addr, "/api/runs/1/history").json();
