@@ -202,7 +202,11 @@ def evolve(
     evaluator.begin(evo.creature_toml, evo.settings_json)
     try:
         while not evo.done:
-            fitness = evaluator.evaluate([p.opcodes for p in evo.ask()])
+            # As `sinew evolve`: a program scored the generation before is not played again.
+            known = evo.known
+            todo = [p.opcodes for p, k in zip(evo.ask(), known) if k is None]
+            scored = iter(evaluator.evaluate(todo) if todo else [])
+            fitness = [k if k is not None else next(scored) for k in known]
             stats = evo.tell(fitness)
             if on_generation is not None:
                 on_generation(evo, stats, evaluator)

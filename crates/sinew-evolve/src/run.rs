@@ -431,6 +431,19 @@ impl<S: BorrowMut<Store>> Driver<S> {
         self.evolution.evaluations()
     }
 
+    /// The fitness already known of each program [`Driver::ask`] gives, in
+    /// the same order: `Some` for a program the generation before scored
+    /// (an elite, or a copy left unchanged), `None` for one to evaluate.
+    /// `sinew evolve` evaluates only the `None`s; a caller of
+    /// [`Driver::tell`] may pass the known values back for the others.
+    /// Those are not counted as evaluations.
+    #[must_use]
+    pub fn known_fitness(&self) -> Vec<Option<f64>> {
+        (0..self.evolution.population().len())
+            .map(|i| self.evolution.known_fitness(i))
+            .collect()
+    }
+
     /// `true` once the last generation has been told (generation limit or target fitness).
     #[must_use]
     pub fn is_finished(&self) -> bool {
@@ -651,13 +664,37 @@ fn drive(
     observer.started(driver.run_id(), driver.generation(), driver.evaluations());
     while !driver.is_finished() {
         let programs = driver.ask()?.to_vec();
-        let fitness = match evaluator.evaluate(driver.grounds(), driver.task(), &programs) {
+        let known = driver.known_fitness();
+        // Only the programs not scored before are played; the evaluator
+        // sees them in their order in the generation.
+        let to_score: Vec<Vec<u32>> = programs
+            .iter()
+            .zip(&known)
+            .filter(|(_, k)| k.is_none())
+            .map(|(p, _)| p.clone())
+            .collect();
+        let scored = match evaluator.evaluate(driver.grounds(), driver.task(), &to_score) {
             Ok(f) => f,
             Err(e) => {
                 driver.interrupt()?;
                 return Err(e);
             }
         };
+        if scored.len() != to_score.len() {
+            driver.interrupt()?;
+            return Err(EvolveError::Evaluator(format!(
+                "the evaluator returned {} fitness values for the {} programs of generation {}; \
+                 it must return one per program, in order",
+                scored.len(),
+                to_score.len(),
+                driver.generation()
+            )));
+        }
+        let mut scored = scored.into_iter();
+        let fitness: Vec<f64> = known
+            .iter()
+            .map(|k| k.or_else(|| scored.next()).unwrap_or(f64::NAN))
+            .collect();
         let told = driver.tell(&fitness)?;
         observer.generation(&GenerationReport {
             run_id: driver.run_id(),

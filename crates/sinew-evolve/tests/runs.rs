@@ -82,7 +82,77 @@ fn results_do_not_depend_on_the_thread_count() {
         assert_eq!(strip(&o.history), strip(&outcomes[0].history));
     }
     assert_eq!(outcomes[0].generations, 6);
-    assert_eq!(outcomes[0].evaluations, 6 * 16);
+    for o in &outcomes {
+        assert_eq!(o.evaluations, outcomes[0].evaluations);
+    }
+    // The elites (2) are not scored again in generations 1 to 5.
+    assert!(outcomes[0].evaluations <= 6 * 16 - 5 * 2);
+}
+
+/// Counts the programs it is given, and scores them on this machine.
+struct Counting {
+    local: sinew_evolve::LocalEvaluator,
+    programs: u64,
+}
+impl sinew_evolve::PopulationEvaluator for Counting {
+    fn evaluate(
+        &mut self,
+        grounds: &sinew_evolve::Grounds,
+        task: &dyn sinew_core::Task,
+        programs: &[Vec<u32>],
+    ) -> Result<Vec<f64>, EvolveError> {
+        self.programs += programs.len() as u64;
+        self.local.evaluate(grounds, task, programs)
+    }
+}
+
+/// A program scored in one generation and carried into the next (an
+/// elite) is not played again, and the run is the one a caller gets who
+/// plays every program of every generation through ask and tell.
+#[test]
+fn a_program_already_scored_is_not_played_again() {
+    let text = example("inchworm");
+    let settings = small_settings(2);
+    let mut counting = Counting {
+        local: sinew_evolve::LocalEvaluator::new(2).expect("threads"),
+        programs: 0,
+    };
+    let (_dir, mut first) = store();
+    let skipped = sinew_evolve::start_with(&mut first, &text, &settings, &mut Quiet, &mut counting)
+        .expect("runs");
+    assert_eq!(counting.programs, skipped.evaluations);
+    assert!(skipped.evaluations < 6 * 16);
+
+    let (_dir2, mut store2) = store();
+    let mut driver = sinew_evolve::Driver::start(&mut store2, &text, &settings).expect("starts");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .expect("pool");
+    while !driver.is_finished() {
+        let programs = driver.ask().expect("asks").to_vec();
+        let known = driver.known_fitness();
+        let fitness = driver.grounds().evaluate(&pool, driver.task(), &programs);
+        for (k, f) in known.iter().zip(&fitness) {
+            if let Some(k) = k {
+                assert_eq!(
+                    k.to_bits(),
+                    f.to_bits(),
+                    "a known fitness is the program's own"
+                );
+            }
+        }
+        driver.tell(&fitness).expect("tells");
+    }
+    let every = driver.outcome().expect("outcome");
+    assert_eq!(every.evaluations, skipped.evaluations);
+    assert_eq!(every.best_program, skipped.best_program);
+    for (a, b) in every.history.iter().zip(&skipped.history) {
+        assert_eq!(
+            (a.best.to_bits(), a.mean.to_bits(), a.evaluations),
+            (b.best.to_bits(), b.mean.to_bits(), b.evaluations)
+        );
+    }
 }
 
 #[test]
@@ -253,9 +323,13 @@ fn the_ga_beats_random_search_at_equal_evaluations() {
             };
             let (_dir, mut store) = store();
             let run = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
-            assert_eq!(run.evaluations, 3000);
             ga.push(run.best_fitness);
-            random.push(random_search_best(&text, &settings, 3000));
+            // As many random programs as the run scored.
+            random.push(random_search_best(
+                &text,
+                &settings,
+                usize::try_from(run.evaluations).expect("fits"),
+            ));
         }
         let median = |v: &mut Vec<f64>| {
             v.sort_by(f64::total_cmp);
@@ -264,7 +338,7 @@ fn the_ga_beats_random_search_at_equal_evaluations() {
         let (ga, random) = (median(&mut ga), median(&mut random));
         assert!(
             ga > random,
-            "{name}: the GA's median best {ga} should beat random search's {random} at 3000 evaluations"
+            "{name}: the GA's median best {ga} should beat random search's {random} at equal evaluations"
         );
     }
 }
@@ -379,7 +453,11 @@ fn a_larger_first_generation_is_evaluated_stored_and_resumed() {
     let (_dir, mut store) = store();
     let whole = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
     let evaluations: Vec<u64> = whole.history.iter().map(|g| g.evaluations).collect();
-    assert_eq!(evaluations, vec![40, 56, 72, 88, 104, 120]);
+    assert_eq!(evaluations[0], 40);
+    for pair in evaluations.windows(2) {
+        // 16 programs, of which the 2 elites are already scored.
+        assert!((1..=14).contains(&(pair[1] - pair[0])), "{evaluations:?}");
+    }
     let stored: EvolveSettings =
         serde_json::from_str(&store.run(whole.run_id).expect("stored").settings_json)
             .expect("stored settings read");

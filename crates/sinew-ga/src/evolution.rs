@@ -28,6 +28,13 @@ pub struct Checkpoint<G> {
     pub evaluations: u64,
     /// `true` once the termination condition was met.
     pub finished: bool,
+    /// The fitness already known of each individual of `population`, in
+    /// order: `Some` for a program the last generation scored (elites and
+    /// unchanged copies), `None` for one not yet scored. Empty (the default,
+    /// and what a checkpoint written before this field reads as) means none
+    /// is known.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub known: Vec<Option<f64>>,
 }
 
 /// A running genetic algorithm: configuration, gene sampler, generator and
@@ -43,6 +50,8 @@ pub struct Evolution<G, S> {
     sampler: S,
     rng: SinewRng,
     population: Population<G>,
+    // One entry per individual of `population`, or empty when none is known.
+    known: Vec<Option<f64>>,
     evaluations: u64,
     finished: bool,
 }
@@ -65,6 +74,7 @@ where
             sampler,
             rng,
             population: Population::new(individuals, 0),
+            known: Vec::new(),
             evaluations: 0,
             finished: false,
         })
@@ -95,11 +105,18 @@ where
                 actual: checkpoint.population.len(),
             });
         }
+        if !checkpoint.known.is_empty() && checkpoint.known.len() != expected {
+            return Err(GaError::PopulationSizeMismatch {
+                expected,
+                actual: checkpoint.known.len(),
+            });
+        }
         Ok(Self {
             config,
             sampler,
             rng: SinewRng::from_state(&checkpoint.rng),
             population: checkpoint.population,
+            known: checkpoint.known,
             evaluations: checkpoint.evaluations,
             finished: checkpoint.finished,
         })
@@ -113,6 +130,7 @@ where
             rng: self.rng.state(),
             evaluations: self.evaluations,
             finished: self.finished,
+            known: self.known.clone(),
         }
     }
 
@@ -129,7 +147,19 @@ where
         &self.population
     }
 
-    /// Cumulative fitness evaluations so far.
+    /// The fitness already known of individual `index` of the current
+    /// population: `Some` when the generation before scored the very same
+    /// program (an elite, or a copy left unchanged by crossover and
+    /// mutation), `None` when it must be evaluated. Fitness is a pure
+    /// function of the program, so a caller need not evaluate a known one
+    /// again; [`Evolution::step`] does not count it as an evaluation.
+    #[must_use]
+    pub fn known_fitness(&self, index: usize) -> Option<f64> {
+        self.known.get(index).copied().flatten()
+    }
+
+    /// Cumulative fitness evaluations so far: programs scored, not counting
+    /// those whose fitness was already known ([`Evolution::known_fitness`]).
     #[must_use]
     pub fn evaluations(&self) -> u64 {
         self.evaluations
@@ -142,7 +172,8 @@ where
     }
 
     /// Evaluates the current generation with `evaluate` (one fitness per
-    /// individual, in order), returns its statistics, and breeds the next
+    /// individual, in order; see [`Evolution::known_fitness`] for those it
+    /// need not compute again), returns its statistics, and breeds the next
     /// generation (from the best `population_size` of a larger generation 0)
     /// unless the termination condition is met (then
     /// [`Evolution::is_finished`] becomes `true` and the population is kept).
@@ -162,7 +193,14 @@ where
         }
         let individuals = &self.population.individuals;
         let fitness = evaluate(individuals);
-        let evaluations = self.evaluations.saturating_add(individuals.len() as u64);
+        let scored = individuals.len()
+            - self
+                .known
+                .iter()
+                .filter(|k| k.is_some())
+                .count()
+                .min(individuals.len());
+        let evaluations = self.evaluations.saturating_add(scored as u64);
         let generation = self.population.generation;
         let mut stats = GenerationStats::compute(generation, individuals, &fitness, evaluations)?;
         stats.diversity = individuals
@@ -201,6 +239,7 @@ where
                     &self.sampler,
                     &mut self.rng,
                 )?;
+                self.known = known_fitness(individuals, &fitness, &next);
                 self.population = Population::new(next, number);
             }
             _ => self.finished = true,
@@ -208,6 +247,19 @@ where
         self.evaluations = evaluations;
         Ok(stats)
     }
+}
+
+/// The fitness of each of `next` that is a program of `evaluated` (the
+/// first such, in order), with a finite fitness; a lookup, never an
+/// iteration over the map, so the result depends on nothing but the inputs.
+fn known_fitness<G: Ord>(evaluated: &[G], fitness: &[f64], next: &[G]) -> Vec<Option<f64>> {
+    let mut scored = std::collections::BTreeMap::new();
+    for (g, &f) in evaluated.iter().zip(fitness) {
+        if f.is_finite() {
+            scored.entry(g).or_insert(f);
+        }
+    }
+    next.iter().map(|g| scored.get(g).copied()).collect()
 }
 
 #[cfg(test)]
@@ -254,6 +306,7 @@ mod tests {
             rng: SinewRng::from_seed(1).state(),
             evaluations: 0,
             finished: false,
+            known: Vec::new(),
         };
         let config = GaConfig {
             population_size: 4,
@@ -312,7 +365,7 @@ mod tests {
     }
 
     #[test]
-    fn runs_max_generations_plus_one_evaluations() {
+    fn runs_max_generations_plus_one_generations() {
         let mut evo = Evolution::new(config(), sampler(), SinewRng::from_seed(1)).unwrap();
         let mut generations = Vec::new();
         while !evo.is_finished() {
@@ -320,8 +373,63 @@ mod tests {
             generations.push(stats.generation);
         }
         assert_eq!(generations, vec![0, 1, 2, 3, 4, 5]);
-        assert_eq!(evo.evaluations(), 72);
         assert_eq!(evo.step(sevens), Err(GaError::Finished));
+    }
+
+    #[test]
+    fn a_program_scored_the_generation_before_is_known_and_not_counted() {
+        let mut evo = Evolution::new(config(), sampler(), SinewRng::from_seed(1)).unwrap();
+        let (mut known_total, mut counted) = (0_u64, 0_u64);
+        while !evo.is_finished() {
+            let known: Vec<Option<f64>> = (0..evo.population().len())
+                .map(|i| evo.known_fitness(i))
+                .collect();
+            if evo.population().generation == 0 {
+                assert!(known.iter().all(Option::is_none), "nothing known at first");
+            } else {
+                // At least the elites were scored the generation before.
+                let elites = known.iter().filter(|k| k.is_some()).count();
+                assert!(elites >= config().elitism, "{elites} known");
+            }
+            let before = evo.evaluations();
+            let truth = sevens(&evo.population().individuals);
+            for (k, t) in known.iter().zip(&truth) {
+                if let Some(k) = k {
+                    assert_eq!(k.to_bits(), t.to_bits(), "a known fitness is the program's");
+                }
+            }
+            evo.step(sevens).unwrap();
+            let new = known.iter().filter(|k| k.is_none()).count() as u64;
+            assert_eq!(evo.evaluations() - before, new);
+            known_total += known.iter().filter(|k| k.is_some()).count() as u64;
+            counted += new;
+        }
+        assert_eq!(evo.evaluations(), counted);
+        assert_eq!(counted + known_total, 72, "six generations of 12");
+        // The known values survive a checkpoint.
+        let mut evo = Evolution::new(config(), sampler(), SinewRng::from_seed(1)).unwrap();
+        evo.step(sevens).unwrap();
+        let resumed = Evolution::resume(config(), sampler(), evo.checkpoint()).unwrap();
+        for i in 0..12 {
+            assert_eq!(
+                resumed.known_fitness(i).map(f64::to_bits),
+                evo.known_fitness(i).map(f64::to_bits)
+            );
+        }
+        // A checkpoint whose list does not match its population is refused.
+        let mut bad = evo.checkpoint();
+        bad.known.pop();
+        assert!(Evolution::resume(config(), sampler(), bad).is_err());
+    }
+
+    #[test]
+    fn an_unstable_program_is_never_known() {
+        let evaluated = vec![vec![1_u32], vec![2]];
+        let next = vec![vec![2_u32], vec![1], vec![3]];
+        assert_eq!(
+            known_fitness(&evaluated, &[f64::NAN, 0.5], &next),
+            vec![Some(0.5), None, None]
+        );
     }
 
     #[test]
@@ -403,10 +511,12 @@ mod tests {
         let mut resumed = Evolution::resume(cfg.clone(), sampler(), again.checkpoint()).unwrap();
         assert_eq!(again.step(sevens).unwrap(), resumed.step(sevens).unwrap());
         assert_eq!(again.population(), resumed.population());
+        let mut known = 0;
         while !evo.is_finished() {
+            known += (0..12).filter(|&i| evo.known_fitness(i).is_some()).count() as u64;
             evo.step(sevens).unwrap();
         }
-        assert_eq!(evo.evaluations(), 40 + 5 * 12);
+        assert_eq!(evo.evaluations(), 40 + 5 * 12 - known);
         let mut wrong =
             Evolution::<Vec<u32>, _>::new(cfg.clone(), sampler(), SinewRng::from_seed(5))
                 .unwrap()

@@ -146,8 +146,12 @@ fn ga_beats_random_sampling_at_equal_evaluations() {
                 .expect("steps");
             ga_best = ga_best.max(stats.best);
         }
+        // Programs carried over unchanged (the elites at least) are not scored again.
         let evaluations = evo.evaluations();
-        assert_eq!(evaluations, 41 * 50);
+        assert!(
+            evaluations < 41 * 50 && evaluations > 41 * 50 - 40 * config.population_size as u64 / 2,
+            "{evaluations} evaluations"
+        );
 
         let mut rng = SinewRng::from_seed(seed + 1000);
         let random_best = (0..evaluations)

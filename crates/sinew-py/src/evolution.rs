@@ -172,12 +172,27 @@ impl PyEvolution {
             if this.lock()?.is_finished() {
                 break;
             }
-            let programs: Vec<Vec<u32>> = {
+            let (programs, known): (Vec<Vec<u32>>, Vec<Option<f64>>) = {
                 let mut driver = this.lock()?;
-                driver.ask().map_err(evolve_error)?.to_vec()
+                let programs = driver.ask().map_err(evolve_error)?.to_vec();
+                (programs, driver.known_fitness())
             };
+            // As `sinew evolve`: a program scored the generation before is not played again.
+            let to_score: Vec<Vec<u32>> = programs
+                .into_iter()
+                .zip(&known)
+                .filter(|(_, k)| k.is_none())
+                .map(|(p, _)| p)
+                .collect();
             let threads = this.lock()?.settings().threads;
-            let fitness = this.evaluator.evaluate_lists(py, programs, threads)?;
+            let mut scored = this
+                .evaluator
+                .evaluate_lists(py, to_score, threads)?
+                .into_iter();
+            let fitness: Vec<f64> = known
+                .iter()
+                .map(|k| k.or_else(|| scored.next()).unwrap_or(f64::NAN))
+                .collect();
             let mut guard = this.lock()?;
             let driver: &mut Driver<Store> = &mut guard;
             py.detach(|| driver.tell(&fitness)).map_err(evolve_error)?;
@@ -205,7 +220,19 @@ impl PyEvolution {
         Ok(self.lock()?.generation())
     }
 
-    /// Fitness evaluations so far.
+    /// The fitness already known of each program `ask()` gives, in order:
+    /// a float for a program the generation before scored (an elite, or a
+    /// copy left unchanged), `None` for one to evaluate. Fitness is a pure
+    /// function of the program, so you may pass these values back to
+    /// `tell` instead of evaluating those programs again; they are not
+    /// counted in `evaluations`.
+    #[getter]
+    fn known(&self) -> PyResult<Vec<Option<f64>>> {
+        Ok(self.lock()?.known_fitness())
+    }
+
+    /// Fitness evaluations so far: programs scored, not counting those
+    /// whose fitness was already `known`.
     #[getter]
     fn evaluations(&self) -> PyResult<u64> {
         Ok(self.lock()?.evaluations())
