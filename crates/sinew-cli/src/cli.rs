@@ -310,7 +310,8 @@ pub struct SettingsArgs {
     /// What to evolve for: walk (looped, fitness = distance, m), jump (played once, fitness = peak height gain, m) or climb (looped, fitness = final height gain, m).
     #[arg(long, value_parser = ["walk", "jump", "climb"])]
     pub task: Option<String>,
-    /// Programs per generation (>= 2). Default 60.
+    /// Programs per generation, over all islands (>= 2). Default 240 (four
+    /// islands of 60).
     #[arg(long, short = 'n')]
     pub population: Option<usize>,
     /// Generations to evaluate, counting the random first one (>= 1). Default 50.
@@ -351,13 +352,14 @@ pub struct SettingsArgs {
     /// Islands: split each generation into N populations bred apart, each
     /// island's best moving to the next every 10 generations, so one run
     /// keeps several families of gaits alive. The population is split among
-    /// them. Default 1.
+    /// them. Default: one island per 60 programs (4 at the default
+    /// population); 1 is one population, the paper's.
     #[arg(long, value_name = "N")]
     pub islands: Option<usize>,
     /// Crossover: `one-point` cuts each parent at its own point (the
     /// paper's), `aligned` cuts both at the same op-code, so the op-codes
     /// after the cut play at the same time in the child as in its parent.
-    /// Default one-point.
+    /// Default aligned.
     #[arg(long, value_name = "one-point|aligned")]
     pub crossover_kind: Option<String>,
     /// Evaluate every program on this ground (repeat for several): a

@@ -324,6 +324,7 @@ fn bad_settings_are_refused_before_any_work() {
     expect_refusal(&["--selection", "lottery"], "lottery");
     expect_refusal(&["--clones", "sometimes"], "sometimes");
     expect_refusal(&["--elitism", "60"], "elitism");
+    expect_refusal(&["--elitism", "240"], "elitism");
     expect_refusal(&["--seconds", "0"], "seconds");
     expect_refusal(&["--max-tilt", "sideways"], "--max-tilt");
     expect_refusal(&["--max-tilt", "-5"], "max_tilt");
@@ -438,6 +439,10 @@ fn the_paper_preset_is_stored_shown_overridden_and_resumed_bit_identically() {
             "keep",
             "--steady",
             "off",
+            "--islands",
+            "1",
+            "--crossover-kind",
+            "one-point",
         ],
     );
     assert_eq!(essence(&by_hand), essence(&paper));

@@ -70,10 +70,13 @@ pub struct SettingsOptions {
     pub selection: Option<String>,
     /// Best programs copied unchanged into the next generation, `< population`.
     pub elitism: Option<usize>,
-    /// Islands bred apart, `>= 1` (`ga.islands`). Default 1.
+    /// Islands bred apart, `>= 1` (`ga.islands`). Default: one per 60
+    /// programs of the population, at least 1 (4 at the default 240;
+    /// `sinew_ga::GaConfig::default_islands`).
     pub islands: Option<usize>,
-    /// Which crossover: `one-point` (the paper's, the default) or `aligned`
-    /// (both parents cut at the same index) (`ga.crossover_kind`).
+    /// Which crossover: `aligned` (both parents cut at the same index, the
+    /// default) or `one-point` (each cut at its own point, the paper's)
+    /// (`ga.crossover_kind`).
     pub crossover_kind: Option<String>,
     /// With several terrains: `mean` or `min` of their fitness.
     pub terrain_score: Option<String>,
@@ -96,8 +99,10 @@ impl Preset {
     /// (4); `elitism = 0` (7); `selection = roulette` (14, with the default
     /// linear scaling: the paper says nothing of scaling, and GALib, which
     /// it used, scales linearly by default); `crossover = 0.9` and `clones =
-    /// keep` (15). What the paper leaves open (population, generations,
-    /// evaluation time, mutation rates) keeps sinew's defaults.
+    /// keep` (15); one population (`islands = 1`) crossed at one point each
+    /// (`crossover_kind = one-point`) (16). What the paper leaves open
+    /// (population, generations, evaluation time, mutation rates) keeps
+    /// sinew's defaults.
     #[must_use]
     pub fn options(self, task: TaskKind) -> SettingsOptions {
         match self {
@@ -117,6 +122,8 @@ impl Preset {
                     selection: Some("roulette".to_owned()),
                     crossover: Some(0.9),
                     clones: Some("keep".to_owned()),
+                    islands: Some(1),
+                    crossover_kind: Some("one-point".to_owned()),
                     ..SettingsOptions::default()
                 }
             }
@@ -470,6 +477,8 @@ mod tests {
         s.ga.selection = SelectionKind::Roulette;
         s.ga.crossover_rate = 0.9;
         s.ga.clones = Some(ClonePolicy::Keep);
+        s.ga.islands = Some(1);
+        s.ga.crossover_kind = Some(sinew_ga::CrossoverKind::OnePoint);
         s
     }
 

@@ -410,8 +410,12 @@ impl EvolveSettings {
         ga.conditional_ratio = ga
             .conditional_ratio
             .or(Some(sinew_ga::DEFAULT_CONDITIONAL_RATIO));
-        // Likewise: a run stored without `clones` keeps its clones.
+        // Likewise: a run stored without `clones` keeps its clones, one
+        // without `islands` breeds one population, and one without
+        // `crossover_kind` cuts each parent at its own point.
         ga.clones = ga.clones.or(Some(sinew_ga::ClonePolicy::Mutate));
+        ga.islands = ga.islands.or(Some(ga.default_islands()));
+        ga.crossover_kind = ga.crossover_kind.or(Some(sinew_ga::DEFAULT_CROSSOVER_KIND));
         Self {
             ga,
             preset: Some(self.preset.unwrap_or_default()),
@@ -510,7 +514,13 @@ impl EvolveSettings {
                 SettingsError::Terrain(format!("terrain `{}` is invalid: {e}", t.name))
             })?;
         }
-        self.resolved_ga().validate()?;
+        let ga = self.resolved_ga();
+        ga.validate()?;
+        if ga.islands.is_none() {
+            // A new run fills in the default islands (`resolved`); check them
+            // here, so that `--elitism` is refused before anything starts.
+            ga.check_islands(ga.default_islands())?;
+        }
         Ok(())
     }
 }

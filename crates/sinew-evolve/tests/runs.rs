@@ -310,10 +310,11 @@ fn the_ga_beats_random_search_at_equal_evaluations() {
     // The default budget: the steady walk's landscape is flat for short
     // runs (most random programs keep no pace), so a smaller one proves little.
     // Judged by the median over seeds 1 to 3, as docs/evolution.md judges
-    // defaults: one seed is one draw (the biped's seed 2 stays near its start).
+    // defaults: one seed is one draw. Random search draws once per body, as
+    // many programs as the longest of the three runs scored.
     for (name, task) in [("inchworm", TaskKind::Walk), ("biped", TaskKind::Walk)] {
         let text = example(name);
-        let (mut ga, mut random) = (Vec::new(), Vec::new());
+        let (mut ga, mut evaluations) = (Vec::new(), 0);
         for seed in 1..=3 {
             let settings = EvolveSettings {
                 task,
@@ -324,21 +325,22 @@ fn the_ga_beats_random_search_at_equal_evaluations() {
             let (_dir, mut store) = store();
             let run = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
             ga.push(run.best_fitness);
-            // As many random programs as the run scored.
-            random.push(random_search_best(
-                &text,
-                &settings,
-                usize::try_from(run.evaluations).expect("fits"),
-            ));
+            evaluations = evaluations.max(run.evaluations);
         }
-        let median = |v: &mut Vec<f64>| {
-            v.sort_by(f64::total_cmp);
-            v[1]
+        let settings = EvolveSettings {
+            task,
+            ..EvolveSettings::default()
         };
-        let (ga, random) = (median(&mut ga), median(&mut random));
+        let random = random_search_best(
+            &text,
+            &settings,
+            usize::try_from(evaluations).expect("fits"),
+        );
+        ga.sort_by(f64::total_cmp);
+        let ga = ga[1];
         assert!(
             ga > random,
-            "{name}: the GA's median best {ga} should beat random search's {random} at equal evaluations"
+            "{name}: the GA's median best {ga} should beat random search's {random} at {evaluations} evaluations"
         );
     }
 }

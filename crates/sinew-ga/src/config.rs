@@ -177,6 +177,20 @@ pub const DEFAULT_INITIAL_LENGTHS: (usize, usize) = (16, 64);
 /// 0.15, measured in `docs/senses.md`.
 pub const DEFAULT_CONDITIONAL_RATIO: f64 = 0.15;
 
+/// The programs per island of sinew's runs: a run that sets no `islands`
+/// breeds its population as `population_size / 60` islands (at least one),
+/// so the default 240 is four islands of 60 ([`GaConfig::default_islands`]).
+/// Chosen on the generated training half: at 12,000 evaluations, four
+/// islands of 60 kept every body's worst seed within 0.7 of its best, one
+/// population of 240 did so on 5 of 8 bodies
+/// (`experiments/2026-12-23-aligned-crossover-and-islands`).
+pub const DEFAULT_ISLAND_SIZE: usize = 60;
+
+/// The crossover sinew's runs use when none is set: aligned cuts, which
+/// keep the timing of both tails. Chosen on the generated training half
+/// under the default islands (`experiments/2026-12-23-default-run`).
+pub const DEFAULT_CROSSOVER_KIND: CrossoverKind = CrossoverKind::Aligned;
+
 /// Every parameter of the genetic algorithm.
 ///
 /// Deserializes with unknown fields refused and missing fields defaulted.
@@ -184,7 +198,8 @@ pub const DEFAULT_CONDITIONAL_RATIO: f64 = 0.15;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GaConfig {
-    /// Individuals per generation, `>= 2` (crossover works on pairs); default 60.
+    /// Individuals per generation, over all islands, `>= 2` (crossover
+    /// works on pairs); default 240.
     pub population_size: usize,
     /// Random programs drawn and evaluated in generation 0,
     /// `>= population_size`; `None` (the default) means `population_size`,
@@ -256,15 +271,18 @@ pub struct GaConfig {
     /// [`DEFAULT_CONDITIONAL_RATIO`] (0.15). Ignored for a blind creature.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub conditional_ratio: Option<f64>,
-    /// When to stop; default after generation 49 (50 generations, 3,000
-    /// evaluations at the default population), no target fitness.
+    /// When to stop; default after generation 49 (50 generations, 12,000
+    /// programs at the default population, of which the elites' are known
+    /// after the first), no target fitness.
     pub termination: Termination,
     /// Islands the generation is split into, bred apart
     /// ([`next_generation_of_islands`](crate::next_generation_of_islands)),
     /// `1..`, each of at least 2 and more than `elitism` programs; `elitism`
     /// is per island. `None` (the default here, and in runs stored before
     /// this setting) means 1, one population; see
-    /// [`resolved_islands`](Self::resolved_islands).
+    /// [`resolved_islands`](Self::resolved_islands). sinew's runs fill in
+    /// [`default_islands`](Self::default_islands) (4 at the default
+    /// population).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub islands: Option<usize>,
     /// With islands: generations between migrations, when each island's best
@@ -273,7 +291,8 @@ pub struct GaConfig {
     /// Which crossover crosses a pair: [`CrossoverKind::OnePoint`] (each
     /// parent cut at its own point, the paper's) or [`CrossoverKind::Aligned`]
     /// (the same index in both, so the tails keep their timing). `None` (the
-    /// default) means one-point.
+    /// default here, and in runs stored before this setting) means
+    /// one-point; sinew's runs fill in [`DEFAULT_CROSSOVER_KIND`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub crossover_kind: Option<CrossoverKind>,
 }
@@ -281,7 +300,7 @@ pub struct GaConfig {
 impl Default for GaConfig {
     fn default() -> Self {
         Self {
-            population_size: 60,
+            population_size: 240,
             first_generation_size: None,
             elitism: 2,
             selection: SelectionKind::Tournament,
@@ -334,16 +353,7 @@ impl GaConfig {
                 population_size: self.population_size,
             });
         }
-        let islands = self.resolved_islands();
-        // The smallest island holds ⌊population / islands⌋ programs.
-        let smallest = self.population_size / islands.max(1);
-        if islands == 0 || smallest < 2 || smallest <= self.elitism {
-            return Err(GaConfigError::out_of_range(
-                "islands",
-                "from 1 to a number that leaves every island at least 2 programs and more than elitism",
-                islands,
-            ));
-        }
+        self.check_islands(self.resolved_islands())?;
         LinearScaling::new(self.linear_scaling_multiplier)?;
         TournamentSelection::new(self.tournament_size)?;
         check_rate("crossover_rate", self.crossover_rate)?;
@@ -380,6 +390,42 @@ impl GaConfig {
     #[must_use]
     pub fn resolved_first_generation_size(&self) -> usize {
         self.first_generation_size.unwrap_or(self.population_size)
+    }
+
+    /// The islands sinew's runs breed when none are set: one per
+    /// [`DEFAULT_ISLAND_SIZE`] (60) programs of `population_size`, at least 1.
+    #[must_use]
+    pub fn default_islands(&self) -> usize {
+        (self.population_size / DEFAULT_ISLAND_SIZE).max(1)
+    }
+
+    /// Checks that `islands` islands leave every island at least 2 programs
+    /// and more than `elitism`.
+    ///
+    /// # Errors
+    ///
+    /// [`GaConfigError::OutOfRange`] for 0 islands or islands of fewer than
+    /// 2 programs, [`GaConfigError::ElitismFillsIsland`] for elites that
+    /// leave an island no child.
+    pub fn check_islands(&self, islands: usize) -> Result<(), GaConfigError> {
+        // The smallest island holds ⌊population / islands⌋ programs.
+        let smallest = self.population_size / islands.max(1);
+        if islands == 0 || smallest < 2 {
+            return Err(GaConfigError::out_of_range(
+                "islands",
+                "from 1 to a number that leaves every island at least 2 programs",
+                islands,
+            ));
+        }
+        if smallest <= self.elitism {
+            return Err(GaConfigError::ElitismFillsIsland {
+                elitism: self.elitism,
+                islands,
+                population_size: self.population_size,
+                smallest,
+            });
+        }
+        Ok(())
     }
 
     /// How many islands breed apart: `islands`, else 1.
@@ -507,7 +553,8 @@ mod tests {
     fn defaults_are_valid_and_match_the_docs() {
         let c = GaConfig::default();
         assert_eq!(c.validate(), Ok(()));
-        assert_eq!(c.population_size, 60);
+        assert_eq!(c.population_size, 240);
+        assert_eq!(c.default_islands(), 4, "four islands of 60");
         assert_eq!(c.elitism, 2);
         assert_eq!(c.selection, SelectionKind::Tournament);
         assert_eq!(c.tournament_size, 3);
@@ -529,6 +576,43 @@ mod tests {
         assert_eq!(c.resolved_max_length(), 256);
         assert_eq!(c.resolved_initial_lengths(), (16, 64));
         assert_eq!(c.termination.max_generations, Some(49));
+    }
+
+    #[test]
+    fn islands_leave_every_island_room_for_a_child() {
+        let c = GaConfig {
+            elitism: 2,
+            ..GaConfig::default()
+        };
+        assert_eq!(c.check_islands(4), Ok(()));
+        assert_eq!(c.check_islands(80), Ok(()), "islands of 3, 2 elites each");
+        assert!(matches!(
+            c.check_islands(120),
+            Err(GaConfigError::ElitismFillsIsland { smallest: 2, .. })
+        ));
+        let err = c.check_islands(121).expect_err("islands of 1");
+        assert_eq!(field_of(&err), "islands");
+        assert_eq!(field_of(&c.check_islands(0).expect_err("none")), "islands");
+        // One island per 60 programs, at least one.
+        for (n, islands) in [(2, 1), (119, 1), (120, 2), (240, 4), (600, 10)] {
+            let c = GaConfig {
+                population_size: n,
+                elitism: 0,
+                ..GaConfig::default()
+            };
+            assert_eq!(c.default_islands(), islands, "population {n}");
+        }
+        let too_many = GaConfig {
+            elitism: 60,
+            ..GaConfig::default()
+        };
+        assert!(
+            too_many
+                .check_islands(4)
+                .expect_err("60 of 60")
+                .to_string()
+                .contains("fewer `islands`")
+        );
     }
 
     #[test]
@@ -560,13 +644,13 @@ mod tests {
     #[test]
     fn first_generation_size_defaults_to_the_population_and_may_not_be_smaller() {
         let mut c = GaConfig::default();
-        assert_eq!(c.resolved_first_generation_size(), 60);
-        c.first_generation_size = Some(60);
+        assert_eq!(c.resolved_first_generation_size(), 240);
+        c.first_generation_size = Some(240);
         assert_eq!(c.validate(), Ok(()));
         c.first_generation_size = Some(600);
         assert_eq!(c.validate(), Ok(()));
         assert_eq!(c.resolved_first_generation_size(), 600);
-        let err = rejected(|c| c.first_generation_size = Some(59));
+        let err = rejected(|c| c.first_generation_size = Some(239));
         assert_eq!(field_of(&err), "first_generation_size");
         assert!(err.to_string().contains(">= population_size"), "{err}");
     }

@@ -29,6 +29,22 @@ pub enum GaConfigError {
         /// The configured population size.
         population_size: usize,
     },
+    /// `elitism` fills an island: every island must breed at least one child.
+    #[error(
+        "`elitism` ({elitism}, per island) must be smaller than every island: {islands} islands \
+         of population_size {population_size}, the smallest of {smallest} programs; lower \
+         `elitism`, set fewer `islands` (1 is one population), or raise `population_size`"
+    )]
+    ElitismFillsIsland {
+        /// The configured number of elites per island.
+        elitism: usize,
+        /// The islands.
+        islands: usize,
+        /// The configured population size, over all islands.
+        population_size: usize,
+        /// The programs of the smallest island.
+        smallest: usize,
+    },
     /// `min_length` is greater than `max_length`.
     #[error("`min_length` ({min_length}) must not exceed `max_length` ({max_length})")]
     LengthBoundsInverted {

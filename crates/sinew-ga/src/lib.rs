@@ -112,8 +112,8 @@ pub use bounds::LengthBounds;
 pub use breed::{initial_population, next_generation, random_genome};
 pub use clones::{CLONE_RATE_FACTOR, ClonePolicy, MAX_CLONE_ROUNDS, mutate_clone};
 pub use config::{
-    DEFAULT_CONDITIONAL_RATIO, DEFAULT_INITIAL_LENGTHS, DEFAULT_MAX_LENGTH, GaConfig, ScalingKind,
-    SelectionKind, Termination,
+    DEFAULT_CONDITIONAL_RATIO, DEFAULT_CROSSOVER_KIND, DEFAULT_INITIAL_LENGTHS,
+    DEFAULT_ISLAND_SIZE, DEFAULT_MAX_LENGTH, GaConfig, ScalingKind, SelectionKind, Termination,
 };
 pub use crossover::{AlignedCrossover, Crossover, CrossoverKind, OnePointCrossover};
 pub use error::{GaConfigError, GaError};
