@@ -94,9 +94,10 @@ where
     let mut next = Vec::with_capacity(size);
     for i in 0..count {
         let range = island_range(i, count, size);
+        // `first_generation_size` is left as it is: breeding never reads
+        // it, and it is at least the whole population, so at least an island.
         let island = GaConfig {
             population_size: range.len(),
-            first_generation_size: None,
             islands: Some(1),
             ..config.clone()
         };
