@@ -298,7 +298,40 @@ fn rest_height(sim: &Simulation, physics_hz: u64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::span_steps;
+    use super::{Closure, span_steps};
+
+    fn closure(shape_error: f64, height_change: f64, posture: Option<f64>) -> Closure {
+        Closure {
+            span_seconds: 1.0,
+            shape_error,
+            height_change,
+            advance: 0.5,
+            rise: 0.0,
+            flight_distance: 0.0,
+            froude: None,
+            posture,
+        }
+    }
+
+    #[test]
+    fn the_closure_pays_by_how_nearly_the_span_repeats() {
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        assert_eq!(closure(0.0, 0.0, None).factor(true), 1.0);
+        // A tenth of the body's size pays half, two tenths a fifth.
+        assert!(close(closure(0.1, 0.0, None).factor(true), 0.5));
+        assert!(close(closure(0.2, 0.0, None).factor(false), 0.2));
+        // The height change adds its size to the error, for a walk only.
+        assert!(close(closure(0.05, -0.05, None).factor(true), 0.5));
+        assert!(close(closure(0.05, 0.05, None).factor(true), 0.5));
+        assert!(close(closure(0.05, -0.05, None).factor(false), 0.8));
+        assert!(close(closure(0.0, 0.3, None).factor(false), 1.0));
+        // Posture: full pay from half the resting height up, less in proportion below.
+        assert_eq!(closure(0.0, 0.0, None).posture_factor(), 1.0);
+        assert_eq!(closure(0.0, 0.0, Some(0.8)).posture_factor(), 1.0);
+        assert_eq!(closure(0.0, 0.0, Some(0.5)).posture_factor(), 1.0);
+        assert!(close(closure(0.0, 0.0, Some(0.25)).posture_factor(), 0.5));
+        assert_eq!(closure(0.0, 0.0, Some(0.0)).posture_factor(), 0.0);
+    }
 
     #[test]
     fn a_span_is_whole_periods_of_whole_steps_lasting_a_second() {

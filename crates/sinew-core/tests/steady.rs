@@ -158,3 +158,34 @@ fn persistence_and_posture_of_a_long_playback_follow_their_definitions() {
     );
     assert!(low <= mean && mean < 1.5, "{low} {mean}");
 }
+
+/// A playback exactly one span long compares its end with the starting pose
+/// itself (a state no step reports), also when the playback is played again.
+#[test]
+fn a_span_from_step_zero_compares_with_the_starting_pose() {
+    let (c, p) = example("quadruped");
+    // 200 op-codes: one period of exactly 1 s, a span of one period.
+    let p = Program::new(p.opcodes.iter().copied().cycle().take(200).collect(), true);
+    let once = play(&c, &p, 1.0);
+    let closure = once.closure.expect("one whole span");
+    assert!((closure.span_seconds - 1.0).abs() < 1e-12, "{closure:?}");
+    assert!(
+        (closure.advance - once.displacement).abs() < 1e-12,
+        "the span's advance {} is the playback's displacement {}",
+        closure.advance,
+        once.displacement
+    );
+    assert!(
+        closure.shape_error > 0.0,
+        "the body moved off its starting pose"
+    );
+    // Played again in the same playback, after another program, the same closure.
+    let mut playback = Playback::new(&c, &p);
+    playback.set_closure_end(Some(steps_for_seconds(1.0, 500)));
+    playback.run_steps(steps_for_seconds(0.5, 500));
+    playback.restart(&Program::new(vec![0, 1, 2], true));
+    playback.run_steps(steps_for_seconds(1.0, 500));
+    playback.restart(&p);
+    playback.run_steps(steps_for_seconds(1.0, 500));
+    assert_eq!(playback.report().closure, Some(closure));
+}
