@@ -189,3 +189,31 @@ fn a_span_from_step_zero_compares_with_the_starting_pose() {
     playback.run_steps(steps_for_seconds(1.0, 500));
     assert_eq!(playback.report().closure, Some(closure));
 }
+
+/// A rod lifted by gravity pointing up keeps its shape but not its speed:
+/// the closure's velocity term alone is the error, and the height change is
+/// measured from the floor wherever the floor is.
+#[test]
+fn a_rod_rising_from_rest_differs_only_in_velocity_and_height() {
+    let c = Creature::from_toml(
+        "name = \"rod\"\n[world]\ngravity = [0.0, 1.0]\nground = -1.0\n\
+         [[particle]]\nname = \"a\"\nposition = [0.0, 0.5]\n\
+         [[particle]]\nname = \"b\"\nposition = [0.3, 0.5]\n[[bone]]\nbetween = [\"a\", \"b\"]\n",
+    )
+    .expect("valid");
+    // 200 op-codes that do nothing (the rod has no muscles): one span of 1 s from step 0.
+    let closure = play(&c, &Program::new(vec![0; 200], true), 1.0)
+        .closure
+        .expect("one whole span");
+    // After 1 s at 1 m/s² it moves 1 m/s faster: over 0.1 s, 0.1 m, over the rod's 0.3 m.
+    assert!(
+        (closure.shape_error - 0.1 / 0.3).abs() < 0.01,
+        "{closure:?}"
+    );
+    // It rose ½·1·1² = 0.5 m above a floor 1 m down.
+    assert!(
+        (closure.height_change - 0.5 / 0.3).abs() < 0.01,
+        "{closure:?}"
+    );
+    assert!((closure.rise - 0.5).abs() < 0.01, "{closure:?}");
+}
