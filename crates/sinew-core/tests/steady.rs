@@ -217,3 +217,56 @@ fn a_rod_rising_from_rest_differs_only_in_velocity_and_height() {
     );
     assert!((closure.rise - 0.5).abs() < 0.01, "{closure:?}");
 }
+
+/// Two particles joined by a spring that contracts and then rests: the
+/// shape alone differs from the start, by a quarter of the length at each
+/// end (the closure's shape term).
+#[test]
+fn a_contracted_spring_at_rest_differs_only_in_shape() {
+    let c = Creature::from_toml(
+        "name = \"pair\"\n\
+         [[particle]]\nname = \"a\"\nposition = [0.0, 0.0]\n\
+         [[particle]]\nname = \"b\"\nposition = [0.4, 0.0]\n\
+         [[spring]]\nname = \"s\"\nbetween = [\"a\", \"b\"]\nstiffness = 300.0\ndamping = 10.0\n",
+    )
+    .expect("valid");
+    // Op-code 0 contracts the spring to half its length; the rest do nothing.
+    let mut opcodes = vec![5; 200];
+    opcodes[0] = 0;
+    let once = play(&c, &Program::new(opcodes, true), 1.0);
+    let closure = once.closure.expect("one whole span");
+    let m = once.motion;
+    assert!(m.muscle_work > 0.0, "the spring worked");
+    // Each end moved 0.1 m towards the middle: an RMS of 0.1 m over the 0.4 m body.
+    assert!((closure.shape_error - 0.25).abs() < 0.03, "{closure:?}");
+}
+
+/// A rod blown sideways through the air from rest: over the span from 1 s
+/// to 2 s it advances `0.15·(2² − 1²)` m, all of it in flight, at the Froude
+/// number of that pace over `|g|·h0`.
+#[test]
+fn a_rod_blown_through_the_air_advances_in_flight_at_its_froude_number() {
+    let c = Creature::from_toml(
+        "name = \"leaf\"\n[world]\ngravity = [0.3, 0.1]\n\
+         [[particle]]\nname = \"a\"\nposition = [0.0, 0.5]\n\
+         [[particle]]\nname = \"b\"\nposition = [0.3, 0.5]\n[[bone]]\nbetween = [\"a\", \"b\"]\n",
+    )
+    .expect("valid");
+    let closure = play(&c, &Program::new(vec![0; 200], true), 2.0)
+        .closure
+        .expect("one span of 1 s, from 1 s to 2 s");
+    assert!((closure.span_seconds - 1.0).abs() < 1e-12);
+    assert!((closure.advance - 0.45).abs() < 0.005, "{closure:?}");
+    assert!(
+        (closure.flight_distance - closure.advance).abs() < 1e-9,
+        "{closure:?}"
+    );
+    let g_h0 = (0.3_f64 * 0.3 + 0.1 * 0.1).sqrt() * 0.5;
+    let froude = closure
+        .froude
+        .expect("gravity, and the rod starts above the floor");
+    assert!(
+        (froude - closure.advance * closure.advance / g_h0).abs() < 1e-9,
+        "{froude}"
+    );
+}
