@@ -444,6 +444,42 @@ impl<S: BorrowMut<Store>> Driver<S> {
             .collect()
     }
 
+    /// The programs [`Driver::ask`] gives whose fitness is not known
+    /// ([`Driver::known_fitness`] is `None`), in order: what an evaluator
+    /// must score. Give their fitness to [`Driver::with_known`].
+    #[must_use]
+    pub fn unscored(&self) -> Vec<Vec<u32>> {
+        let population = self.evolution.population();
+        (0..population.len())
+            .filter(|&i| self.evolution.known_fitness(i).is_none())
+            .map(|i| population.individuals[i].clone())
+            .collect()
+    }
+
+    /// The fitness of every program of the generation, to [`Driver::tell`]:
+    /// `scored` (one value per program of [`Driver::unscored`], in order)
+    /// with the known values in their places.
+    ///
+    /// # Errors
+    /// [`EvolveError::Evaluator`] if `scored` has not one value per unscored program.
+    pub fn with_known(&self, scored: Vec<f64>) -> Result<Vec<f64>, EvolveError> {
+        let known = self.known_fitness();
+        let wanted = known.iter().filter(|k| k.is_none()).count();
+        if scored.len() != wanted {
+            return Err(EvolveError::Evaluator(format!(
+                "the evaluator returned {} fitness values for the {wanted} programs of generation {}; \
+                 it must return one per program, in order",
+                scored.len(),
+                self.generation()
+            )));
+        }
+        let mut scored = scored.into_iter();
+        Ok(known
+            .iter()
+            .map(|k| k.or_else(|| scored.next()).unwrap_or(f64::NAN))
+            .collect())
+    }
+
     /// `true` once the last generation has been told (generation limit or target fitness).
     #[must_use]
     pub fn is_finished(&self) -> bool {
@@ -663,16 +699,8 @@ fn drive(
     }
     observer.started(driver.run_id(), driver.generation(), driver.evaluations());
     while !driver.is_finished() {
-        let programs = driver.ask()?.to_vec();
-        let known = driver.known_fitness();
-        // Only the programs not scored before are played; the evaluator
-        // sees them in their order in the generation.
-        let to_score: Vec<Vec<u32>> = programs
-            .iter()
-            .zip(&known)
-            .filter(|(_, k)| k.is_none())
-            .map(|(p, _)| p.clone())
-            .collect();
+        driver.ask()?;
+        let to_score = driver.unscored();
         let scored = match evaluator.evaluate(driver.grounds(), driver.task(), &to_score) {
             Ok(f) => f,
             Err(e) => {
@@ -680,21 +708,13 @@ fn drive(
                 return Err(e);
             }
         };
-        if scored.len() != to_score.len() {
-            driver.interrupt()?;
-            return Err(EvolveError::Evaluator(format!(
-                "the evaluator returned {} fitness values for the {} programs of generation {}; \
-                 it must return one per program, in order",
-                scored.len(),
-                to_score.len(),
-                driver.generation()
-            )));
-        }
-        let mut scored = scored.into_iter();
-        let fitness: Vec<f64> = known
-            .iter()
-            .map(|k| k.or_else(|| scored.next()).unwrap_or(f64::NAN))
-            .collect();
+        let fitness = match driver.with_known(scored) {
+            Ok(f) => f,
+            Err(e) => {
+                driver.interrupt()?;
+                return Err(e);
+            }
+        };
         let told = driver.tell(&fitness)?;
         observer.generation(&GenerationReport {
             run_id: driver.run_id(),

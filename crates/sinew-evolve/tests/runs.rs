@@ -132,6 +132,14 @@ fn a_program_already_scored_is_not_played_again() {
     while !driver.is_finished() {
         let programs = driver.ask().expect("asks").to_vec();
         let known = driver.known_fitness();
+        let unscored = driver.unscored();
+        assert_eq!(unscored.len(), known.iter().filter(|k| k.is_none()).count());
+        // One value short is refused by name, not filled in.
+        let short = vec![0.0; unscored.len() - 1];
+        assert!(matches!(
+            driver.with_known(short),
+            Err(EvolveError::Evaluator(_))
+        ));
         let fitness = driver.grounds().evaluate(&pool, driver.task(), &programs);
         for (k, f) in known.iter().zip(&fitness) {
             if let Some(k) = k {

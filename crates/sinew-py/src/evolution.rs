@@ -172,29 +172,17 @@ impl PyEvolution {
             if this.lock()?.is_finished() {
                 break;
             }
-            let (programs, known): (Vec<Vec<u32>>, Vec<Option<f64>>) = {
-                let mut driver = this.lock()?;
-                let programs = driver.ask().map_err(evolve_error)?.to_vec();
-                (programs, driver.known_fitness())
-            };
             // As `sinew evolve`: a program scored the generation before is not played again.
-            let to_score: Vec<Vec<u32>> = programs
-                .into_iter()
-                .zip(&known)
-                .filter(|(_, k)| k.is_none())
-                .map(|(p, _)| p)
-                .collect();
+            let to_score = {
+                let mut driver = this.lock()?;
+                driver.ask().map_err(evolve_error)?;
+                driver.unscored()
+            };
             let threads = this.lock()?.settings().threads;
-            let mut scored = this
-                .evaluator
-                .evaluate_lists(py, to_score, threads)?
-                .into_iter();
-            let fitness: Vec<f64> = known
-                .iter()
-                .map(|k| k.or_else(|| scored.next()).unwrap_or(f64::NAN))
-                .collect();
+            let scored = this.evaluator.evaluate_lists(py, to_score, threads)?;
             let mut guard = this.lock()?;
             let driver: &mut Driver<Store> = &mut guard;
+            let fitness = driver.with_known(scored).map_err(evolve_error)?;
             py.detach(|| driver.tell(&fitness)).map_err(evolve_error)?;
             drop(guard);
             py.check_signals()?;
