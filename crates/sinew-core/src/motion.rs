@@ -22,8 +22,8 @@ use core::f64::consts::TAU;
 use serde::Serialize;
 
 use crate::creature::Creature;
-use crate::physics::Simulation;
-use crate::vec2::{Vec2, wrap_angle};
+use crate::physics::{Simulation, StepSummary};
+use crate::vec2::wrap_angle;
 
 /// The motion measures of a playback; see `docs/physics.md` for each definition.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -101,8 +101,6 @@ struct Sample {
 /// Running state of the motion measures, allocated once per playback.
 #[derive(Clone, Debug)]
 pub(crate) struct MotionTracker {
-    /// `mᵢ·(xᵢ − c₀)` of the starting pose: the weights of the best-fit rotation.
-    arms: Vec<Vec2>,
     /// Creature weight `m·|g|`, N, and `|g|`, m/s².
     weight: f64,
     gravity: f64,
@@ -151,10 +149,6 @@ impl MotionTracker {
         let springs = creature.springs().len();
         let torsions = creature.torsion_springs().len();
         Self {
-            arms: particles
-                .iter()
-                .map(|p| (p.position - start) * p.mass)
-                .collect(),
             weight,
             gravity: creature.world().gravity.length(),
             start_x: start.x,
@@ -235,11 +229,13 @@ impl MotionTracker {
         self.max_tilt
     }
 
-    /// Takes the measures of the step `sim` has just taken, in which the
-    /// centre of mass moved `advance` m horizontally, to `com`.
-    pub(crate) fn after_step(&mut self, sim: &Simulation, advance: f64, com: Vec2) {
-        self.track_rotation(sim.positions());
-        if !sim.touches_a_surface() {
+    /// Takes the measures of the step `sim` has just taken, whose
+    /// [`StepSummary`] is `summary` and in which the centre of mass moved
+    /// `advance` m horizontally.
+    pub(crate) fn after_step(&mut self, sim: &Simulation, summary: &StepSummary, advance: f64) {
+        let com = summary.com;
+        self.track_rotation(summary.rotation);
+        if !summary.touches {
             self.airborne_steps += 1;
             self.flight_distance += advance;
         }
@@ -304,14 +300,8 @@ impl MotionTracker {
         )
     }
 
-    fn track_rotation(&mut self, positions: &[Vec2]) {
-        // Σ mᵢ rᵢ⁰·xᵢ and Σ mᵢ rᵢ⁰×xᵢ: since Σ mᵢ rᵢ⁰ = 0 these equal the
-        // sums over positions relative to the current centre of mass.
-        let (mut c, mut s) = (0.0, 0.0);
-        for (arm, p) in self.arms.iter().zip(positions) {
-            c += arm.dot(*p);
-            s += arm.cross(*p);
-        }
+    /// Follows the rotation to the pose whose [`rotation_sums`] are `(c, s)`.
+    fn track_rotation(&mut self, (c, s): (f64, f64)) {
         if c < 0.0 && (s < 0.0) != (self.sin_sum < 0.0) {
             // Crossed the negative x axis: past +180° (counter-clockwise) or −180°.
             self.winding += if s < 0.0 { 1 } else { -1 };
@@ -454,7 +444,7 @@ mod tests {
 
     use super::MotionTracker;
     use crate::creature::Creature;
-    use crate::physics::Simulation;
+    use crate::physics::{Simulation, rotation_sums};
     use crate::vec2::Vec2;
 
     /// An L-shaped body of unequal masses (its best-fit angle is well defined).
@@ -493,7 +483,10 @@ mod tests {
             for k in 1..=50 {
                 let f = f64::from(k) / 50.0;
                 let angle = f64::to_radians(degrees) * f;
-                tracker.track_rotation(&turned(&creature, angle, Vec2::new(3.0 * f, 0.2 * f)));
+                tracker.track_rotation(rotation_sums(
+                    sim.rotation_arms(),
+                    &turned(&creature, angle, Vec2::new(3.0 * f, 0.2 * f)),
+                ));
             }
             assert!(
                 (tracker.rotation().to_degrees() - degrees).abs() < 1e-9,
@@ -523,7 +516,7 @@ mod tests {
                     .into_iter()
                     .map(|p| c0 + (p - c0) * scale)
                     .collect();
-                tracker.track_rotation(&posed);
+                tracker.track_rotation(rotation_sums(sim.rotation_arms(), &posed));
             }
             let (max, now) = (
                 tracker.max_tilt().to_degrees(),
@@ -545,10 +538,9 @@ mod tests {
         // One full clockwise turn (a cartwheel to the right) in 200 steps...
         for k in 1..=200 {
             let angle = -2.0 * PI * f64::from(k) / 200.0;
-            tracker.track_rotation(&turned(
-                &creature,
-                angle,
-                Vec2::new(0.01 * f64::from(k), 0.0),
+            tracker.track_rotation(rotation_sums(
+                sim.rotation_arms(),
+                &turned(&creature, angle, Vec2::new(0.01 * f64::from(k), 0.0)),
             ));
         }
         assert!((tracker.rotation() / (2.0 * PI) + 1.0).abs() < 1e-12);
@@ -556,7 +548,10 @@ mod tests {
         // ... then one and a quarter turns back: the largest tilt stays 360°.
         for k in 1..=250 {
             let angle = -2.0 * PI + 2.0 * PI * f64::from(k) / 200.0;
-            tracker.track_rotation(&turned(&creature, angle, Vec2::ZERO));
+            tracker.track_rotation(rotation_sums(
+                sim.rotation_arms(),
+                &turned(&creature, angle, Vec2::ZERO),
+            ));
         }
         assert!((tracker.rotation().to_degrees() - 90.0).abs() < 1e-9);
         assert!((tracker.max_tilt().to_degrees() - 360.0).abs() < 1e-9);

@@ -29,7 +29,7 @@ use core::time::Duration;
 use crate::creature::Creature;
 use crate::motion::{Motion, MotionTracker};
 use crate::opcode::{Decoded, OpcodeTable};
-use crate::physics::{LaneBuffers, Simulation};
+use crate::physics::{LaneBuffers, Simulation, StepSummary};
 use crate::program::Program;
 use crate::steady::{Closure, ClosureWatch};
 use crate::vec2::Vec2;
@@ -278,6 +278,74 @@ impl Playback {
         }
     }
 
+    /// Plays at most [`LANE_WIDTH`](crate::LANE_WIDTH) playbacks of one
+    /// creature side by side for `steps` steps each, or until every one has
+    /// stopped: bit-identical to calling [`Playback::step_together`] `steps`
+    /// times (and so to playing each alone), and faster where it can be.
+    ///
+    /// When every playback is a clone of one (they share the creature's
+    /// model), the body has no claws and no segments, and no program holds
+    /// a conditional op-code, the simulations' state stays in the lanes
+    /// from step to step ([`Simulation::step_resident`]): the motion
+    /// measures read the lanes' own [`StepSummary`], and positions are
+    /// copied out only when something reads them (the start of the loop
+    /// closure's span, a stop, the end). Otherwise it steps them together
+    /// as [`Playback::step_together`] does.
+    pub fn run_together(playbacks: &mut [Playback], buffers: &mut LaneBuffers, steps: u64) {
+        if !Self::can_stay_in_lanes(playbacks) {
+            for _ in 0..steps {
+                if playbacks.iter().all(Playback::is_stopped) {
+                    break;
+                }
+                Self::step_together(playbacks, buffers);
+            }
+            return;
+        }
+        let mut loaded = false;
+        for _ in 0..steps {
+            if playbacks.iter().all(Playback::is_stopped) {
+                break;
+            }
+            for p in playbacks.iter_mut() {
+                if !p.is_stopped() {
+                    p.issue_due();
+                }
+            }
+            let summaries = Simulation::step_resident(playbacks, simulation_of, buffers, loaded);
+            loaded = true;
+            for (lane, (p, summary)) in playbacks.iter_mut().zip(summaries).enumerate() {
+                let Some(summary) = summary else { continue };
+                if p.closure.keeps_at(p.sim.steps()) {
+                    p.sim.take_lane(buffers, lane);
+                }
+                p.after_step_with(&summary);
+                if p.tilted_at.is_some() {
+                    // Stopped by the gate: its last state leaves the lanes now.
+                    p.sim.take_lane(buffers, lane);
+                }
+            }
+        }
+        for (lane, p) in playbacks.iter_mut().enumerate() {
+            if loaded && !p.is_stopped() {
+                p.sim.take_lane(buffers, lane);
+            }
+        }
+    }
+
+    /// `true` when [`Playback::run_together`] may keep these playbacks'
+    /// state in the lanes.
+    fn can_stay_in_lanes(playbacks: &[Playback]) -> bool {
+        let Some(first) = playbacks.first() else {
+            return false;
+        };
+        playbacks.len() <= crate::LANE_WIDTH
+            && first.sim.can_stay_in_lanes()
+            && playbacks.iter().all(|p| {
+                p.sim.shares_model(&first.sim)
+                    && p.opcodes.iter().all(|&o| p.table.condition(o).is_none())
+            })
+    }
+
     /// The paper's op-code accumulator, in integers: after step k it holds
     /// (k·opcode_hz) mod physics_hz, and one op-code is issued each time it
     /// wraps, so exactly ⌊k·opcode_hz/physics_hz⌋ are issued before step k.
@@ -291,14 +359,21 @@ impl Playback {
 
     /// Updates the running measures after the simulation stepped.
     fn after_step(&mut self) {
+        let summary = self.sim.summary();
+        self.after_step_with(&summary);
+    }
+
+    /// [`Playback::after_step`] with the simulation's [`StepSummary`]
+    /// already computed (by the vector lanes, for every lane at once).
+    fn after_step_with(&mut self, summary: &StepSummary) {
         if self.sim.is_unstable() {
             self.unstable_at = Some(self.sim.steps());
             return;
         }
-        let com = self.sim.center_of_mass();
+        let com = summary.com;
         self.max_height = self.max_height.max(com.y - self.start_com.y);
         self.motion
-            .after_step(&self.sim, com.x - self.last_com.x, com);
+            .after_step(&self.sim, summary, com.x - self.last_com.x);
         self.closure
             .after_step(&self.sim, self.motion.flight_distance());
         self.last_com = com;

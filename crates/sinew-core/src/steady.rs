@@ -25,6 +25,8 @@
 //! enough to fit a 5 s playback, long enough that a slow collapse or a
 //! slowing walk moves the state measurably.
 
+use std::sync::{Arc, OnceLock};
+
 use serde::Serialize;
 
 use crate::physics::Simulation;
@@ -121,8 +123,12 @@ pub(crate) struct ClosureWatch {
     /// `mᵢ / M` of each particle.
     weights: Vec<f64>,
     size: f64,
-    /// The height of the centre of mass above the ground at rest, m; computed on first use.
-    rest_height: Option<f64>,
+    /// The height of the centre of mass above the ground at rest, m;
+    /// computed on first use. A function of the creature alone, so every
+    /// clone of a watch shares it: an evaluator's lanes are clones of one
+    /// playback, and find the resting height once between them, not once
+    /// each (it is 2 s of scalar steps).
+    rest_height: Arc<OnceLock<f64>>,
 }
 
 impl ClosureWatch {
@@ -160,7 +166,7 @@ impl ClosureWatch {
             } else {
                 1.0
             },
-            rest_height: None,
+            rest_height: Arc::new(OnceLock::new()),
         }
     }
 
@@ -182,8 +188,9 @@ impl ClosureWatch {
                 .unwrap_or(0),
             None => 0,
         };
-        if self.span_steps > 0 && self.rest_height.is_none() {
-            self.rest_height = Some(rest_height(sim, physics_hz));
+        if self.span_steps > 0 {
+            self.rest_height
+                .get_or_init(|| rest_height(sim, physics_hz));
         }
         self.reset(sim);
     }
@@ -201,11 +208,17 @@ impl ClosureWatch {
     /// Called after each step, with the playback's flight distance so far:
     /// keeps the state at the start of the span.
     pub(crate) fn after_step(&mut self, sim: &Simulation, flight: f64) {
-        let Some(end) = self.end_step else { return };
-        if self.span_steps > 0 && sim.steps() == end - self.span_steps {
+        if self.keeps_at(sim.steps()) {
             self.keep(sim);
             self.flight = flight;
         }
+    }
+
+    /// `true` when [`ClosureWatch::after_step`] keeps the state after step
+    /// `step`: the start of the span, which it reads from the simulation.
+    pub(crate) fn keeps_at(&self, step: u64) -> bool {
+        self.end_step
+            .is_some_and(|end| self.span_steps > 0 && step == end - self.span_steps)
     }
 
     fn keep(&mut self, sim: &Simulation) {
@@ -240,7 +253,7 @@ impl ClosureWatch {
         }
         let per_second = physics_hz as f64;
         let shape_error = (shape.sqrt() + velocity.sqrt() * per_second * VELOCITY_TIME) / self.size;
-        let rest = self.rest_height.unwrap_or(0.0);
+        let rest = self.rest_height.get().copied().unwrap_or(0.0);
         let span_seconds = self.span_steps as f64 / per_second;
         let pace = (com.x - self.com.x) / span_seconds;
         Some(Closure {

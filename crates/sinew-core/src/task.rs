@@ -556,12 +556,7 @@ impl Evaluator {
                 lane.set_closure_end(task.reads_closure().then_some(steps));
                 lane.restart_with(program.as_ref(), task.looped());
             }
-            for _ in 0..steps {
-                if lanes.iter().all(Playback::is_stopped) {
-                    break;
-                }
-                Playback::step_together(lanes, &mut self.buffers);
-            }
+            Playback::run_together(lanes, &mut self.buffers, steps);
             out.extend(lanes.iter().map(|lane| {
                 let report = lane.report();
                 Evaluation {

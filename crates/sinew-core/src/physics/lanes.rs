@@ -42,8 +42,8 @@
 use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
 use super::simulation::{
-    BoneConstraint, EPSILON_LENGTH, JointConstraint, Model, Simulation, joint_correction,
-    torsion_forces,
+    BoneConstraint, EPSILON_LENGTH, JointConstraint, MAX_COORDINATE, MAX_SPEED, Model, Simulation,
+    StepSummary, joint_correction, torsion_forces,
 };
 use crate::vec2::Vec2;
 
@@ -60,7 +60,7 @@ pub const LANE_WIDTH: usize = 8;
 struct LaneF64([f64; LANE_WIDTH]);
 
 /// A per-lane mask: each element all ones (true) or all zeros (false).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct LaneMask([u64; LANE_WIDTH]);
 
 /// All ones for `true`, all zeros for `false`.
@@ -75,6 +75,12 @@ impl LaneF64 {
     #[inline(always)]
     fn splat(v: f64) -> Self {
         Self([v; LANE_WIDTH])
+    }
+
+    /// Per-lane absolute value (the sign bit cleared, like `f64::abs`).
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Self(core::array::from_fn(|i| self.0[i].abs()))
     }
 
     /// Per-lane square root (IEEE-754 correctly rounded, like `f64::sqrt`).
@@ -183,6 +189,17 @@ fn select(mask: LaneMask, if_true: LaneF64, if_false: LaneF64) -> LaneF64 {
     LaneF64(core::array::from_fn(pick))
 }
 
+/// What [`LaneBuffers::summarize`] finds after a step, in every lane.
+#[derive(Clone, Copy, Debug, Default)]
+struct LaneSummary {
+    com_x: LaneF64,
+    com_y: LaneF64,
+    cos_sum: LaneF64,
+    sin_sum: LaneF64,
+    touches: LaneMask,
+    sane: LaneMask,
+}
+
 /// A particle's position and weight (inverse mass this step, 0 while
 /// anchored) in every lane.
 #[derive(Clone, Copy, Debug, Default)]
@@ -231,6 +248,8 @@ pub struct LaneBuffers {
     accel_scale: LaneF64,
     /// Whether any loaded particle is anchored (weight 0) in any lane this step.
     anchored: bool,
+    /// The summary of the last step that asked for one.
+    after: LaneSummary,
 }
 
 impl LaneBuffers {
@@ -311,6 +330,21 @@ impl LaneBuffers {
         };
     }
 
+    /// Copies into `lane` what changes between two steps of a simulation
+    /// whose positions the lanes already hold (see
+    /// [`Simulation::step_resident`]): the natural lengths its muscles have
+    /// moved to, and the first step's start factor.
+    pub(super) fn load_muscles(&mut self, lane: usize, sim: &Simulation, model: &Model) {
+        for (dst, natural) in self.spring_natural.iter_mut().zip(&sim.spring_natural) {
+            dst.0[lane] = *natural;
+        }
+        self.accel_scale.0[lane] = if sim.steps == 0 {
+            0.5 * model.dt2
+        } else {
+            model.dt2
+        };
+    }
+
     /// Fills every lane not in `live` with a copy of lane `from`, so idle
     /// lanes compute harmless numbers (never NaN from stale data) and never
     /// trigger a lane's slow path.
@@ -355,8 +389,14 @@ impl LaneBuffers {
             // sets them afresh before it reads them.
             sim_push[i] = push[i].0[lane];
         }
-        // What each muscle did, for the motion measures (`zip` stops at the
-        // simulation's own muscle counts).
+        self.store_muscles(lane, sim);
+    }
+
+    /// Copies what each of `lane`'s muscles did this step into its
+    /// simulation, for the motion measures: the part of
+    /// [`LaneBuffers::store`] every step needs.
+    pub(super) fn store_muscles(&self, lane: usize, sim: &mut Simulation) {
+        // `zip` stops at the simulation's own muscle counts.
         for (dst, src) in [
             (&mut sim.spring_length, &self.spring_length),
             (&mut sim.spring_force, &self.spring_force),
@@ -367,6 +407,65 @@ impl LaneBuffers {
                 *d = s.0[lane];
             }
         }
+    }
+
+    /// What the motion measures and the stability check read after this
+    /// step, for every lane at once, kept for [`LaneBuffers::summaries`]:
+    /// the sums of each lane's [`StepSummary`] (bit for bit
+    /// [`Simulation::summary`] of that lane's simulation, for a body without
+    /// claws) and whether its state is sane (as `is_sane` in
+    /// `simulation.rs`: every coordinate within [`MAX_COORDINATE`] and every
+    /// step shorter than [`MAX_SPEED`]` · dt`, NaN failing both).
+    #[inline(always)]
+    fn summarize(&mut self, model: &Model) {
+        let max_step = MAX_SPEED * model.dt;
+        let max_step2 = LaneF64::splat(max_step * max_step);
+        let max_coordinate = LaneF64::splat(MAX_COORDINATE);
+        let (mut sum_x, mut sum_y) = (LaneF64::ZERO, LaneF64::ZERO);
+        let (mut cos_sum, mut sin_sum) = (LaneF64::ZERO, LaneF64::ZERO);
+        let mut touches = LaneMask::from_bools([false; LANE_WIDTH]);
+        let mut sane = LaneMask::from_bools([true; LANE_WIDTH]);
+        for ((i, m), arm) in model.mass.iter().enumerate().zip(&model.arms) {
+            let LaneParticle { x, y, .. } = self.particles[i];
+            // `mass_centre` and `rotation_sums` in `simulation.rs`, in particle order.
+            let m = LaneF64::splat(*m);
+            sum_x = sum_x + x * m;
+            sum_y = sum_y + y * m;
+            let (arm_x, arm_y) = (LaneF64::splat(arm.x), LaneF64::splat(arm.y));
+            cos_sum = cos_sum + (arm_x * x + arm_y * y);
+            sin_sum = sin_sum + (arm_x * y - arm_y * x);
+            touches = touches | self.push[i].gt(LaneF64::ZERO);
+            let (dx, dy) = (x - self.prev_x[i], y - self.prev_y[i]);
+            sane = sane
+                & x.abs().le(max_coordinate)
+                & y.abs().le(max_coordinate)
+                & (dx * dx + dy * dy).le(max_step2);
+        }
+        let inv_mass = LaneF64::splat(1.0 / model.total_mass);
+        self.after = LaneSummary {
+            com_x: sum_x * inv_mass,
+            com_y: sum_y * inv_mass,
+            cos_sum,
+            sin_sum,
+            touches,
+            sane,
+        };
+    }
+
+    /// Each lane's [`StepSummary`] after the last step that was asked for
+    /// it ([`LaneBuffers::step`] with `summarize`), and whether its state is sane.
+    pub(super) fn summaries(&self) -> [(StepSummary, bool); LANE_WIDTH] {
+        let a = &self.after;
+        core::array::from_fn(|lane| {
+            (
+                StepSummary {
+                    com: Vec2::new(a.com_x.0[lane], a.com_y.0[lane]),
+                    rotation: (a.cos_sum.0[lane], a.sin_sum.0[lane]),
+                    touches: a.touches.lane(lane),
+                },
+                a.sane.lane(lane),
+            )
+        })
     }
 
     /// One step up to friction for every lane: forces, integration,
@@ -386,6 +485,7 @@ impl LaneBuffers {
         model: &Model,
         live: [bool; LANE_WIDTH],
         torsion_naturals: &[Option<&[f64]>; LANE_WIDTH],
+        summarize: bool,
     ) {
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
         if std::arch::is_x86_feature_detected!("avx") {
@@ -393,11 +493,11 @@ impl LaneBuffers {
             // SAFETY: `step_avx`'s only requirement is a CPU with AVX, which
             // the line above has just confirmed.
             unsafe {
-                self.step_avx(model, live, torsion_naturals);
+                self.step_avx(model, live, torsion_naturals, summarize);
             }
             return;
         }
-        self.step_portable(model, live, torsion_naturals);
+        self.step_portable(model, live, torsion_naturals, summarize);
     }
 
     /// [`LaneBuffers::step`] compiled for AVX.
@@ -408,8 +508,9 @@ impl LaneBuffers {
         model: &Model,
         live: [bool; LANE_WIDTH],
         torsion_naturals: &[Option<&[f64]>; LANE_WIDTH],
+        summarize: bool,
     ) {
-        self.step_portable(model, live, torsion_naturals);
+        self.step_portable(model, live, torsion_naturals, summarize);
     }
 
     /// [`LaneBuffers::step`] for the compilation target's baseline
@@ -421,6 +522,7 @@ impl LaneBuffers {
         model: &Model,
         live: [bool; LANE_WIDTH],
         torsion_naturals: &[Option<&[f64]>; LANE_WIDTH],
+        summarize: bool,
     ) {
         self.accumulate_forces(model, live, torsion_naturals);
         self.integrate(model);
@@ -449,6 +551,9 @@ impl LaneBuffers {
             }
         }
         self.apply_friction(model);
+        if summarize {
+            self.summarize(model);
+        }
     }
 
     /// The lane form of `Simulation::accumulate_forces`: gravity, then
@@ -809,6 +914,18 @@ mod tests {
             lanes(&b.force_x),
             lanes(&b.force_y),
             lanes(&b.push),
+            // The summary of the step.
+            [
+                b.after.com_x,
+                b.after.com_y,
+                b.after.cos_sum,
+                b.after.sin_sum,
+            ]
+            .iter()
+            .flat_map(|l| l.0.map(f64::to_bits))
+            .collect(),
+            b.after.touches.0.to_vec(),
+            b.after.sane.0.to_vec(),
         ]
         .concat()
     }
@@ -863,11 +980,11 @@ mod tests {
                     }
                     let states: [Option<&[f64]>; LANE_WIDTH] =
                         core::array::from_fn(|lane| Some(&sims[lane].torsion_natural[..]));
-                    portable.step_portable(&model, live, &states);
+                    portable.step_portable(&model, live, &states, true);
                     #[allow(unsafe_code)]
                     // SAFETY: the CPU has AVX (checked at the top of the test).
                     unsafe {
-                        avx.step_avx(&model, live, &states);
+                        avx.step_avx(&model, live, &states, true);
                     }
                 }
                 assert_eq!(

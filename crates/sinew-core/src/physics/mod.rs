@@ -10,4 +10,7 @@ mod simulation;
 
 pub use hash::StateHasher;
 pub use lanes::{LANE_WIDTH, LaneBuffers};
+pub(crate) use simulation::StepSummary;
+#[cfg(test)]
+pub(crate) use simulation::rotation_sums;
 pub use simulation::{MAX_COORDINATE, MAX_SPEED, Simulation};

@@ -207,6 +207,10 @@ pub(super) struct Model {
     pub(super) grip_distance: f64,
     pub(super) total_mass: f64,
     pub(super) initial: Vec<Vec2>,
+    /// `mᵢ·(xᵢ⁰ − c₀)` of each particle, `xᵢ⁰` its starting position and
+    /// `c₀` the starting centre of mass: the weights of the body's best-fit
+    /// rotation ([`rotation_sums`]).
+    pub(super) arms: Vec<Vec2>,
     pub(super) mass: Vec<f64>,
     pub(super) inv_mass: Vec<f64>,
     pub(super) bones: Vec<BoneConstraint>,
@@ -224,6 +228,9 @@ impl Model {
         let dt = 1.0 / f64::from(settings.physics_hz);
         let particles = creature.particles();
         let mass: Vec<f64> = particles.iter().map(|p| p.mass).collect();
+        let total_mass: f64 = mass.iter().sum();
+        let initial: Vec<Vec2> = particles.iter().map(|p| p.position).collect();
+        let start = mass_centre(&initial, &mass, total_mass);
         Self {
             iterations: settings.iterations,
             dt,
@@ -235,8 +242,13 @@ impl Model {
             terrain: world.ground_profile(),
             friction: world.friction,
             grip_distance: world.grip_distance,
-            total_mass: mass.iter().sum(),
-            initial: particles.iter().map(|p| p.position).collect(),
+            total_mass,
+            arms: initial
+                .iter()
+                .zip(&mass)
+                .map(|(p, m)| (*p - start) * *m)
+                .collect(),
+            initial,
             inv_mass: mass.iter().map(|m| 1.0 / m).collect(),
             mass,
             bones: creature
@@ -563,11 +575,25 @@ impl Simulation {
     /// The centre of mass, m.
     #[must_use]
     pub fn center_of_mass(&self) -> Vec2 {
-        let mut sum = Vec2::ZERO;
-        for (p, m) in self.pos.iter().zip(&self.model.mass) {
-            sum += *p * *m;
+        mass_centre(&self.pos, &self.model.mass, self.model.total_mass)
+    }
+
+    /// `mᵢ·(xᵢ⁰ − c₀)` of each particle: the weights of the body's best-fit
+    /// rotation from its starting pose ([`rotation_sums`]).
+    #[cfg(test)]
+    pub(crate) fn rotation_arms(&self) -> &[Vec2] {
+        &self.model.arms
+    }
+
+    /// What the motion measures read after a step: the centre of mass, the
+    /// body's best-fit rotation sums and whether anything touched. (The
+    /// vector lanes compute the same numbers for every lane at once.)
+    pub(crate) fn summary(&self) -> StepSummary {
+        StepSummary {
+            com: self.center_of_mass(),
+            rotation: rotation_sums(&self.model.arms, &self.pos),
+            touches: self.touches_a_surface(),
         }
-        sum * (1.0 / self.model.total_mass)
     }
 
     /// Current state of each spring, in file order.
@@ -756,6 +782,106 @@ impl Simulation {
         for chunk in items.chunks_mut(LANE_WIDTH) {
             step_chunk(chunk, &sim, buffers);
         }
+    }
+
+    /// `true` when this simulation can be stepped with its state left in
+    /// the vector lanes between steps ([`Simulation::step_resident`]):
+    /// nothing but the step itself moves its particles or changes their
+    /// weights, and the lanes compute everything its step ends with. That
+    /// holds for a body without claws (which anchor particles after the
+    /// step) in a world without segments (whose sides are updated after
+    /// it).
+    #[must_use]
+    pub(crate) fn can_stay_in_lanes(&self) -> bool {
+        self.model.claw_particle.is_empty()
+            && self.model.surfaces.is_empty()
+            && self.model.inv_mass.iter().all(|w| *w != 0.0)
+    }
+
+    /// Steps at most [`LANE_WIDTH`] simulations of one creature (the same
+    /// `Arc`'d model; see [`Simulation::can_stay_in_lanes`]) by one step
+    /// each, with their positions left in `buffers` between calls: `loaded`
+    /// says `buffers` already holds each running simulation's state after
+    /// its last step (the previous call's, with nothing moving its
+    /// particles since), so only the muscles' natural lengths are copied in.
+    /// Each simulation gets its step count, its stability flag and its
+    /// muscles' forces and lengths (what the motion measures read); its
+    /// positions stay in the lanes until [`Simulation::take_lane`] copies
+    /// them out, which this call does itself for a simulation that has just
+    /// become unstable. Returns each running lane's [`StepSummary`].
+    ///
+    /// Bit-identical to [`Simulation::step_together`]: the lanes do the same
+    /// arithmetic; only the copies in and out are skipped.
+    pub(crate) fn step_resident<T>(
+        chunk: &mut [T],
+        sim: impl Fn(&mut T) -> &mut Simulation,
+        buffers: &mut LaneBuffers,
+        loaded: bool,
+    ) -> [Option<StepSummary>; LANE_WIDTH] {
+        let mut summaries = [None; LANE_WIDTH];
+        assert!(chunk.len() <= LANE_WIDTH, "at most {LANE_WIDTH} lanes");
+        let Some(first) = chunk.iter_mut().position(|item| sim(item).is_running()) else {
+            return summaries;
+        };
+        let shared = Arc::clone(&sim(&mut chunk[first]).model);
+        buffers.prepare(&shared);
+        let mut live = [false; LANE_WIDTH];
+        for (lane, item) in chunk.iter_mut().enumerate() {
+            let s = sim(item);
+            if s.is_running() {
+                debug_assert!(Arc::ptr_eq(&s.model, &shared) && s.can_stay_in_lanes());
+                s.advance_muscles();
+                if loaded {
+                    buffers.load_muscles(lane, s, &shared);
+                } else {
+                    buffers.load(lane, s, &shared);
+                }
+                live[lane] = true;
+            }
+        }
+        buffers.fill_idle(first, live, &shared);
+        {
+            let naturals: [Option<&[f64]>; LANE_WIDTH] = {
+                let mut naturals = [None; LANE_WIDTH];
+                for (slot, item) in naturals.iter_mut().zip(chunk.iter_mut()) {
+                    let s: &Simulation = sim(item);
+                    if s.is_running() {
+                        *slot = Some(&s.torsion_natural[..]);
+                    }
+                }
+                naturals
+            };
+            buffers.step(&shared, live, &naturals, true);
+        }
+        let after = buffers.summaries();
+        for (lane, item) in chunk.iter_mut().enumerate() {
+            if !live[lane] {
+                continue;
+            }
+            let s = sim(item);
+            buffers.store_muscles(lane, s);
+            // `finish_step` without segments or claws.
+            let (summary, sane) = after[lane];
+            s.steps += 1;
+            s.unstable = !sane;
+            if s.unstable {
+                buffers.store(lane, s);
+            }
+            summaries[lane] = Some(summary);
+        }
+        summaries
+    }
+
+    /// `true` when `other` is a clone of this simulation's creature (the
+    /// same shared model).
+    pub(crate) fn shares_model(&self, other: &Simulation) -> bool {
+        Arc::ptr_eq(&self.model, &other.model)
+    }
+
+    /// Copies this simulation's state out of `lane` of `buffers`, where
+    /// [`Simulation::step_resident`] left it.
+    pub(crate) fn take_lane(&mut self, buffers: &LaneBuffers, lane: usize) {
+        buffers.store(lane, self);
     }
 
     /// Moves each muscle's natural length or angle towards the one its state
@@ -1022,6 +1148,42 @@ impl Simulation {
     }
 }
 
+/// What the motion measures read of a simulation after each step
+/// ([`Simulation::summary`]), the same numbers whether the step ran alone or
+/// in the vector lanes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct StepSummary {
+    /// The centre of mass, m.
+    pub(crate) com: Vec2,
+    /// `(Σ mᵢ rᵢ⁰·xᵢ, Σ mᵢ rᵢ⁰×xᵢ)`: the unnormalised (cosine, sine) of the
+    /// body's best-fit rotation from its starting pose ([`rotation_sums`]).
+    pub(crate) rotation: (f64, f64),
+    /// [`Simulation::touches_a_surface`].
+    pub(crate) touches: bool,
+}
+
+/// `Σ mᵢ·xᵢ / M`, summed in particle order: the centre of mass of `positions`.
+fn mass_centre(positions: &[Vec2], mass: &[f64], total_mass: f64) -> Vec2 {
+    let mut sum = Vec2::ZERO;
+    for (p, m) in positions.iter().zip(mass) {
+        sum += *p * *m;
+    }
+    sum * (1.0 / total_mass)
+}
+
+/// `(Σ armᵢ·xᵢ, Σ armᵢ×xᵢ)` in particle order, with `armᵢ = mᵢ·(xᵢ⁰ − c₀)`:
+/// since `Σ armᵢ = 0` these equal the sums over positions relative to the
+/// current centre of mass, the (cosine, sine) of the best-fit rotation
+/// scaled by its size.
+pub(crate) fn rotation_sums(arms: &[Vec2], positions: &[Vec2]) -> (f64, f64) {
+    let (mut c, mut s) = (0.0, 0.0);
+    for (arm, p) in arms.iter().zip(positions) {
+        c += arm.dot(*p);
+        s += arm.cross(*p);
+    }
+    (c, s)
+}
+
 /// One [`Simulation::step_together`] call for at most [`LANE_WIDTH`] simulations.
 fn step_chunk<T>(
     chunk: &mut [T],
@@ -1066,7 +1228,7 @@ fn step_chunk<T>(
             }
             naturals
         };
-        buffers.step(&shared, live, &naturals);
+        buffers.step(&shared, live, &naturals, false);
     }
     for (lane, item) in chunk.iter_mut().enumerate() {
         if live[lane] {
