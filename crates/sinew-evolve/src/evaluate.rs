@@ -36,11 +36,25 @@ pub fn evaluate_population(
     task: &dyn Task,
     programs: &[Vec<u32>],
 ) -> Vec<f64> {
+    evaluate_with(pool, &Evaluator::new(creature), task, programs)
+}
+
+/// [`evaluate_population`] with each worker's [`Evaluator`] cloned from
+/// `template`. The clones share what an evaluator finds once for its
+/// creature (the resting height a steady walk is judged against), so a
+/// template kept for a whole run finds it once, not once per worker and
+/// generation.
+pub(crate) fn evaluate_with(
+    pool: &rayon::ThreadPool,
+    template: &Evaluator,
+    task: &dyn Task,
+    programs: &[Vec<u32>],
+) -> Vec<f64> {
     let groups: Vec<Vec<f64>> = pool.install(|| {
         programs
             .par_chunks(LANE_WIDTH)
             .map_init(
-                || (Evaluator::new(creature), Vec::with_capacity(LANE_WIDTH)),
+                || (template.clone(), Vec::with_capacity(LANE_WIDTH)),
                 |(evaluator, results), group| {
                     results.clear();
                     evaluator.evaluate_batch(group, task, results);

@@ -1,19 +1,30 @@
 //! The grounds of a run: the creature on each of its terrains, and the rule that turns their fitness into one.
 
-use sinew_core::{Creature, Task};
+use sinew_core::{Creature, Evaluator, Task};
 
 use crate::error::EvolveError;
-use crate::evaluate::evaluate_population;
+use crate::evaluate::evaluate_with;
 use crate::settings::{EvolveSettings, TerrainScore};
 
 /// The creature on every ground a run evaluates on, in order, with the
 /// rule ([`TerrainScore`]) that combines a program's fitness over them.
 /// Without terrains it is the creature alone, evaluated exactly as before.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Grounds {
     creatures: Vec<Creature>,
     names: Vec<String>,
     score: TerrainScore,
+    /// One evaluator per creature, kept for the run: every generation's
+    /// workers clone it (see `evaluate_with`).
+    evaluators: Vec<Evaluator>,
+}
+
+impl PartialEq for Grounds {
+    /// Equal grounds: the same creatures, names and rule (the evaluators
+    /// are made from the creatures).
+    fn eq(&self, other: &Self) -> bool {
+        self.creatures == other.creatures && self.names == other.names && self.score == other.score
+    }
 }
 
 impl Grounds {
@@ -42,6 +53,7 @@ impl Grounds {
             names.push(spec.name.clone());
         }
         Ok(Self {
+            evaluators: creatures.iter().map(Evaluator::new).collect(),
             creatures,
             names,
             score: settings.terrain_score,
@@ -52,6 +64,7 @@ impl Grounds {
     #[must_use]
     pub fn single(creature: Creature) -> Self {
         Self {
+            evaluators: vec![Evaluator::new(&creature)],
             creatures: vec![creature],
             names: vec!["own".to_owned()],
             score: TerrainScore::Mean,
@@ -101,9 +114,9 @@ impl Grounds {
         programs: &[Vec<u32>],
     ) -> Vec<f64> {
         let per_ground: Vec<Vec<f64>> = self
-            .creatures
+            .evaluators
             .iter()
-            .map(|c| evaluate_population(pool, c, task, programs))
+            .map(|e| evaluate_with(pool, e, task, programs))
             .collect();
         self.combine(&per_ground)
     }
