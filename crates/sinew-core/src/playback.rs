@@ -278,71 +278,102 @@ impl Playback {
         }
     }
 
-    /// Plays at most [`LANE_WIDTH`](crate::LANE_WIDTH) playbacks of one
-    /// creature side by side for `steps` steps each, or until every one has
-    /// stopped: bit-identical to calling [`Playback::step_together`] `steps`
-    /// times (and so to playing each alone), and faster where it can be.
+    /// Plays programs for `steps` steps each (or until each stops) on
+    /// `lanes`, clones of one playback, at most
+    /// [`LANE_WIDTH`](crate::LANE_WIDTH) at a time side by side, and hands
+    /// each finished one to `finish` with its program's index. `next` gives
+    /// the index of the next program to play (`None`: no more), and `start`
+    /// restarts a lane with program `i`. A lane whose program has ended (it
+    /// ran its steps, tilted past the gate or blew up) takes the next
+    /// program at once, so no lane idles while programs wait. Each program's result is bit-identical to playing it alone:
+    /// lanes at different steps are stepped together exactly as alone.
     ///
-    /// When every playback is a clone of one (they share the creature's
-    /// model), the body has no claws and no segments, and no program holds
-    /// a conditional op-code, the simulations' state stays in the lanes
-    /// from step to step ([`Simulation::step_resident`]): the motion
-    /// measures read the lanes' own [`StepSummary`], and positions are
-    /// copied out only when something reads them (the start of the loop
-    /// closure's span, a stop, the end). Otherwise it steps them together
-    /// as [`Playback::step_together`] does.
-    pub fn run_together(playbacks: &mut [Playback], buffers: &mut LaneBuffers, steps: u64) {
-        if !Self::can_stay_in_lanes(playbacks) {
-            for _ in 0..steps {
-                if playbacks.iter().all(Playback::is_stopped) {
-                    break;
-                }
-                Self::step_together(playbacks, buffers);
+    /// When the body has no claws and no segments and no program holds a
+    /// conditional op-code (`plain`, see [`Playback::can_stay_in_lanes`]),
+    /// each simulation's state stays in the lanes from step to step
+    /// ([`Simulation::step_resident`]): the motion measures read the lanes'
+    /// own [`StepSummary`], and positions are copied out only when something
+    /// reads them (the start of the loop closure's span, the end). Otherwise
+    /// the lanes step as [`Playback::step_together`] does.
+    pub(crate) fn play_queue(
+        lanes: &mut [Playback],
+        buffers: &mut LaneBuffers,
+        (steps, plain): (u64, bool),
+        mut next: impl FnMut() -> Option<usize>,
+        mut start: impl FnMut(&mut Playback, usize),
+        mut finish: impl FnMut(usize, &Playback),
+    ) {
+        let width = lanes.len().min(crate::LANE_WIDTH);
+        let lanes = &mut lanes[..width];
+        // The program each lane plays, and whether its state is in the lanes.
+        let mut held = [None; crate::LANE_WIDTH];
+        let mut loaded = [false; crate::LANE_WIDTH];
+        let mut take_next = |p: &mut Playback, held: &mut Option<usize>| {
+            *held = next();
+            match *held {
+                Some(i) => start(p, i),
+                // Nothing left to play: a stopped lane is never stepped.
+                None => p.sim.stop(),
             }
-            return;
+        };
+        for (p, h) in lanes.iter_mut().zip(&mut held) {
+            take_next(p, h);
         }
-        let mut loaded = false;
-        for _ in 0..steps {
-            if playbacks.iter().all(Playback::is_stopped) {
-                break;
-            }
-            for p in playbacks.iter_mut() {
-                if !p.is_stopped() {
-                    p.issue_due();
+        loop {
+            for (lane, p) in lanes.iter_mut().enumerate() {
+                while let Some(i) = held[lane] {
+                    if !p.is_stopped() && p.sim.steps() < steps {
+                        break;
+                    }
+                    // A lane's state leaves the lanes at its end (an
+                    // unstable one's did when it blew up).
+                    if loaded[lane] && !p.sim.is_unstable() {
+                        p.sim.take_lane(buffers, lane);
+                    }
+                    loaded[lane] = false;
+                    finish(i, p);
+                    take_next(p, &mut held[lane]);
                 }
             }
-            let summaries = Simulation::step_resident(playbacks, simulation_of, buffers, loaded);
-            loaded = true;
-            for (lane, (p, summary)) in playbacks.iter_mut().zip(summaries).enumerate() {
-                let Some(summary) = summary else { continue };
-                if p.closure.keeps_at(p.sim.steps()) {
-                    p.sim.take_lane(buffers, lane);
-                }
-                p.after_step_with(&summary);
-                if p.tilted_at.is_some() {
-                    // Stopped by the gate: its last state leaves the lanes now.
-                    p.sim.take_lane(buffers, lane);
-                }
+            if held.iter().all(Option::is_none) {
+                return;
             }
-        }
-        for (lane, p) in playbacks.iter_mut().enumerate() {
-            if loaded && !p.is_stopped() {
-                p.sim.take_lane(buffers, lane);
+            if plain {
+                for p in lanes.iter_mut() {
+                    if !p.is_stopped() {
+                        p.issue_due();
+                    }
+                }
+                let summaries = Simulation::step_resident(lanes, simulation_of, buffers, loaded);
+                for (lane, (p, summary)) in lanes.iter_mut().zip(summaries).enumerate() {
+                    let Some(summary) = summary else { continue };
+                    if p.closure.keeps_at(p.sim.steps()) {
+                        p.sim.take_lane(buffers, lane);
+                    }
+                    p.after_step_with(&summary);
+                    loaded[lane] = true;
+                }
+            } else {
+                Self::step_together(lanes, buffers);
             }
         }
     }
 
-    /// `true` when [`Playback::run_together`] may keep these playbacks'
-    /// state in the lanes.
-    fn can_stay_in_lanes(playbacks: &[Playback]) -> bool {
-        let Some(first) = playbacks.first() else {
+    /// `true` when [`Playback::play_queue`] may keep the state of these
+    /// playbacks, playing these programs, in the lanes: the playbacks are
+    /// clones of one (they share its model), the body has no claws and its
+    /// world no segments ([`Simulation::can_stay_in_lanes`]), and no program
+    /// holds a conditional op-code (senses read the state between steps).
+    pub(crate) fn can_stay_in_lanes<P: AsRef<[u32]>>(lanes: &[Playback], programs: &[P]) -> bool {
+        let Some(first) = lanes.first() else {
             return false;
         };
-        playbacks.len() <= crate::LANE_WIDTH
-            && first.sim.can_stay_in_lanes()
-            && playbacks.iter().all(|p| {
-                p.sim.shares_model(&first.sim)
-                    && p.opcodes.iter().all(|&o| p.table.condition(o).is_none())
+        first.sim.can_stay_in_lanes()
+            && lanes.iter().all(|p| p.sim.shares_model(&first.sim))
+            && programs.iter().all(|p| {
+                p.as_ref()
+                    .iter()
+                    .all(|&o| first.table.condition(o).is_none())
             })
     }
 

@@ -509,6 +509,9 @@ pub struct Evaluator {
     lanes: Vec<Playback>,
     buffers: LaneBuffers,
     physics_hz: u32,
+    /// Each program's result as it finishes (in any order), kept between
+    /// batches so a batch allocates nothing once it has seen as many programs.
+    finished: Vec<Option<Evaluation>>,
 }
 
 impl Evaluator {
@@ -520,6 +523,7 @@ impl Evaluator {
             lanes: vec![idle; LANE_WIDTH],
             buffers: LaneBuffers::new(),
             physics_hz: creature.simulation().physics_hz,
+            finished: Vec::new(),
         }
     }
 
@@ -539,31 +543,67 @@ impl Evaluator {
     }
 
     /// Scores each program for `task`, appending the results to `out` in
-    /// order. Plays up to [`LANE_WIDTH`] programs side by side
-    /// ([`Playback::step_together`]); each result is bit-identical to
-    /// [`Evaluator::evaluate`] of that program alone.
+    /// order. Plays up to [`LANE_WIDTH`] programs side by side, and a lane
+    /// whose program has ended early takes the next waiting one; each
+    /// result is bit-identical to [`Evaluator::evaluate`] of that program
+    /// alone.
     pub fn evaluate_batch<P: AsRef<[u32]>>(
         &mut self,
         programs: &[P],
         task: &dyn Task,
         out: &mut Vec<Evaluation>,
     ) {
+        let mut finished = std::mem::take(&mut self.finished);
+        finished.clear();
+        finished.resize(programs.len(), None);
+        let mut next = 0..programs.len();
+        self.evaluate_each(programs, task, || next.next(), |i, e| finished[i] = Some(e));
+        out.extend(finished.drain(..).flatten());
+        self.finished = finished;
+    }
+
+    /// Scores the programs `next` names, in the order it names them, and
+    /// hands each result to `finish` with its program's index as soon as it
+    /// is known (not in order): `next` returns the index into `programs` of
+    /// the next one to play, or `None` when there are no more. Several
+    /// evaluators on several threads can share one `next` (an atomic
+    /// counter) and so share out one population as they go. Plays up to
+    /// [`LANE_WIDTH`] programs side by side, and a lane whose program has
+    /// ended (it ran its time, tilted past the gate or blew up) takes the
+    /// next one at once ([`Playback::play_queue`]); each result is
+    /// bit-identical to [`Evaluator::evaluate`] of that program alone.
+    ///
+    /// # Panics
+    /// If `next` returns an index past the end of `programs`.
+    pub fn evaluate_each<P: AsRef<[u32]>>(
+        &mut self,
+        programs: &[P],
+        task: &dyn Task,
+        next: impl FnMut() -> Option<usize>,
+        mut finish: impl FnMut(usize, Evaluation),
+    ) {
         let steps = steps_for_seconds(task.seconds(), self.physics_hz);
-        for chunk in programs.chunks(LANE_WIDTH) {
-            let lanes = &mut self.lanes[..chunk.len()];
-            for (lane, program) in lanes.iter_mut().zip(chunk) {
+        let plain = Playback::can_stay_in_lanes(&self.lanes, programs);
+        Playback::play_queue(
+            &mut self.lanes,
+            &mut self.buffers,
+            (steps, plain),
+            next,
+            |lane, i| {
                 lane.set_tilt_gate(task.tilt_gate());
                 lane.set_closure_end(task.reads_closure().then_some(steps));
-                lane.restart_with(program.as_ref(), task.looped());
-            }
-            Playback::run_together(lanes, &mut self.buffers, steps);
-            out.extend(lanes.iter().map(|lane| {
+                lane.restart_with(programs[i].as_ref(), task.looped());
+            },
+            |i, lane| {
                 let report = lane.report();
-                Evaluation {
-                    fitness: task.fitness(&report),
-                    report,
-                }
-            }));
-        }
+                finish(
+                    i,
+                    Evaluation {
+                        fitness: task.fitness(&report),
+                        report,
+                    },
+                );
+            },
+        );
     }
 }

@@ -5,8 +5,9 @@
 //! population order. Each rayon worker holds one [`Evaluator`], whose
 //! simulation buffers are reused from program to program.
 
-use rayon::prelude::*;
-use sinew_core::{Creature, Evaluator, LANE_WIDTH, Task};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+
+use sinew_core::{Creature, Evaluator, Task};
 
 use crate::error::EvolveError;
 
@@ -27,8 +28,8 @@ pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, EvolveError> {
 
 /// The fitness of each program, in order, computed on `pool`.
 ///
-/// Work items are groups of [`LANE_WIDTH`] programs, which one [`Evaluator`]
-/// plays side by side ([`Evaluator::evaluate_batch`]).
+/// Each worker plays its programs [`LANE_WIDTH`](sinew_core::LANE_WIDTH)
+/// at a time side by side (see `evaluate_with`).
 #[must_use]
 pub fn evaluate_population(
     pool: &rayon::ThreadPool,
@@ -44,24 +45,36 @@ pub fn evaluate_population(
 /// creature (the resting height a steady walk is judged against), so a
 /// template kept for a whole run finds it once, not once per worker and
 /// generation.
+///
+/// Every worker of `pool` takes the next program waiting from one shared
+/// counter whenever one of its lanes is free ([`Evaluator::evaluate_each`]),
+/// so no worker idles while programs wait and no lane waits for a group's
+/// slowest program. Which worker plays a program cannot change its
+/// fitness, and each lands in its own slot: the result is the same at any
+/// thread count.
 pub(crate) fn evaluate_with(
     pool: &rayon::ThreadPool,
     template: &Evaluator,
     task: &dyn Task,
     programs: &[Vec<u32>],
 ) -> Vec<f64> {
-    let groups: Vec<Vec<f64>> = pool.install(|| {
-        programs
-            .par_chunks(LANE_WIDTH)
-            .map_init(
-                || (template.clone(), Vec::with_capacity(LANE_WIDTH)),
-                |(evaluator, results), group| {
-                    results.clear();
-                    evaluator.evaluate_batch(group, task, results);
-                    results.iter().map(|e| e.fitness).collect()
-                },
-            )
-            .collect()
+    let fitness: Vec<AtomicU64> = programs.iter().map(|_| AtomicU64::new(0)).collect();
+    let next = AtomicUsize::new(0);
+    pool.broadcast(|_| {
+        let mut evaluator = template.clone();
+        evaluator.evaluate_each(
+            programs,
+            task,
+            || {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                (i < programs.len()).then_some(i)
+            },
+            |i, e| fitness[i].store(e.fitness.to_bits(), Ordering::Relaxed),
+        );
     });
-    groups.concat()
+    // `broadcast` has joined every worker, so every store is visible here.
+    fitness
+        .into_iter()
+        .map(|f| f64::from_bits(f.into_inner()))
+        .collect()
 }

@@ -35,7 +35,7 @@
 //! The vector type is a plain `[f64; LANE_WIDTH]` with element-wise
 //! operators that the compiler turns into SSE2 or NEON instructions, the
 //! same results everywhere. The one piece of target-specific code is the
-//! choice, at run time, of a copy of the step compiled for AVX on x86 CPUs
+//! choice, at run time, of a copy of the step compiled for AVX2 on x86 CPUs
 //! that have it ([`LaneBuffers::step`]); its one `unsafe` call is guarded by
 //! the feature check.
 
@@ -473,13 +473,15 @@ impl LaneBuffers {
     /// friction; `live` marks the lanes that hold a real simulation and
     /// `torsion_states` gives the torsion-spring states of those lanes.
     ///
-    /// On x86 CPUs with AVX the same code runs compiled for AVX (256-bit
-    /// vectors, three-operand instructions), chosen at run time, so one
-    /// binary is fast on new CPUs and still runs on any x86-64. AVX's
-    /// add, subtract, multiply, divide, square root, compare and bitwise
-    /// operations are the same IEEE-754 operations as SSE2's, and fused
-    /// multiply-add is neither enabled nor ever formed by the compiler, so
-    /// both give the same bits (a test runs both and compares them).
+    /// On x86 CPUs with AVX2 the same code runs compiled for AVX2 (256-bit
+    /// floating-point and integer vectors, so the masks and selects are
+    /// 256 bits wide too; three-operand instructions), chosen at run time,
+    /// so one binary is fast on new CPUs and still runs on any x86-64.
+    /// AVX's add, subtract, multiply, divide, square root, compare and
+    /// bitwise operations are the same IEEE-754 operations as SSE2's, and
+    /// fused multiply-add (a separate feature) is neither enabled nor ever
+    /// formed by the compiler, so both give the same bits (a test runs both
+    /// and compares them).
     pub(super) fn step(
         &mut self,
         model: &Model,
@@ -488,22 +490,22 @@ impl LaneBuffers {
         summarize: bool,
     ) {
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-        if std::arch::is_x86_feature_detected!("avx") {
+        if std::arch::is_x86_feature_detected!("avx2") {
             #[allow(unsafe_code)]
-            // SAFETY: `step_avx`'s only requirement is a CPU with AVX, which
+            // SAFETY: `step_avx2`'s only requirement is a CPU with AVX2, which
             // the line above has just confirmed.
             unsafe {
-                self.step_avx(model, live, torsion_naturals, summarize);
+                self.step_avx2(model, live, torsion_naturals, summarize);
             }
             return;
         }
         self.step_portable(model, live, torsion_naturals, summarize);
     }
 
-    /// [`LaneBuffers::step`] compiled for AVX.
+    /// [`LaneBuffers::step`] compiled for AVX2.
     #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-    #[target_feature(enable = "avx")]
-    fn step_avx(
+    #[target_feature(enable = "avx,avx2")]
+    fn step_avx2(
         &mut self,
         model: &Model,
         live: [bool; LANE_WIDTH],
@@ -515,7 +517,7 @@ impl LaneBuffers {
 
     /// [`LaneBuffers::step`] for the compilation target's baseline
     /// instructions; inlined, with everything it calls, into
-    /// [`LaneBuffers::step_avx`] so that copy is compiled for AVX.
+    /// [`LaneBuffers::step_avx2`] so that copy is compiled for AVX2.
     #[inline(always)]
     fn step_portable(
         &mut self,
@@ -675,9 +677,20 @@ impl LaneBuffers {
     #[inline(always)]
     fn relax_bone<const GUARD_ANCHORED: bool>(&mut self, b: &BoneConstraint) {
         let (pa, pb) = (self.particles[b.a], self.particles[b.b]);
-        let (xa, ya, wa) = (pa.x, pa.y, pa.weight);
-        let (xb, yb, wb) = (pb.x, pb.y, pb.weight);
-        let wsum = wa + wb;
+        let (xa, ya) = (pa.x, pa.y);
+        let (xb, yb) = (pb.x, pb.y);
+        // Without anchors every weight is its particle's inverse mass, a
+        // constant of the bone: nothing to load.
+        let (wa, wb, wsum) = if GUARD_ANCHORED {
+            (pa.weight, pb.weight, pa.weight + pb.weight)
+        } else {
+            let [wa, wb] = b.free_weights;
+            (
+                LaneF64::splat(wa),
+                LaneF64::splat(wb),
+                LaneF64::splat(b.free_weight_sum),
+            )
+        };
         let dx = xb - xa;
         let dy = yb - ya;
         let d2 = dx * dx + dy * dy;
@@ -932,12 +945,12 @@ mod tests {
 
     #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
     #[test]
-    fn the_avx_step_gives_the_portable_steps_bits() {
+    fn the_avx2_step_gives_the_portable_steps_bits() {
         use super::super::simulation::Simulation;
         use crate::{Creature, OpcodeTable};
 
-        if !std::arch::is_x86_feature_detected!("avx") {
-            eprintln!("this CPU has no AVX, so only the portable step runs here");
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("this CPU has no AVX2, so only the portable step runs here");
             return;
         }
         for name in [
@@ -982,15 +995,15 @@ mod tests {
                         core::array::from_fn(|lane| Some(&sims[lane].torsion_natural[..]));
                     portable.step_portable(&model, live, &states, true);
                     #[allow(unsafe_code)]
-                    // SAFETY: the CPU has AVX (checked at the top of the test).
+                    // SAFETY: the CPU has AVX2 (checked at the top of the test).
                     unsafe {
-                        avx.step_avx(&model, live, &states, true);
+                        avx.step_avx2(&model, live, &states, true);
                     }
                 }
                 assert_eq!(
                     state_bits(&portable, model.particle_count()),
                     state_bits(&avx, model.particle_count()),
-                    "{name}: the AVX step differs from the portable one at step {step}"
+                    "{name}: the AVX2 step differs from the portable one at step {step}"
                 );
                 for (lane, sim) in sims.iter_mut().enumerate() {
                     portable.store(lane, sim);

@@ -52,6 +52,11 @@ pub(super) struct BoneConstraint {
     pub(super) b: usize,
     /// Rest length squared, m².
     pub(super) rest2: f64,
+    /// The inverse masses of `a` and `b` and their sum, 1/kg: the ends'
+    /// weights while neither is anchored, which the vector lanes use
+    /// instead of reading the weights (the same numbers, fewer loads).
+    pub(super) free_weights: [f64; 2],
+    pub(super) free_weight_sum: f64,
 }
 
 /// A joint limit, with the allowed range also stored as a cone (mid-angle
@@ -231,6 +236,7 @@ impl Model {
         let total_mass: f64 = mass.iter().sum();
         let initial: Vec<Vec2> = particles.iter().map(|p| p.position).collect();
         let start = mass_centre(&initial, &mass, total_mass);
+        let inv_mass: Vec<f64> = mass.iter().map(|m| 1.0 / m).collect();
         Self {
             iterations: settings.iterations,
             dt,
@@ -249,8 +255,6 @@ impl Model {
                 .map(|(p, m)| (*p - start) * *m)
                 .collect(),
             initial,
-            inv_mass: mass.iter().map(|m| 1.0 / m).collect(),
-            mass,
             bones: creature
                 .bones()
                 .iter()
@@ -258,8 +262,12 @@ impl Model {
                     a: b.a,
                     b: b.b,
                     rest2: b.length * b.length,
+                    free_weights: [inv_mass[b.a], inv_mass[b.b]],
+                    free_weight_sum: inv_mass[b.a] + inv_mass[b.b],
                 })
                 .collect(),
+            inv_mass,
+            mass,
             joints: creature
                 .joints()
                 .iter()
@@ -800,10 +808,12 @@ impl Simulation {
 
     /// Steps at most [`LANE_WIDTH`] simulations of one creature (the same
     /// `Arc`'d model; see [`Simulation::can_stay_in_lanes`]) by one step
-    /// each, with their positions left in `buffers` between calls: `loaded`
-    /// says `buffers` already holds each running simulation's state after
-    /// its last step (the previous call's, with nothing moving its
-    /// particles since), so only the muscles' natural lengths are copied in.
+    /// each, with their positions left in `buffers` between calls:
+    /// `loaded[lane]` says `buffers` already holds that lane's simulation's
+    /// state after its last step (the previous call's, with nothing moving
+    /// its particles since), so only its muscles' natural lengths are
+    /// copied in; a lane not loaded is copied in whole (a simulation just
+    /// started there). Lanes may be at different steps.
     /// Each simulation gets its step count, its stability flag and its
     /// muscles' forces and lengths (what the motion measures read); its
     /// positions stay in the lanes until [`Simulation::take_lane`] copies
@@ -816,7 +826,7 @@ impl Simulation {
         chunk: &mut [T],
         sim: impl Fn(&mut T) -> &mut Simulation,
         buffers: &mut LaneBuffers,
-        loaded: bool,
+        loaded: [bool; LANE_WIDTH],
     ) -> [Option<StepSummary>; LANE_WIDTH] {
         let mut summaries = [None; LANE_WIDTH];
         assert!(chunk.len() <= LANE_WIDTH, "at most {LANE_WIDTH} lanes");
@@ -831,7 +841,7 @@ impl Simulation {
             if s.is_running() {
                 debug_assert!(Arc::ptr_eq(&s.model, &shared) && s.can_stay_in_lanes());
                 s.advance_muscles();
-                if loaded {
+                if loaded[lane] {
                     buffers.load_muscles(lane, s, &shared);
                 } else {
                     buffers.load(lane, s, &shared);
