@@ -236,6 +236,10 @@ pub struct LaneBuffers {
     side: Vec<LaneF64>,
     /// Natural length of each spring this step, m.
     spring_natural: Vec<LaneF64>,
+    /// The natural length each spring's state commands, m: what a resident
+    /// step ([`LaneBuffers::step`] with `resident`) moves `spring_natural`
+    /// towards.
+    spring_target: Vec<LaneF64>,
     /// Each spring's length at the start of the step and its force (after
     /// its cap), for the motion measures.
     spring_length: Vec<LaneF64>,
@@ -285,6 +289,7 @@ impl LaneBuffers {
         }
         for v in [
             &mut self.spring_natural,
+            &mut self.spring_target,
             &mut self.spring_length,
             &mut self.spring_force,
         ] {
@@ -322,7 +327,23 @@ impl LaneBuffers {
         for (dst, natural) in self.spring_natural.iter_mut().zip(&sim.spring_natural) {
             dst.0[lane] = *natural;
         }
-        // As in `Simulation::integrate`.
+        self.load_targets(lane, sim, model);
+    }
+
+    /// Copies into `lane` what changes between two steps of a simulation
+    /// whose state the lanes already hold (see
+    /// [`Simulation::step_resident`]): the natural length each spring's
+    /// state commands (op-codes change the states between steps), and the
+    /// first step's start factor (as in `Simulation::integrate`).
+    pub(super) fn load_targets(&mut self, lane: usize, sim: &Simulation, model: &Model) {
+        for ((dst, spring), state) in self
+            .spring_target
+            .iter_mut()
+            .zip(&model.springs)
+            .zip(&sim.spring_state)
+        {
+            dst.0[lane] = spring.lengths[state.code() as usize];
+        }
         self.accel_scale.0[lane] = if sim.steps == 0 {
             0.5 * model.dt2
         } else {
@@ -330,19 +351,13 @@ impl LaneBuffers {
         };
     }
 
-    /// Copies into `lane` what changes between two steps of a simulation
-    /// whose positions the lanes already hold (see
-    /// [`Simulation::step_resident`]): the natural lengths its muscles have
-    /// moved to, and the first step's start factor.
-    pub(super) fn load_muscles(&mut self, lane: usize, sim: &Simulation, model: &Model) {
-        for (dst, natural) in self.spring_natural.iter_mut().zip(&sim.spring_natural) {
-            dst.0[lane] = *natural;
+    /// Copies each spring's natural length out of `lane` into its
+    /// simulation: with a resident step the lanes move them, and the
+    /// simulation's own copy is behind until this is called.
+    pub(super) fn store_naturals(&self, lane: usize, sim: &mut Simulation) {
+        for (dst, src) in sim.spring_natural.iter_mut().zip(&self.spring_natural) {
+            *dst = src.0[lane];
         }
-        self.accel_scale.0[lane] = if sim.steps == 0 {
-            0.5 * model.dt2
-        } else {
-            model.dt2
-        };
     }
 
     /// Fills every lane not in `live` with a copy of lane `from`, so idle
@@ -363,6 +378,7 @@ impl LaneBuffers {
                 &mut self.prev_y[..particles],
                 &mut self.side[..sides],
                 &mut self.spring_natural[..springs],
+                &mut self.spring_target[..springs],
             ] {
                 for value in v {
                     value.0[lane] = value.0[from];
@@ -453,7 +469,7 @@ impl LaneBuffers {
     }
 
     /// Each lane's [`StepSummary`] after the last step that was asked for
-    /// it ([`LaneBuffers::step`] with `summarize`), and whether its state is sane.
+    /// it ([`LaneBuffers::step`] with `resident`), and whether its state is sane.
     pub(super) fn summaries(&self) -> [(StepSummary, bool); LANE_WIDTH] {
         let a = &self.after;
         core::array::from_fn(|lane| {
@@ -472,6 +488,10 @@ impl LaneBuffers {
     /// `model.iterations` passes of bones, joints and contacts, then
     /// friction; `live` marks the lanes that hold a real simulation and
     /// `torsion_states` gives the torsion-spring states of those lanes.
+    /// `resident` (the state stays in the lanes between steps, see
+    /// [`Simulation::step_resident`]): the lanes first move the springs'
+    /// natural lengths towards their targets themselves, and end with the
+    /// step's summary ([`LaneBuffers::summaries`]).
     ///
     /// On x86 CPUs with AVX2 the same code runs compiled for AVX2 (256-bit
     /// floating-point and integer vectors, so the masks and selects are
@@ -487,7 +507,7 @@ impl LaneBuffers {
         model: &Model,
         live: [bool; LANE_WIDTH],
         torsion_naturals: &[Option<&[f64]>; LANE_WIDTH],
-        summarize: bool,
+        resident: bool,
     ) {
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
         if std::arch::is_x86_feature_detected!("avx2") {
@@ -495,11 +515,11 @@ impl LaneBuffers {
             // SAFETY: `step_avx2`'s only requirement is a CPU with AVX2, which
             // the line above has just confirmed.
             unsafe {
-                self.step_avx2(model, live, torsion_naturals, summarize);
+                self.step_avx2(model, live, torsion_naturals, resident);
             }
             return;
         }
-        self.step_portable(model, live, torsion_naturals, summarize);
+        self.step_portable(model, live, torsion_naturals, resident);
     }
 
     /// [`LaneBuffers::step`] compiled for AVX2.
@@ -510,9 +530,9 @@ impl LaneBuffers {
         model: &Model,
         live: [bool; LANE_WIDTH],
         torsion_naturals: &[Option<&[f64]>; LANE_WIDTH],
-        summarize: bool,
+        resident: bool,
     ) {
-        self.step_portable(model, live, torsion_naturals, summarize);
+        self.step_portable(model, live, torsion_naturals, resident);
     }
 
     /// [`LaneBuffers::step`] for the compilation target's baseline
@@ -524,8 +544,11 @@ impl LaneBuffers {
         model: &Model,
         live: [bool; LANE_WIDTH],
         torsion_naturals: &[Option<&[f64]>; LANE_WIDTH],
-        summarize: bool,
+        resident: bool,
     ) {
+        if resident {
+            self.advance_springs(model);
+        }
         self.accumulate_forces(model, live, torsion_naturals);
         self.integrate(model);
         let live = LaneMask::from_bools(live);
@@ -553,8 +576,30 @@ impl LaneBuffers {
             }
         }
         self.apply_friction(model);
-        if summarize {
+        if resident {
             self.summarize(model);
+        }
+    }
+
+    /// The springs' part of `Simulation::advance_muscles`, lane by lane:
+    /// each natural length moved towards its target by at most the spring's
+    /// rate (`move_towards` in `simulation.rs`, both of its branches computed
+    /// and one kept per lane).
+    #[inline(always)]
+    fn advance_springs(&mut self, model: &Model) {
+        for ((natural, target), spring) in self
+            .spring_natural
+            .iter_mut()
+            .zip(&self.spring_target)
+            .zip(&model.springs)
+        {
+            let (value, target) = (*natural, *target);
+            let rate = LaneF64::splat(spring.rate);
+            let up = value + rate;
+            let down = value - rate;
+            let rising = select(up.lt(target), up, target);
+            let falling = select(down.gt(target), down, target);
+            *natural = select(value.lt(target), rising, falling);
         }
     }
 

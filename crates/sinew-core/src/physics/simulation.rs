@@ -811,14 +811,15 @@ impl Simulation {
     /// each, with their positions left in `buffers` between calls:
     /// `loaded[lane]` says `buffers` already holds that lane's simulation's
     /// state after its last step (the previous call's, with nothing moving
-    /// its particles since), so only its muscles' natural lengths are
-    /// copied in; a lane not loaded is copied in whole (a simulation just
-    /// started there). Lanes may be at different steps.
+    /// its particles since), so only the natural length each spring's state
+    /// commands is copied in (the lanes move the natural lengths towards
+    /// it); a lane not loaded is copied in whole (a simulation just started
+    /// there). Lanes may be at different steps.
     /// Each simulation gets its step count, its stability flag and its
     /// muscles' forces and lengths (what the motion measures read); its
-    /// positions stay in the lanes until [`Simulation::take_lane`] copies
-    /// them out, which this call does itself for a simulation that has just
-    /// become unstable. Returns each running lane's [`StepSummary`].
+    /// positions and springs' natural lengths stay in the lanes until
+    /// [`Simulation::take_lane`] copies them out, which this call does
+    /// itself for a simulation that has just become unstable. Returns each running lane's [`StepSummary`].
     ///
     /// Bit-identical to [`Simulation::step_together`]: the lanes do the same
     /// arithmetic; only the copies in and out are skipped.
@@ -840,9 +841,10 @@ impl Simulation {
             let s = sim(item);
             if s.is_running() {
                 debug_assert!(Arc::ptr_eq(&s.model, &shared) && s.can_stay_in_lanes());
-                s.advance_muscles();
+                // The lanes move the springs' natural lengths themselves.
+                s.advance_torsions();
                 if loaded[lane] {
-                    buffers.load_muscles(lane, s, &shared);
+                    buffers.load_targets(lane, s, &shared);
                 } else {
                     buffers.load(lane, s, &shared);
                 }
@@ -875,7 +877,7 @@ impl Simulation {
             s.steps += 1;
             s.unstable = !sane;
             if s.unstable {
-                buffers.store(lane, s);
+                s.take_lane(buffers, lane);
             }
             summaries[lane] = Some(summary);
         }
@@ -892,6 +894,7 @@ impl Simulation {
     /// [`Simulation::step_resident`] left it.
     pub(crate) fn take_lane(&mut self, buffers: &LaneBuffers, lane: usize) {
         buffers.store(lane, self);
+        buffers.store_naturals(lane, self);
     }
 
     /// Moves each muscle's natural length or angle towards the one its state
@@ -906,6 +909,12 @@ impl Simulation {
         {
             *n = move_towards(*n, s.lengths[state.code() as usize], s.rate);
         }
+        self.advance_torsions();
+    }
+
+    /// The torsion springs' part of [`Simulation::advance_muscles`] (a
+    /// resident step moves the springs' natural lengths in the lanes).
+    pub(super) fn advance_torsions(&mut self) {
         for ((n, t), state) in self
             .torsion_natural
             .iter_mut()
