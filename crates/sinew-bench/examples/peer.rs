@@ -1,9 +1,11 @@
 //! Peer comparison: the example quadruped walking for 5 s in sinew and in
-//! rapier2d (and in pymunk, when `python3` with `pymunk` is installed).
+//! rapier2d (and in pymunk and MuJoCo, when `python3` with `pymunk` or
+//! `mujoco` is installed).
 //!
 //! Run with `cargo run --release -p sinew-bench --example peer`
-//! (`-- --reps N` sets the repetitions, default 11; `-- --no-pymunk` skips
-//! the Python peer). Every engine runs the same simulated time (2,500 steps of
+//! (`-- --reps N` sets the repetitions, default 11; `-- --no-pymunk` and
+//! `-- --no-mujoco` skip the Python peers, whose scripts in `peer/` describe
+//! their models). Every engine runs the same simulated time (2,500 steps of
 //! 1/500 s) with the same op-code schedule (the program's op-codes at 200 Hz,
 //! issued before the same steps as sinew's playback). The repetitions of the
 //! engines are interleaved, so that noise from other work on the machine falls
@@ -569,17 +571,53 @@ struct Row {
     behaviour: Behaviour,
 }
 
+/// A peer engine timed by a Python script in `peer/`, which prints the
+/// tab-separated `RESULT`, `VERSION` and `NOTE` lines [`python_rows`] reads.
+struct PythonPeer {
+    /// The engine's name in notes.
+    name: &'static str,
+    /// The Python module the script needs (and its pip package).
+    module: &'static str,
+    /// The script, relative to this crate.
+    script: &'static str,
+}
+
+/// pymunk (Chipmunk2D): `peer/pymunk_quadruped.py`.
+const PYMUNK: PythonPeer = PythonPeer {
+    name: "pymunk",
+    module: "pymunk",
+    script: "peer/pymunk_quadruped.py",
+};
+
+/// MuJoCo: `peer/mujoco_quadruped.py`.
+const MUJOCO: PythonPeer = PythonPeer {
+    name: "mujoco",
+    module: "mujoco",
+    script: "peer/mujoco_quadruped.py",
+};
+
 /// Runs the pymunk peer script if python3 and pymunk are there; no rows (and a note saying why) otherwise.
 fn pymunk_rows(repetitions: usize) -> Vec<Row> {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("peer/pymunk_quadruped.py");
+    python_rows(&PYMUNK, repetitions)
+}
+
+/// Runs the MuJoCo peer script if python3 and mujoco are there; no rows (and a note saying why) otherwise.
+fn mujoco_rows(repetitions: usize) -> Vec<Row> {
+    python_rows(&MUJOCO, repetitions)
+}
+
+/// Runs a Python peer's script with `--machine` and turns its `RESULT` lines into rows.
+fn python_rows(peer: &PythonPeer, repetitions: usize) -> Vec<Row> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join(peer.script);
     let probe = Command::new("python3")
-        .args(["-c", "import pymunk"])
+        .args(["-c", &format!("import {}", peer.module)])
         .output();
     match probe {
         Ok(out) if out.status.success() => {}
         _ => {
             println!(
-                "pymunk: skipped (needs python3 with pymunk: `python3 -m pip install pymunk`)"
+                "{}: skipped (needs python3 with {}: `python3 -m pip install {}`)",
+                peer.name, peer.module, peer.module
             );
             return Vec::new();
         }
@@ -592,14 +630,15 @@ fn pymunk_rows(repetitions: usize) -> Vec<Row> {
         Ok(o) if o.status.success() => o,
         Ok(o) => {
             println!(
-                "pymunk: the script failed ({}): {}",
+                "{}: the script failed ({}): {}",
+                peer.name,
                 o.status,
                 String::from_utf8_lossy(&o.stderr).trim()
             );
             return Vec::new();
         }
         Err(e) => {
-            println!("pymunk: could not run {}: {e}", script.display());
+            println!("{}: could not run {}: {e}", peer.name, script.display());
             return Vec::new();
         }
     };
@@ -625,7 +664,7 @@ fn pymunk_rows(repetitions: usize) -> Vec<Row> {
             max_limit_excess: num(12).unwrap_or(f64::NAN),
         };
         rows.push(Row {
-            label: f.first().copied().unwrap_or("pymunk").to_owned(),
+            label: f.first().copied().unwrap_or(peer.name).to_owned(),
             summary: Summary {
                 median,
                 min,
@@ -637,7 +676,7 @@ fn pymunk_rows(repetitions: usize) -> Vec<Row> {
     }
     for line in text.lines() {
         if let Some(version) = line.strip_prefix("VERSION\t") {
-            println!("pymunk: {version}");
+            println!("{}: {version}", peer.name);
         } else if let Some(note) = line.strip_prefix("NOTE\t") {
             println!("{note}");
         }
@@ -645,30 +684,44 @@ fn pymunk_rows(repetitions: usize) -> Vec<Row> {
     rows
 }
 
-fn parse_args() -> (usize, bool) {
-    let mut repetitions = DEFAULT_REPETITIONS;
-    let mut pymunk = true;
+/// The command line: `--reps N`, `--no-pymunk`, `--no-mujoco`.
+struct Options {
+    repetitions: usize,
+    pymunk: bool,
+    mujoco: bool,
+}
+
+fn parse_args() -> Options {
+    let mut options = Options {
+        repetitions: DEFAULT_REPETITIONS,
+        pymunk: true,
+        mujoco: true,
+    };
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--reps" => {
-                repetitions = args
+                options.repetitions = args
                     .next()
                     .and_then(|n| n.parse().ok())
                     .filter(|&n| n > 0)
                     .expect("--reps takes a positive whole number");
             }
-            "--no-pymunk" => pymunk = false,
+            "--no-pymunk" => options.pymunk = false,
+            "--no-mujoco" => options.mujoco = false,
             other => {
-                panic!("unknown argument `{other}`; the arguments are --reps N and --no-pymunk")
+                panic!(
+                    "unknown argument `{other}`; the arguments are --reps N, --no-pymunk and --no-mujoco"
+                )
             }
         }
     }
-    (repetitions, pymunk)
+    options
 }
 
 fn main() {
-    let (repetitions, with_pymunk) = parse_args();
+    let options = parse_args();
+    let repetitions = options.repetitions;
     let creature = quadruped().expect("the example quadruped is valid");
     let program = quadruped_program().expect("the example program is valid");
     let table = OpcodeTable::new(&creature);
@@ -775,8 +828,11 @@ fn main() {
             behaviour,
         });
     }
-    if with_pymunk {
+    if options.pymunk {
         rows.extend(pymunk_rows(repetitions));
+    }
+    if options.mujoco {
+        rows.extend(mujoco_rows(repetitions));
     }
 
     println!();
