@@ -145,7 +145,6 @@ impl MotionTracker {
     pub(crate) fn new(creature: &Creature, sim: &Simulation) -> Self {
         let start = sim.center_of_mass();
         let weight = creature.weight();
-        let particles = creature.particles();
         let springs = creature.springs().len();
         let torsions = creature.torsion_springs().len();
         Self {
@@ -154,14 +153,7 @@ impl MotionTracker {
             start_x: start.x,
             start_height: start.y - sim.ground_height_at(start.x),
             body_length: creature.body_length(),
-            torsion_inv_arm: creature
-                .torsion_springs()
-                .iter()
-                .map(|t| {
-                    let [a, b, c] = t.particles.map(|i| particles[i].position);
-                    1.0 / (b - a).length().min((c - b).length())
-                })
-                .collect(),
+            torsion_inv_arm: sim.torsion_inv_arms().collect(),
             cos_sum: 0.0,
             sin_sum: 0.0,
             winding: 0,
@@ -232,14 +224,26 @@ impl MotionTracker {
     /// Takes the measures of the step `sim` has just taken, whose
     /// [`StepSummary`] is `summary` and in which the centre of mass moved
     /// `advance` m horizontally.
-    pub(crate) fn after_step(&mut self, sim: &Simulation, summary: &StepSummary, advance: f64) {
+    ///
+    /// `muscles`: whether to sum the muscles' work and peak force from the
+    /// forces and lengths `sim` recorded; `false` when the vector lanes sum
+    /// them (see [`MotionTracker::set_muscles`]).
+    pub(crate) fn after_step(
+        &mut self,
+        sim: &Simulation,
+        summary: &StepSummary,
+        advance: f64,
+        muscles: bool,
+    ) {
         let com = summary.com;
         self.track_rotation(summary.rotation);
         if !summary.touches {
             self.airborne_steps += 1;
             self.flight_distance += advance;
         }
-        self.track_muscles(sim);
+        if muscles {
+            self.track_muscles(sim);
+        }
         self.steps += 1;
         if self.steps % self.sample_every == 0 {
             if self.sample_count == MAX_SAMPLES {
@@ -360,6 +364,19 @@ impl MotionTracker {
             self.last_torque[i] = torques[i];
             self.last_angle[i] = angles[i];
         }
+    }
+
+    /// Takes the muscle work and peak force the vector lanes summed for this
+    /// playback, `(work, peak)` as [`MotionTracker::track_muscles`] would
+    /// have summed them, and each muscle's force and length (or torque and
+    /// angle) in the last step from `sim`, as that would have kept them.
+    pub(crate) fn set_muscles(&mut self, (work, peak): (f64, f64), sim: &Simulation) {
+        self.muscle_work = work;
+        self.peak_force = peak;
+        self.last_force.copy_from_slice(sim.spring_forces());
+        self.last_length.copy_from_slice(sim.spring_lengths());
+        self.last_torque.copy_from_slice(sim.torsion_torques());
+        self.last_angle.copy_from_slice(sim.torsion_angles());
     }
 
     /// The work of the last step, whose end is the current pose: the one

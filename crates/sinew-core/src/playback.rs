@@ -326,9 +326,16 @@ impl Playback {
                         break;
                     }
                     // A lane's state leaves the lanes at its end (an
-                    // unstable one's did when it blew up).
-                    if loaded[lane] && !p.sim.is_unstable() {
-                        p.sim.take_lane(buffers, lane);
+                    // unstable one's did when it blew up), with the muscle
+                    // work the lanes summed (as it was before the step that
+                    // blew up, which the measures never count).
+                    if loaded[lane] {
+                        let unstable = p.sim.is_unstable();
+                        if !unstable {
+                            p.sim.take_lane(buffers, lane);
+                        }
+                        let totals = p.sim.lane_muscles(buffers, lane, unstable);
+                        p.motion.set_muscles(totals, &p.sim);
                     }
                     loaded[lane] = false;
                     finish(i, p);
@@ -350,7 +357,7 @@ impl Playback {
                     if p.closure.keeps_at(p.sim.steps()) {
                         p.sim.take_lane(buffers, lane);
                     }
-                    p.after_step_with(&summary);
+                    p.after_step_with(&summary, false);
                     loaded[lane] = true;
                 }
             } else {
@@ -391,12 +398,13 @@ impl Playback {
     /// Updates the running measures after the simulation stepped.
     fn after_step(&mut self) {
         let summary = self.sim.summary();
-        self.after_step_with(&summary);
+        self.after_step_with(&summary, true);
     }
 
     /// [`Playback::after_step`] with the simulation's [`StepSummary`]
-    /// already computed (by the vector lanes, for every lane at once).
-    fn after_step_with(&mut self, summary: &StepSummary) {
+    /// already computed (by the vector lanes, for every lane at once);
+    /// `muscles: false` when the lanes also sum the muscles' work.
+    fn after_step_with(&mut self, summary: &StepSummary, muscles: bool) {
         if self.sim.is_unstable() {
             self.unstable_at = Some(self.sim.steps());
             return;
@@ -404,7 +412,7 @@ impl Playback {
         let com = summary.com;
         self.max_height = self.max_height.max(com.y - self.start_com.y);
         self.motion
-            .after_step(&self.sim, summary, com.x - self.last_com.x);
+            .after_step(&self.sim, summary, com.x - self.last_com.x, muscles);
         self.closure
             .after_step(&self.sim, self.motion.flight_distance());
         self.last_com = com;

@@ -45,7 +45,7 @@ use super::simulation::{
     BoneConstraint, EPSILON_LENGTH, JointConstraint, MAX_COORDINATE, MAX_SPEED, Model, Simulation,
     StepSummary, joint_correction, torsion_forces,
 };
-use crate::vec2::Vec2;
+use crate::vec2::{Vec2, wrap_angle};
 
 /// How many simulations [`Simulation::step_together`] steps as one vector:
 /// the lanes of [`LaneBuffers`], and the programs an
@@ -254,6 +254,15 @@ pub struct LaneBuffers {
     anchored: bool,
     /// The summary of the last step that asked for one.
     after: LaneSummary,
+    /// Each lane's positive muscle work and largest muscle force since its
+    /// simulation's start (J and N), summed by resident steps exactly as
+    /// the motion measures sum them, and the same before the last step.
+    muscle_work: LaneF64,
+    peak_force: LaneF64,
+    muscle_work_before: LaneF64,
+    peak_force_before: LaneF64,
+    /// The lanes whose simulation takes its first step now (no work yet).
+    first: LaneMask,
 }
 
 impl LaneBuffers {
@@ -327,6 +336,10 @@ impl LaneBuffers {
         for (dst, natural) in self.spring_natural.iter_mut().zip(&sim.spring_natural) {
             dst.0[lane] = *natural;
         }
+        // A resident simulation is loaded whole only at its start (see
+        // `Simulation::step_resident`), where nothing has been summed yet.
+        self.muscle_work.0[lane] = 0.0;
+        self.peak_force.0[lane] = 0.0;
         self.load_targets(lane, sim, model);
     }
 
@@ -349,6 +362,21 @@ impl LaneBuffers {
         } else {
             model.dt2
         };
+        self.first.0[lane] = lane_mask(sim.steps == 0);
+    }
+
+    /// `lane`'s muscle work (J) and largest muscle force (N) summed by
+    /// resident steps since its simulation's start, or as they were before
+    /// the last step (`before_last_step`).
+    pub(super) fn muscle_totals(&self, lane: usize, before_last_step: bool) -> (f64, f64) {
+        if before_last_step {
+            (
+                self.muscle_work_before.0[lane],
+                self.peak_force_before.0[lane],
+            )
+        } else {
+            (self.muscle_work.0[lane], self.peak_force.0[lane])
+        }
     }
 
     /// Copies each spring's natural length out of `lane` into its
@@ -548,8 +576,10 @@ impl LaneBuffers {
     ) {
         if resident {
             self.advance_springs(model);
+            self.muscle_work_before = self.muscle_work;
+            self.peak_force_before = self.peak_force;
         }
-        self.accumulate_forces(model, live, torsion_naturals);
+        self.accumulate_forces(model, live, torsion_naturals, resident);
         self.integrate(model);
         let live = LaneMask::from_bools(live);
         for _ in 0..model.iterations {
@@ -612,6 +642,7 @@ impl LaneBuffers {
         model: &Model,
         live: [bool; LANE_WIDTH],
         torsion_naturals: &[Option<&[f64]>; LANE_WIDTH],
+        resident: bool,
     ) {
         for (i, m) in model.mass.iter().enumerate() {
             let g = model.gravity * *m;
@@ -639,8 +670,20 @@ impl LaneBuffers {
             let cap = LaneF64::splat(spring.max_force);
             let below = select(raw.lt(-cap), -cap, raw);
             let magnitude = select(raw.gt(cap), cap, below);
+            let force = select(long_enough, magnitude, LaneF64::ZERO);
+            if resident {
+                // `MotionTracker::track_muscles`: the trapezoid rule over the
+                // last step, counted when positive, then the peak.
+                let work = LaneF64::splat(0.5)
+                    * (self.spring_force[s] + force)
+                    * (len - self.spring_length[s]);
+                let counts = work.gt(LaneF64::ZERO) & !self.first;
+                self.muscle_work = select(counts, self.muscle_work + work, self.muscle_work);
+                let size = force.abs();
+                self.peak_force = select(size.gt(self.peak_force), size, self.peak_force);
+            }
             self.spring_length[s] = len;
-            self.spring_force[s] = select(long_enough, magnitude, LaneF64::ZERO);
+            self.spring_force[s] = force;
             let (fx, fy) = (nx * magnitude, ny * magnitude);
             self.force_x[b] = select(long_enough, self.force_x[b] + fx, self.force_x[b]);
             self.force_y[b] = select(long_enough, self.force_y[b] + fy, self.force_y[b]);
@@ -661,6 +704,16 @@ impl LaneBuffers {
                 let at = [p(t.a), p(t.b), p(t.c)];
                 let before = [q(t.a), q(t.b), q(t.c)];
                 let effect = torsion_forces(t, *natural, at, before, model.inv_dt);
+                if resident {
+                    // As for the springs above, after them (the tracker's order).
+                    let torque = 0.5 * (self.torsion_torque[k].0[lane] + effect.torque);
+                    let work = torque * wrap_angle(effect.angle - self.torsion_angle[k].0[lane]);
+                    if work > 0.0 && !self.first.lane(lane) {
+                        self.muscle_work.0[lane] += work;
+                    }
+                    self.peak_force.0[lane] =
+                        self.peak_force.0[lane].max(effect.torque.abs() * t.inv_arm);
+                }
                 self.torsion_angle[k].0[lane] = effect.angle;
                 self.torsion_torque[k].0[lane] = effect.torque;
                 if let Some(forces) = effect.forces {

@@ -133,6 +133,9 @@ pub(super) struct AngularMuscle {
     pub(super) rate: f64,
     /// Torque cap, N·m (`∞`: none).
     pub(super) max_torque: f64,
+    /// `1 / shorter rest arm`, 1/m: the force at the end of that arm per
+    /// unit torque (the motion measures' peak muscle force).
+    pub(super) inv_arm: f64,
 }
 
 /// How far a muscle's natural length or angle may move in one step of `dt`
@@ -298,6 +301,10 @@ impl Model {
                     angles: t.natural_angles(),
                     rate: muscle_rate(t.natural_angles(), t.contraction_time, dt),
                     max_torque: t.max_torque.unwrap_or(f64::INFINITY),
+                    inv_arm: {
+                        let [a, b, c] = t.particles.map(|i| particles[i].position);
+                        1.0 / (b - a).length().min((c - b).length())
+                    },
                 })
                 .collect(),
             claw_particle: creature.claws().iter().map(|c| c.particle).collect(),
@@ -586,6 +593,25 @@ impl Simulation {
         mass_centre(&self.pos, &self.model.mass, self.model.total_mass)
     }
 
+    /// `1 / shorter rest arm` of each torsion spring, 1/m, in file order:
+    /// its force per unit torque at the end of that arm.
+    pub(crate) fn torsion_inv_arms(&self) -> impl Iterator<Item = f64> + '_ {
+        self.model.torsions.iter().map(|t| t.inv_arm)
+    }
+
+    /// What the resident lanes have summed of this simulation's muscle
+    /// work and peak force since its start (see
+    /// [`LaneBuffers::muscle_totals`]); `before_last_step` gives them as
+    /// they were before the last step, for a simulation that blew up in it.
+    pub(crate) fn lane_muscles(
+        &self,
+        buffers: &LaneBuffers,
+        lane: usize,
+        before_last_step: bool,
+    ) -> (f64, f64) {
+        buffers.muscle_totals(lane, before_last_step)
+    }
+
     /// `mᵢ·(xᵢ⁰ − c₀)` of each particle: the weights of the body's best-fit
     /// rotation from its starting pose ([`rotation_sums`]).
     #[cfg(test)]
@@ -815,11 +841,12 @@ impl Simulation {
     /// commands is copied in (the lanes move the natural lengths towards
     /// it); a lane not loaded is copied in whole (a simulation just started
     /// there). Lanes may be at different steps.
-    /// Each simulation gets its step count, its stability flag and its
-    /// muscles' forces and lengths (what the motion measures read); its
-    /// positions and springs' natural lengths stay in the lanes until
-    /// [`Simulation::take_lane`] copies them out, which this call does
-    /// itself for a simulation that has just become unstable. Returns each running lane's [`StepSummary`].
+    /// Each simulation gets its step count and its stability flag; its
+    /// positions, springs' natural lengths and muscles' forces and lengths
+    /// stay in the lanes until [`Simulation::take_lane`] copies them out,
+    /// which this call does itself for a simulation that has just become
+    /// unstable. The lanes also sum each simulation's muscle work and peak
+    /// force, as the motion measures do ([`Simulation::lane_muscles`]). Returns each running lane's [`StepSummary`].
     ///
     /// Bit-identical to [`Simulation::step_together`]: the lanes do the same
     /// arithmetic; only the copies in and out are skipped.
@@ -871,8 +898,8 @@ impl Simulation {
                 continue;
             }
             let s = sim(item);
-            buffers.store_muscles(lane, s);
-            // `finish_step` without segments or claws.
+            // `finish_step` without segments or claws. The muscles' forces
+            // and lengths stay in the lanes too: the lanes sum their work.
             let (summary, sane) = after[lane];
             s.steps += 1;
             s.unstable = !sane;
