@@ -586,3 +586,54 @@ impl GameTick {
         &self.playback
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Playback;
+    use crate::creature::Creature;
+    use crate::program::Program;
+
+    fn example(name: &str) -> Creature {
+        let path = format!(
+            "{}/../../examples/creatures/{name}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let text = std::fs::read_to_string(&path).expect("example exists");
+        Creature::from_toml(&text).expect("valid example")
+    }
+
+    #[test]
+    fn only_plain_bodies_playing_plain_programs_stay_in_the_lanes() {
+        let plain = vec![vec![0_u32, 3, 5], vec![1, 2]];
+        let quadruped = example("quadruped");
+        let lanes = vec![Playback::new(&quadruped, &Program::new(Vec::new(), true)); 8];
+        assert!(Playback::can_stay_in_lanes(&lanes, &plain));
+        assert!(!Playback::can_stay_in_lanes(&[], &plain), "no lanes");
+        // Lanes of separately built playbacks do not share one model.
+        let mut mixed = lanes.clone();
+        mixed[3] = Playback::new(&quadruped, &Program::new(Vec::new(), true));
+        assert!(!Playback::can_stay_in_lanes(&mixed, &plain));
+        // Claws anchor particles between steps; segments have sides.
+        for name in ["inchworm", "wall_climber"] {
+            let body = example(name);
+            let lanes = vec![Playback::new(&body, &Program::new(Vec::new(), true)); 8];
+            assert!(!Playback::can_stay_in_lanes(&lanes, &plain), "{name}");
+        }
+        // A conditional op-code reads the state between steps.
+        let text = format!(
+            "{}\n[senses]\n",
+            std::fs::read_to_string(format!(
+                "{}/../../examples/creatures/quadruped.toml",
+                env!("CARGO_MANIFEST_DIR")
+            ))
+            .expect("example exists")
+        );
+        let sensing = Creature::from_toml(&text).expect("valid");
+        let lanes = vec![Playback::new(&sensing, &Program::new(Vec::new(), true)); 8];
+        let first_condition = lanes[0].table.actuator_count();
+        assert!(Playback::can_stay_in_lanes(&lanes, &plain));
+        let with_condition = vec![vec![0_u32, first_condition, 5]];
+        assert!(lanes[0].table.condition(first_condition).is_some());
+        assert!(!Playback::can_stay_in_lanes(&lanes, &with_condition));
+    }
+}

@@ -258,8 +258,8 @@ fn playing_programs_side_by_side_is_bit_identical_to_playing_them_alone() {
     // critter and a creature that blows up; 19 programs fill two full
     // chunks of lanes and one partly idle chunk, and lanes blow up at
     // different times. Every task for 1 s (a loop closure's span then
-    // starts at step 0), and the walk for 2.3 s too (its span starts
-    // part-way, where the lanes must hand the state over).
+    // starts at step 0), the walk for 2.3 s too (its span starts part-way,
+    // where the lanes must hand the state over) and for 0 s (no step).
     let mut rng = SinewRng::from_seed(5);
     let mut creatures = examples();
     creatures.push(critter());
@@ -272,7 +272,10 @@ fn playing_programs_side_by_side_is_bit_identical_to_playing_them_alone() {
             .map(|i| (0..(3 + i * 7)).map(|_| rng.below(n) as u32).collect())
             .collect();
         let runs = TaskKind::ALL.map(|kind| (kind, 1.0));
-        for (kind, seconds) in runs.into_iter().chain([(TaskKind::Walk, 2.3)]) {
+        for (kind, seconds) in runs
+            .into_iter()
+            .chain([(TaskKind::Walk, 2.3), (TaskKind::Walk, 0.0)])
+        {
             let task = kind.build(Some(seconds));
             let mut batch = Vec::new();
             Evaluator::new(&creature).evaluate_batch(&programs, task.as_ref(), &mut batch);
