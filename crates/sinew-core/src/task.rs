@@ -570,7 +570,7 @@ impl Evaluator {
     /// counter) and so share out one population as they go. Plays up to
     /// [`LANE_WIDTH`] programs side by side, and a lane whose program has
     /// ended (it ran its time, tilted past the gate or blew up) takes the
-    /// next one at once ([`Playback::play_queue`]); each result is
+    /// next one at once (`Playback::play_queue`); each result is
     /// bit-identical to [`Evaluator::evaluate`] of that program alone.
     ///
     /// # Panics

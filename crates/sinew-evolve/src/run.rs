@@ -187,7 +187,7 @@ pub trait PopulationEvaluator {
     ) -> Result<Vec<f64>, EvolveError>;
 }
 
-/// The default evaluator: this machine's cores, through [`evaluate_population`].
+/// The default evaluator: this machine's cores, through [`evaluate_population`](crate::evaluate_population).
 #[derive(Debug)]
 pub struct LocalEvaluator {
     pool: rayon::ThreadPool,

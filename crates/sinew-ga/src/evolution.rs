@@ -43,7 +43,7 @@ pub struct Checkpoint<G> {
 /// Each [`Evolution::step`] evaluates the current population with the
 /// caller's closure (which may evaluate in parallel), records statistics and,
 /// unless the termination condition is met, breeds the next generation with
-/// [`next_generation`].
+/// [`next_generation_of_islands`](crate::next_generation_of_islands).
 #[derive(Clone, Debug)]
 pub struct Evolution<G, S> {
     config: GaConfig,

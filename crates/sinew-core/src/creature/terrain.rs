@@ -458,7 +458,7 @@ impl Offset<'_> {
 ///
 /// Most particles of a body are well above the ground at any moment, so a
 /// contact first looks up the highest point of the profile in the particle's
-/// bucket of x (`bucket_top`, [`BUCKETS`] equal buckets over the vertices'
+/// bucket of x (`bucket_top`, `BUCKETS` equal buckets over the vertices'
 /// span): a particle at or above it cannot be inside, whatever the search
 /// would find, so the answer is the same and the search is skipped.
 #[derive(Clone, Debug, PartialEq)]
