@@ -879,19 +879,7 @@ impl Simulation {
             }
         }
         buffers.fill_idle(first, live, &shared);
-        {
-            let naturals: [Option<&[f64]>; LANE_WIDTH] = {
-                let mut naturals = [None; LANE_WIDTH];
-                for (slot, item) in naturals.iter_mut().zip(chunk.iter_mut()) {
-                    let s: &Simulation = sim(item);
-                    if s.is_running() {
-                        *slot = Some(&s.torsion_natural[..]);
-                    }
-                }
-                naturals
-            };
-            buffers.step(&shared, live, &naturals, true);
-        }
+        step_lanes(chunk, &sim, buffers, (&shared, live), true);
         let after = buffers.summaries();
         for (lane, item) in chunk.iter_mut().enumerate() {
             if !live[lane] {
@@ -1230,6 +1218,26 @@ pub(crate) fn rotation_sums(arms: &[Vec2], positions: &[Vec2]) -> (f64, f64) {
     (c, s)
 }
 
+/// [`LaneBuffers::step`] of the loaded lanes `live` of `chunk`, with each
+/// running simulation's torsion springs' natural angles (torsion springs
+/// are applied lane by lane and need them); `resident` as there.
+fn step_lanes<T>(
+    chunk: &mut [T],
+    sim: &impl Fn(&mut T) -> &mut Simulation,
+    buffers: &mut LaneBuffers,
+    (model, live): (&Model, [bool; LANE_WIDTH]),
+    resident: bool,
+) {
+    let mut naturals: [Option<&[f64]>; LANE_WIDTH] = [None; LANE_WIDTH];
+    for (slot, item) in naturals.iter_mut().zip(chunk.iter_mut()) {
+        let s: &Simulation = sim(item);
+        if s.is_running() {
+            *slot = Some(&s.torsion_natural[..]);
+        }
+    }
+    buffers.step(model, live, &naturals, resident);
+}
+
 /// One [`Simulation::step_together`] call for at most [`LANE_WIDTH`] simulations.
 fn step_chunk<T>(
     chunk: &mut [T],
@@ -1262,20 +1270,7 @@ fn step_chunk<T>(
         }
     }
     buffers.fill_idle(first, live, &shared);
-    {
-        // Torsion springs are applied lane by lane and need each lane's natural angles.
-        let naturals: [Option<&[f64]>; LANE_WIDTH] = {
-            let mut naturals = [None; LANE_WIDTH];
-            for (slot, item) in naturals.iter_mut().zip(chunk.iter_mut()) {
-                let s: &Simulation = sim(item);
-                if s.is_running() {
-                    *slot = Some(&s.torsion_natural[..]);
-                }
-            }
-            naturals
-        };
-        buffers.step(&shared, live, &naturals, false);
-    }
+    step_lanes(chunk, sim, buffers, (&shared, live), false);
     for (lane, item) in chunk.iter_mut().enumerate() {
         if live[lane] {
             let s = sim(item);
