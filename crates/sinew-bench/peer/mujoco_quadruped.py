@@ -97,6 +97,7 @@ from quadruped_peer import (
     bend_angle,
     load_creature,
     op_table,
+    result_line,
 )
 
 # Radius of the capsules drawn for bones (visual only: they collide with nothing).
@@ -626,22 +627,7 @@ def main() -> int:
             f"bone error {tracker.bone * 1e3:.3f} mm, limit excess {math.degrees(tracker.limit):.2f} deg"
         )
         if args.machine:
-            fields = [
-                label,
-                med,
-                min(t),
-                max(t),
-                len(t),
-                1 if tracker.stable else 0,
-                com[0],
-                com[1],
-                com[0] - tracker.start_x,
-                tracker.lowest,
-                tracker.max_speed,
-                tracker.bone,
-                tracker.limit,
-            ]
-            print("RESULT\t" + "\t".join(str(f) for f in fields))
+            print(result_line(label, t, tracker))
     return 0
 
 

@@ -57,6 +57,7 @@ from quadruped_peer import (
     bend_angle,
     load_creature,
     op_table,
+    result_line,
 )
 
 class PymunkCreature:
@@ -255,22 +256,7 @@ def main() -> int:
             f"unmapped joint limits {pc.unmapped_joints}"
         )
         if args.machine:
-            fields = [
-                label,
-                med,
-                min(t),
-                max(t),
-                len(t),
-                1 if tracker.stable else 0,
-                com[0],
-                com[1],
-                com[0] - tracker.start_x,
-                tracker.lowest,
-                tracker.max_speed,
-                tracker.bone,
-                tracker.limit,
-            ]
-            print("RESULT\t" + "\t".join(str(f) for f in fields))
+            print(result_line(label, t, tracker))
     return 0
 
 

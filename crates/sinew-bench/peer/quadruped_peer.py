@@ -11,6 +11,7 @@ errors). A peer body passed to Tracker.observe has `particle_states()`.
 from __future__ import annotations
 
 import math
+import statistics
 import tomllib
 from pathlib import Path
 
@@ -147,3 +148,26 @@ class Tracker:
         self.final_com = self.com(positions)
 
     __call__ = observe
+
+
+def result_line(label: str, times: list, tracker: Tracker) -> str:
+    """The tab-separated RESULT line examples/peer.rs reads: the label, the
+    median, fastest and slowest time (s), the repetitions, then where the
+    tracked creature went."""
+    com = tracker.final_com
+    fields = [
+        label,
+        statistics.median(times),
+        min(times),
+        max(times),
+        len(times),
+        1 if tracker.stable else 0,
+        com[0],
+        com[1],
+        com[0] - tracker.start_x,
+        tracker.lowest,
+        tracker.max_speed,
+        tracker.bone,
+        tracker.limit,
+    ]
+    return "RESULT\t" + "\t".join(str(f) for f in fields)
