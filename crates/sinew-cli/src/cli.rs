@@ -11,7 +11,7 @@ use sinew_evolve::SettingsOptions;
 #[derive(Debug, Parser)]
 #[command(name = "sinew", version, propagate_version = true)]
 #[command(after_help = "Examples:
-  sinew evolve examples/creatures/inchworm.toml --out best.json
+  sinew evolve examples/creatures/inchworm.toml -o best.json
   sinew run examples/creatures/inchworm.toml --program best.json
   sinew render examples/creatures/inchworm.toml --program best.json -o walk.gif
   sinew export --run 1 --cycle -o walk-cycle.glb
@@ -116,7 +116,7 @@ pub enum Command {
     Creature(CreatureCommand),
     /// Evolve a program for a creature with a genetic algorithm (the main job).
     #[command(after_help = "Examples:
-  sinew evolve examples/creatures/inchworm.toml --out best.json
+  sinew evolve examples/creatures/inchworm.toml -o best.json
   sinew evolve examples/creatures/hopper.toml --task jump --generations 30 --seed 7
   sinew evolve --config my-run.toml examples/creatures/quadruped.toml --threads 2
   sinew evolve --resume 3            # continue run 3 after a crash or Ctrl-C
@@ -252,8 +252,9 @@ docs/rendering.md.")]
         /// Which chart.
         #[arg(long, default_value = "fitness", value_parser = ["fitness", "histogram", "percentiles", "length", "measures"])]
         kind: String,
-        /// The generation of the histogram (--kind histogram); default: the latest.
-        #[arg(long, short = 'g', value_name = "G")]
+        /// The generation of the histogram (--kind histogram), numbered from 0
+        /// (the random first one). Default: the latest.
+        #[arg(long, value_name = "G")]
         generation: Option<u32>,
         /// Replay every Nth generation's best and the last (--kind measures); default 1.
         #[arg(long, value_name = "N")]
@@ -286,8 +287,9 @@ pub struct EvolveArgs {
     #[arg(long, default_value = "sinew.db", value_name = "PATH")]
     pub store: PathBuf,
     /// Write the best program to this file (plays back with `sinew run`).
-    #[arg(long, short = 'o', value_name = "BEST.json")]
-    pub out: Option<PathBuf>,
+    /// Checked before the run starts. (`--out` is the older name.)
+    #[arg(long, short = 'o', alias = "out", value_name = "BEST.json")]
+    pub output: Option<PathBuf>,
     /// Print one JSON object with the result and history at the end.
     #[arg(long)]
     pub json: bool,
@@ -314,7 +316,8 @@ pub struct SettingsArgs {
     /// islands of 60).
     #[arg(long, short = 'n')]
     pub population: Option<usize>,
-    /// Generations to evaluate, counting the random first one (>= 1). Default 50.
+    /// Generations to evaluate, counting the random first one (>= 1): they
+    /// are numbered 0 to G - 1. [default: 50]
     #[arg(long, short = 'g')]
     pub generations: Option<u32>,
     /// Stop early once the best fitness reaches this value (m).
@@ -651,7 +654,8 @@ pub struct ExportArgs {
     /// Export the best program of a stored run (its creature, its task's upright gate).
     #[arg(long, value_name = "RUN_ID")]
     pub run: Option<String>,
-    /// With --run: the generation whose best program to export. Default: the run's best generation.
+    /// With --run: the generation whose best program to export, numbered
+    /// from 0 (the random first one). Default: the run's best generation.
     #[arg(long, requires = "run")]
     pub generation: Option<u32>,
     /// Play on this ground instead of the creature's own (or the run's): a
@@ -695,7 +699,8 @@ pub struct RenderArgs {
     /// Render the best program of a stored run (instead of CREATURE and --program).
     #[arg(long, value_name = "RUN_ID")]
     pub run: Option<String>,
-    /// With --run: the generation whose best program to render. Default: the run's best generation.
+    /// With --run: the generation whose best program to render, numbered
+    /// from 0 (the random first one). Default: the run's best generation.
     #[arg(long, requires = "run")]
     pub generation: Option<u32>,
     /// Play on this ground instead of the creature's own (or the run's): a

@@ -204,3 +204,51 @@ pub fn check_seconds(seconds: f64) -> CliResult<f64> {
         ))
     }
 }
+
+/// Checks, before any work, that `path` can be written: `-o/--output` of
+/// every command, so a long run never ends on an output it cannot save.
+///
+/// A file that exists is opened for writing without truncating it; a missing
+/// one is created and removed again, so the check leaves no trace.
+pub fn check_output(path: &Path) -> CliResult {
+    let fail = |e: std::io::Error| {
+        let help = if path.is_dir() {
+            "give a file name, not a folder".to_owned()
+        } else {
+            match e.kind() {
+                std::io::ErrorKind::NotFound => match path.parent() {
+                    Some(dir) if !dir.as_os_str().is_empty() => {
+                        format!("create the folder `{}` first", dir.display())
+                    }
+                    _ => "check the path".to_owned(),
+                },
+                std::io::ErrorKind::PermissionDenied => {
+                    "check the permissions of the file or its folder".to_owned()
+                }
+                _ => "choose another path".to_owned(),
+            }
+        };
+        CliError::input(
+            format!("cannot write the output `{}`: {e}", path.display()),
+            Some(help),
+        )
+    };
+    if path.is_dir() {
+        return Err(fail(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "it is a folder",
+        )));
+    }
+    let existed = path.exists();
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(path)
+        .map_err(fail)?;
+    if !existed {
+        // Created only to test it: the command writes it when its work is done.
+        let _ = std::fs::remove_file(path);
+    }
+    Ok(())
+}

@@ -315,11 +315,15 @@ fn expect_refusal(args: &[&str], needle: &str) {
 
 #[test]
 fn bad_settings_are_refused_before_any_work() {
-    expect_refusal(&["--population", "0"], "population_size");
+    // A flag's problem names the flag the user typed, not the setting it sets.
+    expect_refusal(&["--population", "0"], "--population must be >= 2, got 0");
     expect_refusal(&["--generations", "0"], "--generations");
     expect_refusal(&["--generations", "-3"], "-3");
-    expect_refusal(&["--crossover", "1.5"], "crossover_rate");
-    expect_refusal(&["--mutation", "-0.1"], "mutation");
+    expect_refusal(&["--crossover", "1.5"], "--crossover must be in 0..=1");
+    expect_refusal(
+        &["--mutation", "-0.1"],
+        "--mutation must be in 0..=1, got -0.1",
+    );
     expect_refusal(&["--task", "swim"], "swim");
     expect_refusal(&["--selection", "lottery"], "lottery");
     expect_refusal(&["--clones", "sometimes"], "sometimes");
@@ -327,16 +331,17 @@ fn bad_settings_are_refused_before_any_work() {
     expect_refusal(&["--elitism", "240"], "elitism");
     expect_refusal(&["--seconds", "0"], "seconds");
     expect_refusal(&["--max-tilt", "sideways"], "--max-tilt");
-    expect_refusal(&["--max-tilt", "-5"], "max_tilt");
-    expect_refusal(&["--max-froude", "0"], "max_froude");
-    expect_refusal(&["--effort", "-1"], "effort");
-    expect_refusal(&["--target-speed", "0"], "target_speed");
+    expect_refusal(&["--max-tilt", "-5"], "--max-tilt is -5 degrees");
+    expect_refusal(&["--max-froude", "0"], "--max-froude");
+    expect_refusal(&["--effort", "-1"], "--effort is -1");
+    expect_refusal(&["--target-speed", "0"], "--target-speed is 0 m/s");
+    expect_refusal(&["--elitism", "60"], "--elitism (60, per island)");
     expect_refusal(&["--task", "jump", "--target-speed", "1"], "not to jump");
     expect_refusal(&["--task", "climb", "--max-froude", "1"], "walk only");
     expect_refusal(&["--task", "jump", "--count-flight"], "walk only");
     expect_refusal(&["--preset", "galib"], "--preset: unknown preset `galib`");
     expect_refusal(&["--preset", "galib"], "use `default` or `paper`");
-    expect_refusal(&["--contraction-time", "61"], "contraction_time is 61 s");
+    expect_refusal(&["--contraction-time", "61"], "--contraction-time is 61 s");
     expect_refusal(&["--force-caps", "some"], "--force-caps");
     expect_refusal(
         &["--config", "/nonexistent/run.toml"],
@@ -352,6 +357,17 @@ fn bad_settings_are_refused_before_any_work() {
     expect_refusal(
         &["--config", config.to_str().expect("utf-8")],
         "run.toml:3:1",
+    );
+    // A bad value from the config file keeps the config's own key.
+    std::fs::write(&config, "[ga]\npopulation_size = 1\n").expect("written");
+    expect_refusal(
+        &["--config", config.to_str().expect("utf-8")],
+        "`population_size` must be >= 2",
+    );
+    // An unwritable output is refused before any work, and nothing is stored.
+    expect_refusal(
+        &["--output", "/nonexistent/folder/best.json"],
+        "cannot write the output",
     );
 }
 
@@ -471,4 +487,55 @@ fn the_paper_preset_is_stored_shown_overridden_and_resumed_bit_identically() {
     assert_eq!(resumed["status"], "finished");
     assert_eq!(resumed["max_tilt"], "off");
     assert_eq!(essence(&resumed), essence(&reference));
+}
+
+#[test]
+fn generations_are_numbered_from_zero_in_every_message_and_quiet_keeps_one_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let store = dir.path().join("runs.db");
+    let out = run_ok(
+        sinew()
+            .arg("evolve")
+            .arg(inchworm())
+            .args([
+                "--population",
+                "8",
+                "--generations",
+                "3",
+                "--seconds",
+                "0.5",
+            ])
+            .arg("--store")
+            .arg(&store),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    for line in [
+        "gen 0 of 0..2 ",
+        "gen 2 of 0..2 ",
+        "finished after 3 generations, 0 to 2 (",
+    ] {
+        assert!(stderr.contains(line), "{line:?} missing from:\n{stderr}");
+    }
+    assert!(!stderr.contains("gen 3"), "no generation 3 of 3:\n{stderr}");
+    // Every generation the run printed is one that `render --generation` takes.
+    run_ok(
+        sinew()
+            .args(["render", "--run", "1", "--generation", "2", "-o"])
+            .arg(dir.path().join("last.png"))
+            .arg("--store")
+            .arg(&store),
+    );
+    let quiet = run_ok(
+        sinew()
+            .arg("evolve")
+            .arg(inchworm())
+            .args(["-n", "8", "-g", "2", "-s", "0.5", "-q", "--store"])
+            .arg(&store),
+    );
+    let quiet = String::from_utf8_lossy(&quiet.stderr);
+    assert_eq!(quiet.lines().count(), 1, "{quiet}");
+    assert!(
+        quiet.starts_with("run 2: finished after 2 generations, 0 to 1 ("),
+        "{quiet}"
+    );
 }

@@ -32,8 +32,8 @@ pub struct SettingsOptions {
     pub preset: Option<String>,
     /// The task: `walk`, `jump` or `climb`. Default walk.
     pub task: Option<String>,
-    /// Programs per generation, `>= 2`. Default 60. A population too small for the base's
-    /// elitism lowers elitism to half the population.
+    /// Programs per generation over all islands, `>= 2`. Default 240. A population too
+    /// small for the base's elitism lowers elitism to half the population.
     pub population: Option<usize>,
     /// Generations to evaluate, `>= 1` (the first is generation 0). Default 50.
     pub generations: Option<u32>,
@@ -149,7 +149,7 @@ pub struct OptionError {
     pub option: &'static str,
     /// What is wrong with its value.
     pub problem: String,
-    /// An example of a good value.
+    /// An example of a good value; empty when `problem` already says what is allowed.
     pub help: String,
 }
 
@@ -173,8 +173,94 @@ impl SettingsOptions {
     /// settings that result are out of range.
     pub fn apply(&self, settings: &mut EvolveSettings) -> Result<(), ApplyError> {
         self.apply_unvalidated(settings)?;
-        settings.validate()?;
-        Ok(())
+        settings
+            .validate()
+            .map_err(|e| match self.blame_option(&e) {
+                Some(option) => ApplyError::Option(option),
+                None => ApplyError::Settings(e),
+            })
+    }
+
+    /// A settings problem as the problem of the option the user gave, so
+    /// that a front end names its own flag or keyword (`--population`), not
+    /// the setting it sets (`population_size`): `None` when the setting came
+    /// from the base (a config file) instead.
+    ///
+    /// The problem names the option in backticks (`` `population` must be
+    /// >= 2, got 0 ``) for the front end to replace.
+    fn blame_option(&self, e: &SettingsError) -> Option<OptionError> {
+        // Each option, whether it was given, and how the messages of the
+        // settings it sets name them (GA fields in backticks, the run's own
+        // settings as a sentence's subject).
+        let given: [(&'static str, bool, &[&str]); 14] = [
+            (
+                "population",
+                self.population.is_some(),
+                &["`population_size`"],
+            ),
+            (
+                "generations",
+                self.generations.is_some(),
+                &["`termination.generations`"],
+            ),
+            (
+                "target",
+                self.target.is_some(),
+                &["`termination.target_fitness`"],
+            ),
+            ("crossover", self.crossover.is_some(), &["`crossover_rate`"]),
+            (
+                "mutation",
+                self.mutation.is_some(),
+                &[
+                    "`mutation.insert`",
+                    "`mutation.remove`",
+                    "`mutation.replace`",
+                    "`mutation.swap`",
+                ],
+            ),
+            ("elitism", self.elitism.is_some(), &["`elitism`"]),
+            ("islands", self.islands.is_some(), &["`islands`"]),
+            ("seconds", self.seconds.is_some(), &["seconds is"]),
+            ("max_tilt", self.max_tilt.is_some(), &["max_tilt is"]),
+            ("max_froude", self.max_froude.is_some(), &["max_froude is"]),
+            ("effort", self.effort.is_some(), &["effort is"]),
+            (
+                "target_speed",
+                self.target_speed.is_some(),
+                &["target_speed is"],
+            ),
+            (
+                "contraction_time",
+                self.contraction_time.is_some(),
+                &["contraction_time is"],
+            ),
+            ("threads", self.threads.is_some(), &["threads is"]),
+        ];
+        let message = e.to_string();
+        // The setting the message is about (its subject), else one it names
+        // (`--islands 100` makes every island smaller than `elitism`).
+        let about = |option: &(&'static str, bool, &[&str]), whole: bool| {
+            let &(option, was_given, names) = option;
+            let name = names.iter().find(|n| {
+                if whole {
+                    message.contains(*n)
+                } else {
+                    message.starts_with(*n)
+                }
+            })?;
+            was_given.then(|| {
+                let subject = name
+                    .strip_suffix(" is")
+                    .map_or_else(|| format!("`{option}`"), |_| format!("`{option}` is"));
+                // The message says the allowed values: no example to add.
+                OptionError::new(option, message.replacen(name, &subject, 1), "")
+            })
+        };
+        given
+            .iter()
+            .find_map(|o| about(o, false))
+            .or_else(|| given.iter().find_map(|o| about(o, true)))
     }
 
     fn apply_unvalidated(&self, s: &mut EvolveSettings) -> Result<(), OptionError> {
@@ -259,7 +345,7 @@ impl SettingsOptions {
                     "for example 50",
                 ));
             }
-            s.ga.termination.max_generations = Some(g - 1);
+            s.ga.termination.generations = Some(g);
         }
         if let Some(t) = self.target {
             s.ga.termination.target_fitness = Some(t);
@@ -403,7 +489,7 @@ mod tests {
         assert_eq!(s.task, TaskKind::Jump);
         assert_eq!(s.ga.population_size, 4);
         assert_eq!(s.ga.elitism, 2, "elitism lowered to half a tiny population");
-        assert_eq!(s.ga.termination.max_generations, Some(2));
+        assert_eq!(s.ga.termination.generations, Some(3));
         assert_eq!(s.seed, 9);
         assert_eq!(s.max_tilt, Some(Limit::Off));
     }
@@ -428,7 +514,32 @@ mod tests {
             seconds: Some(-1.0),
             ..SettingsOptions::default()
         });
-        assert!(e.contains("seconds is -1"), "{e}");
+        assert!(e.contains("`seconds` is -1"), "{e}");
+        // A setting out of range is the problem of the option that set it.
+        let e = bad(SettingsOptions {
+            population: Some(1),
+            ..SettingsOptions::default()
+        });
+        assert!(
+            e.starts_with("population: `population` must be >= 2"),
+            "{e}"
+        );
+        let e = bad(SettingsOptions {
+            mutation: Some(2.0),
+            ..SettingsOptions::default()
+        });
+        assert!(
+            e.starts_with("mutation: `mutation` must be in 0..=1"),
+            "{e}"
+        );
+        // The same setting from the base (a config file) keeps its own name.
+        let mut s = EvolveSettings::default();
+        s.ga.population_size = 1;
+        let e = SettingsOptions::default()
+            .apply(&mut s)
+            .expect_err("invalid")
+            .to_string();
+        assert!(e.starts_with("`population_size` must be >= 2"), "{e}");
         let e = bad(SettingsOptions {
             clones: Some("sometimes".to_owned()),
             ..SettingsOptions::default()

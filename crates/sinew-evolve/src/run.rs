@@ -690,7 +690,12 @@ fn drive(
     observer: &mut dyn Observer,
     evaluator: &mut dyn PopulationEvaluator,
 ) -> Result<Outcome, EvolveError> {
-    let last_generation = driver.settings().ga.termination.max_generations;
+    let last_generation = driver
+        .settings()
+        .ga
+        .termination
+        .generations
+        .map(|count| count.saturating_sub(1));
     if !driver.is_finished() {
         if let Err(e) = evaluator.begin(driver.creature_text(), driver.settings()) {
             driver.interrupt()?;

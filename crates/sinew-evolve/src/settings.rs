@@ -34,7 +34,7 @@ pub const MAX_TILT_DEG: f64 = 3600.0;
 /// population_size = 50
 /// selection = "roulette"
 /// [ga.termination]
-/// max_generations = 60
+/// generations = 60       # generations 0 to 59
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -711,6 +711,25 @@ mod tests {
     }
 
     #[test]
+    fn generations_is_a_count_and_the_older_key_is_read_but_not_both() {
+        let s = EvolveSettings::from_toml("[ga.termination]\ngenerations = 7\n").expect("valid");
+        assert_eq!(s.ga.termination.generations, Some(7));
+        let text = toml::to_string(&s).expect("serializes");
+        assert!(text.contains("generations = 7"), "{text}");
+        assert!(!text.contains("max_generations"), "{text}");
+        let both =
+            EvolveSettings::from_toml("[ga.termination]\ngenerations = 7\nmax_generations = 6\n")
+                .expect_err("both keys");
+        assert!(both.to_string().contains("not both"), "{both}");
+        let zero =
+            EvolveSettings::from_toml("[ga.termination]\ngenerations = 0\n").map(|s| s.validate());
+        assert!(
+            !matches!(zero, Ok(Ok(()))),
+            "0 generations must be refused, got {zero:?}"
+        );
+    }
+
+    #[test]
     fn toml_round_trip_and_partial_tables() {
         let s = EvolveSettings::from_toml(
             "task = \"jump\"\nseed = 9\n[ga]\npopulation_size = 12\n[ga.termination]\nmax_generations = 3\n",
@@ -719,7 +738,11 @@ mod tests {
         assert_eq!(s.task, TaskKind::Jump);
         assert_eq!(s.seed, 9);
         assert_eq!(s.ga.population_size, 12);
-        assert_eq!(s.ga.termination.max_generations, Some(3));
+        assert_eq!(
+            s.ga.termination.generations,
+            Some(4),
+            "the older `max_generations` is the last generation's number"
+        );
         assert_eq!(s.ga.elitism, GaConfig::default().elitism);
         let text = toml::to_string(&s).expect("serializes");
         assert_eq!(EvolveSettings::from_toml(&text).expect("reads back"), s);

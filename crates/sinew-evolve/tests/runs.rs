@@ -23,7 +23,7 @@ fn small_settings(threads: usize) -> EvolveSettings {
         ..EvolveSettings::default()
     };
     s.ga.population_size = 16;
-    s.ga.termination.max_generations = Some(5);
+    s.ga.termination.generations = Some(6);
     s
 }
 
@@ -430,7 +430,7 @@ fn a_climb_starts_from_its_longer_programs_and_stores_them() {
         ..EvolveSettings::default()
     };
     settings.ga.population_size = 8;
-    settings.ga.termination.max_generations = Some(0);
+    settings.ga.termination.generations = Some(1);
     let (_dir, mut store) = store();
     let climb = start(&mut store, &example("wall_climber"), &settings, &mut Quiet).expect("runs");
     // Generation 0 is all there is, so its best program is one of the first random ones.

@@ -29,7 +29,7 @@ fn settings() -> EvolveSettings {
         ..EvolveSettings::default()
     };
     s.ga.population_size = 20;
-    s.ga.termination.max_generations = Some(5);
+    s.ga.termination.generations = Some(6);
     s
 }
 

@@ -399,7 +399,7 @@ mod tests {
         );
         let bad = GaConfig {
             termination: Termination {
-                max_generations: None,
+                generations: None,
                 target_fitness: None,
             },
             ..config

@@ -109,26 +109,64 @@ impl FromStr for ScalingKind {
 /// When to stop: after a number of generations, on reaching a target fitness,
 /// or whichever comes first. At least one must be set.
 ///
-/// The Rust default is `max_generations = Some(49)` (50 generations), no target. When a
-/// `termination` table is deserialized, a missing field means "no such limit".
+/// Generations are numbered from 0, the random first one, everywhere sinew
+/// shows or takes a generation, so `generations = Some(50)` evaluates
+/// generations 0 to 49. The Rust default is `Some(50)`, no target. When a
+/// `termination` table is deserialized, a missing field means "no such
+/// limit". Tables written by earlier versions gave `max_generations`, the last
+/// generation's number, instead (`max_generations = 49` is `generations = 50`);
+/// it is still read.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "TerminationTable")]
 pub struct Termination {
-    /// Stop once generation number `max_generations` has been evaluated
-    /// (generation 0 is the initial population, so `Some(n)` evaluates
-    /// `n + 1` generations, as GALib's `nGenerations`). `0..=u32::MAX`; default `Some(49)`.
-    #[serde(default)]
-    pub max_generations: Option<u32>,
+    /// Stop once this many generations have been evaluated, the random first
+    /// one included. `1..=u32::MAX`; default `Some(50)`.
+    pub generations: Option<u32>,
     /// Stop once the best fitness of an evaluated generation is `>=` this
     /// value. Any finite number; default `None`.
-    #[serde(default)]
     pub target_fitness: Option<f64>,
+}
+
+/// A `termination` table as written, before the legacy `max_generations` is
+/// turned into a count.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TerminationTable {
+    #[serde(default)]
+    generations: Option<u32>,
+    #[serde(default)]
+    max_generations: Option<u32>,
+    #[serde(default)]
+    target_fitness: Option<f64>,
+}
+
+impl TryFrom<TerminationTable> for Termination {
+    type Error = String;
+
+    fn try_from(t: TerminationTable) -> Result<Self, String> {
+        let generations = match (t.generations, t.max_generations) {
+            (Some(_), Some(_)) => {
+                return Err("give `generations` (how many) or the older \
+                            `max_generations` (the last one's number), not both"
+                    .to_owned());
+            }
+            (Some(g), None) => Some(g),
+            (None, Some(last)) => Some(last.checked_add(1).ok_or_else(|| {
+                format!("`max_generations` {last} is too large: give `generations` instead")
+            })?),
+            (None, None) => None,
+        };
+        Ok(Self {
+            generations,
+            target_fitness: t.target_fitness,
+        })
+    }
 }
 
 impl Default for Termination {
     fn default() -> Self {
         Self {
-            max_generations: Some(49),
+            generations: Some(50),
             target_fitness: None,
         }
     }
@@ -140,10 +178,17 @@ impl Termination {
     /// # Errors
     ///
     /// [`GaConfigError::NoTermination`], or [`GaConfigError::OutOfRange`]
-    /// naming `termination.target_fitness`.
+    /// naming `termination.generations` (0) or `termination.target_fitness`.
     pub fn validate(&self) -> Result<(), GaConfigError> {
-        if self.max_generations.is_none() && self.target_fitness.is_none() {
+        if self.generations.is_none() && self.target_fitness.is_none() {
             return Err(GaConfigError::NoTermination);
+        }
+        if self.generations == Some(0) {
+            return Err(GaConfigError::out_of_range(
+                "termination.generations",
+                ">= 1",
+                0,
+            ));
         }
         if let Some(target) = self.target_fitness {
             if !target.is_finite() {
@@ -161,7 +206,8 @@ impl Termination {
     /// best fitness `best` should stop. A NaN `best` never meets the target.
     #[must_use]
     pub fn is_met(&self, generation: u32, best: f64) -> bool {
-        self.max_generations.is_some_and(|max| generation >= max)
+        self.generations
+            .is_some_and(|count| u64::from(generation) + 1 >= u64::from(count))
             || self.target_fitness.is_some_and(|target| best >= target)
     }
 }
@@ -575,7 +621,7 @@ mod tests {
         assert_eq!((c.min_length, c.max_length), (1, None));
         assert_eq!(c.resolved_max_length(), 256);
         assert_eq!(c.resolved_initial_lengths(), (16, 64));
-        assert_eq!(c.termination.max_generations, Some(49));
+        assert_eq!(c.termination.generations, Some(50));
     }
 
     #[test]
@@ -784,7 +830,7 @@ mod tests {
     fn rejects_missing_or_bad_termination() {
         let err = rejected(|c| {
             c.termination = Termination {
-                max_generations: None,
+                generations: None,
                 target_fitness: None,
             }
         });
@@ -793,7 +839,7 @@ mod tests {
         assert_eq!(field_of(&err), "termination.target_fitness");
         accepted(|c| {
             c.termination = Termination {
-                max_generations: None,
+                generations: None,
                 target_fitness: Some(3.0),
             }
         });
@@ -802,7 +848,7 @@ mod tests {
     #[test]
     fn termination_logic() {
         let t = Termination {
-            max_generations: Some(5),
+            generations: Some(6),
             target_fitness: Some(10.0),
         };
         assert!(!t.is_met(4, 9.9));
@@ -810,7 +856,7 @@ mod tests {
         assert!(t.is_met(0, 10.0));
         assert!(!t.is_met(0, f64::NAN));
         let only_target = Termination {
-            max_generations: None,
+            generations: None,
             target_fitness: Some(1.0),
         };
         assert!(!only_target.is_met(u32::MAX, 0.5));
@@ -858,7 +904,7 @@ mod tests {
         assert_eq!(
             t,
             Termination {
-                max_generations: None,
+                generations: None,
                 target_fitness: None
             }
         );

@@ -68,9 +68,9 @@ pub enum GaConfigError {
         /// The configured maximum genome length.
         max_length: usize,
     },
-    /// Neither `termination.max_generations` nor `termination.target_fitness` is set.
+    /// Neither `termination.generations` nor `termination.target_fitness` is set.
     #[error(
-        "`termination` needs at least one of `max_generations` (0..=4294967295) \
+        "`termination` needs at least one of `generations` (1..=4294967295) \
          or `target_fitness` (any finite number)"
     )]
     NoTermination,

@@ -275,7 +275,7 @@ mod tests {
             initial_max_length: Some(10),
             max_length: Some(20),
             termination: Termination {
-                max_generations: Some(5),
+                generations: Some(6),
                 target_fitness: None,
             },
             ..GaConfig::default()
@@ -365,7 +365,7 @@ mod tests {
     }
 
     #[test]
-    fn runs_max_generations_plus_one_generations() {
+    fn runs_as_many_generations_as_asked_numbered_from_zero() {
         let mut evo = Evolution::new(config(), sampler(), SinewRng::from_seed(1)).unwrap();
         let mut generations = Vec::new();
         while !evo.is_finished() {
@@ -436,7 +436,7 @@ mod tests {
     fn stops_at_target_fitness() {
         let cfg = GaConfig {
             termination: Termination {
-                max_generations: None,
+                generations: None,
                 target_fitness: Some(0.0),
             },
             ..config()

@@ -33,7 +33,7 @@
 //!
 //! let config = GaConfig {
 //!     population_size: 20,
-//!     termination: Termination { max_generations: Some(10), target_fitness: None },
+//!     termination: Termination { generations: Some(11), target_fitness: None },
 //!     ..GaConfig::default()
 //! };
 //! // 2 springs and 3 claws: 3 * 2 + 2 * 3 = 12 valid op-codes.

@@ -26,7 +26,7 @@ fn toy_config(selection: SelectionKind) -> GaConfig {
         initial_min_length: Some(8),
         initial_max_length: Some(32),
         termination: Termination {
-            max_generations: Some(40),
+            generations: Some(41),
             target_fitness: None,
         },
         ..GaConfig::default()

@@ -86,7 +86,7 @@ pub(crate) struct RunJson {
     /// As a string: a `u64` can exceed what JavaScript numbers hold exactly.
     seed: String,
     generations_done: u32,
-    /// Generations the run was asked for (`max_generations + 1`), if its settings say.
+    /// Generations the run was asked for (`ga.termination.generations`), if its settings say.
     generations_planned: Option<u32>,
     best_fitness: Option<f64>,
     created_at: String,
@@ -101,9 +101,7 @@ fn run_json(summary: &RunSummary, settings: Option<&EvolveSettings>) -> RunJson 
         task: summary.task.clone(),
         seed: summary.seed.to_string(),
         generations_done: summary.generations_done,
-        generations_planned: settings
-            .and_then(|s| s.ga.termination.max_generations)
-            .map(|m| m.saturating_add(1)),
+        generations_planned: settings.and_then(|s| s.ga.termination.generations),
         best_fitness: summary.best_fitness,
         created_at: summary.created_at.clone(),
         updated_at: summary.updated_at.clone(),

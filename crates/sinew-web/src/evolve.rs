@@ -114,7 +114,7 @@ async fn defaults(
         preset: s.resolved().preset.unwrap_or_default().name(),
         task: s.task.name(),
         population: s.ga.population_size,
-        generations: s.ga.termination.max_generations.map(|g| g + 1),
+        generations: s.ga.termination.generations,
         seconds: s.resolved_seconds(),
         max_tilt: limit_text(scoring.max_tilt),
         max_froude: limit_text(scoring.max_froude),
@@ -176,6 +176,13 @@ fn unprocessable(message: String) -> ApiError {
 
 fn option_error(e: &ApplyError) -> ApiError {
     match e {
+        // A settings problem that names the option already (`population` must be >= 2).
+        ApplyError::Option(o) if o.problem.contains(&format!("`{}`", o.option)) => {
+            unprocessable(o.problem.clone())
+        }
+        ApplyError::Option(o) if o.help.is_empty() => {
+            unprocessable(format!("{}: {}", o.option, o.problem))
+        }
         ApplyError::Option(o) => unprocessable(format!("{}: {} ({})", o.option, o.problem, o.help)),
         ApplyError::Settings(s) => unprocessable(format!("invalid setting: {s}")),
     }
@@ -273,7 +280,7 @@ async fn start(
     })
     .await?;
     let (creature_text, settings) = settings;
-    let planned = settings.ga.termination.max_generations.map(|g| g + 1);
+    let planned = settings.ga.termination.generations;
     let job = state.jobs().submit(
         Work::Start {
             creature_text,
@@ -348,7 +355,7 @@ async fn resume(
     }
     let planned: Option<u32> = serde_json::from_str::<EvolveSettings>(&detail.settings_json)
         .ok()
-        .and_then(|s| s.ga.termination.max_generations.map(|g| g + 1));
+        .and_then(|s| s.ga.termination.generations);
     let job = state
         .jobs()
         .submit(Work::Resume(run_id), detail.summary.creature_name, planned)?;

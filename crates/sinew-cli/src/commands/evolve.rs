@@ -18,7 +18,7 @@ use super::runs::{open_store, parse_run_id, store_error};
 use super::{json_line, print_out, scoring};
 use crate::cli::{EvolveArgs, SettingsArgs};
 use crate::error::{CliError, CliResult};
-use crate::input::{load_creature, read_bytes};
+use crate::input::{check_output, load_creature, read_bytes};
 
 /// Exit code after Ctrl-C (128 + SIGINT), as shells expect.
 const EXIT_INTERRUPTED: u8 = 130;
@@ -36,6 +36,9 @@ pub fn run(args: &EvolveArgs, evaluator: Option<&mut dyn PopulationEvaluator>) -
         }
         _ => None,
     };
+    if let Some(output) = &args.output {
+        check_output(output)?;
+    }
     let mut store = open_store(&args.store, false)?;
     let stop = install_ctrl_c()?;
     let mut observer = Progress::new(args.quiet, Arc::clone(&stop));
@@ -70,7 +73,7 @@ pub fn run(args: &EvolveArgs, evaluator: Option<&mut dyn PopulationEvaluator>) -
         &outcome.best_program.opcodes,
         settings.build_task().as_ref(),
     );
-    if let Some(out) = &args.out {
+    if let Some(out) = &args.output {
         std::fs::write(out, outcome.best_program.to_json() + "\n")
             .map_err(|e| CliError::failure(format!("could not write `{}`: {e}", out.display())))?;
     }
@@ -82,7 +85,10 @@ pub fn run(args: &EvolveArgs, evaluator: Option<&mut dyn PopulationEvaluator>) -
             best.report.motion,
         ))?)?;
     }
-    if !args.quiet {
+    if args.quiet {
+        // The one line --quiet keeps: the run id and the result.
+        eprintln!("{}", summary_line(&outcome));
+    } else {
         tell_how_to_watch(&outcome, &settings, args);
         eprint!(
             "  scored with {}\n  the best program's motion:\n{}",
@@ -125,10 +131,22 @@ pub fn settings_from_args(args: &SettingsArgs) -> CliResult<EvolveSettings> {
 /// An option's or a setting's problem as `sinew evolve` says it: options by their flags.
 pub fn apply_error(e: &ApplyError) -> CliError {
     match e {
-        ApplyError::Option(o) => CliError::input(
-            format!("--{}: {}", o.option.replace('_', "-"), o.problem),
-            Some(format!("for --{}: {}", o.option.replace('_', "-"), o.help)),
-        ),
+        ApplyError::Option(o) => {
+            let flag = format!("--{}", o.option.replace('_', "-"));
+            // A settings problem names the option in backticks: the flag, here.
+            let named = format!("`{}`", o.option);
+            let message = if o.problem.contains(&named) {
+                o.problem.replace(&named, &flag)
+            } else {
+                format!("{flag}: {}", o.problem)
+            };
+            let help = if o.help.is_empty() {
+                "see `sinew evolve --help`".to_owned()
+            } else {
+                format!("for {flag}: {}", o.help)
+            };
+            CliError::input(message, Some(help))
+        }
         ApplyError::Settings(s) => settings_error(s, None),
     }
 }
@@ -242,7 +260,10 @@ impl Observer for Progress {
             return;
         }
         if resumed_at > 0 {
-            eprintln!("run {run_id}: resuming at generation {resumed_at}");
+            eprintln!(
+                "run {run_id}: resuming at generation {resumed_at} (generations 0 to {} are recorded)",
+                resumed_at - 1
+            );
         } else {
             eprintln!("run {run_id}: evolving");
         }
@@ -250,7 +271,7 @@ impl Observer for Progress {
         if std::io::stderr().is_terminal() {
             let bar = ProgressBar::new(0);
             let style = ProgressStyle::with_template(
-                "{spinner} gen {pos}/{len} [{bar:20}] {msg} ETA {eta}",
+                "{spinner} gen {pos} of 0..{len} [{bar:20}] {msg} ETA {eta}",
             )
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> ");
@@ -268,27 +289,27 @@ impl Observer for Progress {
         let s = r.stats;
         let elapsed = self.started.elapsed().as_secs_f64().max(1e-9);
         let rate = s.evaluations.saturating_sub(self.evaluations_before) as f64 / elapsed;
-        let total = r.last_generation.map(|g| u64::from(g) + 1);
+        // Generations are numbered from 0 (the random first one) here as
+        // everywhere: the bar runs from 0 to the last generation's number.
         match &self.bar {
             Some(bar) => {
-                if let Some(t) = total {
-                    bar.set_length(t);
+                if let Some(last) = r.last_generation {
+                    bar.set_length(u64::from(last));
                 }
-                bar.set_position(u64::from(s.generation) + 1);
+                bar.set_position(u64::from(s.generation));
                 bar.set_message(format!(
                     "best {:+.3} mean {:+.3} {rate:.0} ev/s",
                     s.best, s.mean
                 ));
             }
             None => {
-                let of = total.map(|t| format!("/{t}")).unwrap_or_default();
+                let of = r
+                    .last_generation
+                    .map(|last| format!(" of 0..{last}"))
+                    .unwrap_or_default();
                 eprintln!(
                     "gen {}{of}  best {:+.4}  mean {:+.4}  worst {:+.4}  {rate:.0} evals/s  evaluations {}",
-                    s.generation + 1,
-                    s.best,
-                    s.mean,
-                    s.worst,
-                    s.evaluations
+                    s.generation, s.best, s.mean, s.worst, s.evaluations
                 );
             }
         }
@@ -299,18 +320,26 @@ impl Observer for Progress {
     }
 }
 
-fn tell_how_to_watch(outcome: &Outcome, settings: &EvolveSettings, args: &EvolveArgs) {
-    let seconds = settings.resolved_seconds();
+/// "run 3: finished after 50 generations, 0 to 49 (12000 evaluations); best fitness 2.7900".
+fn summary_line(outcome: &Outcome) -> String {
     let status = match outcome.status {
         RunStatus::Interrupted => "interrupted",
         _ => "finished",
     };
-    eprintln!(
-        "run {}: {status} after {} generations ({} evaluations); best fitness {:.4}\n  fitness = {}",
+    format!(
+        "run {}: {status} after {} ({} evaluations); best fitness {:.4}",
         outcome.run_id,
-        outcome.generations,
+        generations_done(outcome.generations),
         outcome.evaluations,
         outcome.best_fitness,
+    )
+}
+
+fn tell_how_to_watch(outcome: &Outcome, settings: &EvolveSettings, args: &EvolveArgs) {
+    let seconds = settings.resolved_seconds();
+    eprintln!(
+        "{}\n  fitness = {}",
+        summary_line(outcome),
         settings.build_task().fitness_description(),
     );
     let store = if args.store == Path::new("sinew.db") {
@@ -324,19 +353,26 @@ fn tell_how_to_watch(outcome: &Outcome, settings: &EvolveSettings, args: &Evolve
             outcome.run_id
         );
     }
-    if settings.contraction_time.is_some() || settings.force_caps.is_some() {
-        // `sinew run` plays the creature file's own muscles; the run's are in the store.
-        eprintln!(
-            "watch it:  sinew render --run {}{store} -o best.gif   (with the run's muscles)",
-            outcome.run_id
-        );
-        return;
-    }
-    let creature = args
-        .creature
-        .as_ref()
-        .map_or_else(|| "CREATURE.toml".to_owned(), |p| p.display().to_string());
-    match &args.out {
+    // `sinew run` plays a creature file with its own muscles. A resumed run
+    // has no file here, and a run with its own muscle settings plays them
+    // only from the store: both are watched from the store.
+    let custom_muscles = settings.contraction_time.is_some() || settings.force_caps.is_some();
+    let creature = match &args.creature {
+        Some(path) if !custom_muscles => path.display().to_string(),
+        _ => {
+            let why = if custom_muscles {
+                "   (with the run's muscles)"
+            } else {
+                ""
+            };
+            eprintln!(
+                "watch it:  sinew render --run {}{store} -o best.gif{why}",
+                outcome.run_id
+            );
+            return;
+        }
+    };
+    match &args.output {
         Some(out) => eprintln!(
             "watch it:  sinew run {creature} --program {} --seconds {seconds} --task {}",
             out.display(),
@@ -346,6 +382,15 @@ fn tell_how_to_watch(outcome: &Outcome, settings: &EvolveSettings, args: &Evolve
             "watch it:  sinew runs export {}{store} --best -o best.json && sinew run {creature} --program best.json --seconds {seconds} --task {}",
             outcome.run_id, settings.task
         ),
+    }
+}
+
+/// `count` generations and their numbers (from 0): "50 generations, 0 to 49".
+pub(crate) fn generations_done(count: u32) -> String {
+    match count {
+        0 => "0 generations".to_owned(),
+        1 => "1 generation, generation 0".to_owned(),
+        n => format!("{n} generations, 0 to {}", n - 1),
     }
 }
 

@@ -7,7 +7,7 @@ use sinew_export::{ExportError, ExportOptions, GltfOptions};
 use super::render::{Source, load_source};
 use crate::cli::ExportArgs;
 use crate::error::{CliError, CliResult};
-use crate::input::check_seconds;
+use crate::input::{check_output, check_seconds};
 
 /// The formats, by extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -22,6 +22,7 @@ const CYCLE_SECONDS: f64 = 10.0;
 
 pub fn run(args: &ExportArgs) -> CliResult {
     let format = format_of(&args.output)?;
+    check_output(&args.output)?;
     if let Some(s) = args.seconds {
         check_seconds(s)?;
     }

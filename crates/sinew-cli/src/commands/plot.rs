@@ -15,6 +15,7 @@ use sinew_store::{GenerationRecord, RunDetail};
 use super::render::{parse_size, render_error};
 use super::runs::{open_store, parse_run_id, store_error};
 use crate::error::{CliError, CliResult};
+use crate::input::check_output;
 
 /// The chart size when `--size` is not given, pixels.
 const DEFAULT_SIZE: &str = "640x360";
@@ -52,6 +53,7 @@ pub fn run(args: &PlotArgs<'_>) -> CliResult {
             ));
         }
     };
+    check_output(args.output)?;
     let size = parse_size(args.size.unwrap_or(if args.kind == "measures" {
         DEFAULT_PANELS_SIZE
     } else {

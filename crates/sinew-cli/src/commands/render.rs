@@ -9,7 +9,7 @@ use sinew_render::{DEFAULT_SECONDS, RenderError, RenderOptions, Scene};
 use super::runs::{open_store, parse_run_id, store_error};
 use crate::cli::RenderArgs;
 use crate::error::{CliError, CliResult};
-use crate::input::{check_seconds, load_creature, load_program, on_terrain};
+use crate::input::{check_output, check_seconds, load_creature, load_program, on_terrain};
 
 /// The output formats, chosen by the file extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,6 +21,7 @@ enum Format {
 
 pub fn run(args: &RenderArgs) -> CliResult {
     let format = format_of(&args.output)?;
+    check_output(&args.output)?;
     let (width, height) = parse_size(&args.size)?;
     if let Some(s) = args.seconds {
         check_seconds(s)?;

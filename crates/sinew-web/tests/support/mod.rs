@@ -30,7 +30,7 @@ pub fn settings_json() -> String {
         ..EvolveSettings::default()
     };
     s.ga.population_size = 8;
-    s.ga.termination.max_generations = Some(2);
+    s.ga.termination.generations = Some(3);
     serde_json::to_string(&s).expect("settings serialize")
 }
 
