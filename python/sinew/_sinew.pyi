@@ -150,7 +150,7 @@ class Evolution:
         task: Task | None = None,
         population: int | None = None,
         generations: int | None = None,
-        target: float | None = None,
+        target_fitness: float | None = None,
         seconds: float | None = None,
         max_tilt: Limit = None,
         max_froude: Limit = None,

@@ -180,7 +180,7 @@ with Ctrl-C. See docs/web.md.")]
     },
     /// Measure speed: physics steps per second per core and 5 s walk evaluations per second.
     #[command(after_help = "Examples:
-  sinew bench                      # the example quadruped (run from the sinew folder)
+  sinew bench                      # the example quadruped (built in, so from any folder)
   sinew bench --all --json         # every example creature
   sinew bench my.toml --program my.json --threads 2
 
@@ -220,13 +220,13 @@ docs/export.md.")]
     Export(Box<ExportArgs>),
     /// Chart a run's statistics (SVG or PNG): fitness, its histogram and percentiles, program length, motion.
     #[command(after_help = "Examples:
-  sinew plot 1 -o fitness.svg                              # best, mean, worst (the default kind)
-  sinew plot 3 --store runs.db -o fitness.png --size 960x540
-  sinew plot 3 --kind percentiles -o bands.svg             # 10-90% band, median, best, mean, worst
-  sinew plot 3 --kind histogram -o last.png                # the latest generation's fitness
-  sinew plot 3 --kind histogram --generation 0 -o first.png
-  sinew plot 3 --kind length -o length.svg                 # program length: mean, median, min-max
-  sinew plot 3 --kind measures --every 5 -o motion.png     # motion of every 5th generation's best
+  sinew plot --run 1 -o fitness.svg                              # best, mean, worst (the default kind)
+  sinew plot --run 3 --store runs.db -o fitness.png --size 960x540
+  sinew plot --run 3 --kind percentiles -o bands.svg             # 10-90% band, median, best, mean, worst
+  sinew plot --run 3 --kind histogram -o last.png                # the latest generation's fitness
+  sinew plot --run 3 --kind histogram --generation 0 -o first.png
+  sinew plot --run 3 --kind length -o length.svg                 # program length: mean, median, min-max
+  sinew plot --run 3 --kind measures --every 5 -o motion.png     # motion of every 5th generation's best
 
 Kinds: fitness (best, mean and worst per generation), percentiles (the 10th to
 90th percentile band of the population's fitness, its median, and best, mean,
@@ -241,8 +241,9 @@ length charts say so. The format is the output's extension. See
 docs/rendering.md.")]
     #[command(display_order = 4)]
     Plot {
-        /// The run's id (from `sinew runs list`).
-        run_id: String,
+        /// Which run.
+        #[command(flatten)]
+        run: RunArg,
         /// The run store (SQLite).
         #[arg(long, default_value = "sinew.db", value_name = "PATH")]
         store: PathBuf,
@@ -266,128 +267,171 @@ docs/rendering.md.")]
     },
 }
 
+/// A stored run, by `--run ID` in every command that reads one.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArg {
+    /// The run's id (from `sinew runs list`).
+    #[arg(
+        long = "run",
+        value_name = "RUN_ID",
+        required_unless_present = "run_id"
+    )]
+    pub run: Option<String>,
+    /// The older form: the run's id as the first argument (`sinew plot --run 3`).
+    #[arg(value_name = "RUN_ID", hide = true, conflicts_with = "run")]
+    pub run_id: Option<String>,
+}
+
+impl RunArg {
+    /// The id as given, either way.
+    #[must_use]
+    pub fn id(&self) -> &str {
+        self.run
+            .as_deref()
+            .or(self.run_id.as_deref())
+            .unwrap_or_default()
+    }
+}
+
 /// `sinew evolve ...`
 #[derive(Debug, clap::Args)]
 pub struct EvolveArgs {
     /// The creature file (TOML). Not needed with --resume.
     #[arg(required_unless_present = "resume")]
     pub creature: Option<PathBuf>,
+    /// Every setting of the run.
+    #[command(flatten)]
+    pub settings: SettingsArgs,
     /// Continue a stored run from its last checkpoint, with its stored settings.
-    #[arg(long, value_name = "RUN_ID", conflicts_with_all = [
-        "creature", "task", "population", "generations", "target", "seconds", "seed",
+    #[arg(long, value_name = "RUN_ID", help_heading = OUTPUT, conflicts_with_all = [
+        "creature", "task", "population", "generations", "target_fitness", "seconds", "seed",
         "crossover", "clones", "mutation", "selection", "elitism", "config", "max_tilt", "max_froude",
         "count_flight", "effort", "target_speed", "steady", "preset", "contraction_time", "force_caps",
         "islands", "crossover_kind",
     ])]
     pub resume: Option<String>,
-    /// Every setting of the run.
-    #[command(flatten)]
-    pub settings: SettingsArgs,
-    /// The run store (SQLite).
-    #[arg(long, default_value = "sinew.db", value_name = "PATH")]
+    /// The run store (SQLite), created if missing.
+    #[arg(long, default_value = "sinew.db", value_name = "PATH", help_heading = OUTPUT)]
     pub store: PathBuf,
     /// Write the best program to this file (plays back with `sinew run`).
     /// Checked before the run starts. (`--out` is the older name.)
-    #[arg(long, short = 'o', alias = "out", value_name = "BEST.json")]
+    #[arg(long, short = 'o', alias = "out", value_name = "BEST.json", help_heading = OUTPUT)]
     pub output: Option<PathBuf>,
     /// Print one JSON object with the result and history at the end.
-    #[arg(long)]
+    #[arg(long, help_heading = OUTPUT)]
     pub json: bool,
-    /// No progress output.
-    #[arg(long, short = 'q')]
+    /// No progress: only the final line (the run id and its best fitness).
+    #[arg(long, short = 'q', help_heading = OUTPUT)]
     pub quiet: bool,
 }
 
 /// The settings of an evolution run, as flags: each overrides `--config`,
 /// which overrides the defaults. The Python package's `Evolution` keyword
 /// arguments are these, by the same names.
+///
+/// Help headings group them as a user thinks of a run: what is scored, how
+/// much search, the GA's own knobs, the ground, and where results go.
 #[derive(Debug, Default, Clone, clap::Args)]
 pub struct SettingsArgs {
     /// A named set of settings, under every other flag given: `default`
     /// (sinew's own) or `paper` (the paper's model: instant uncapped muscles,
     /// no upright gate, no Froude limit, flight counted, no effort, roulette
     /// selection, crossover 0.9, clones kept, no elitism; docs/paper.md).
-    #[arg(long, value_name = "default|paper")]
+    /// [default: default]
+    #[arg(long, value_name = "default|paper", help_heading = TASK)]
     pub preset: Option<String>,
-    /// What to evolve for: walk (looped, fitness = distance, m), jump (played once, fitness = peak height gain, m) or climb (looped, fitness = final height gain, m).
-    #[arg(long, value_parser = ["walk", "jump", "climb"])]
+    /// What to evolve for: walk (looped, fitness = distance, m), jump (played
+    /// once, fitness = peak height gain, m) or climb (looped, fitness = final
+    /// height gain, m). [default: walk]
+    #[arg(long, value_parser = ["walk", "jump", "climb"], help_heading = TASK)]
     pub task: Option<String>,
-    /// Programs per generation, over all islands (>= 2). Default 240 (four
-    /// islands of 60).
-    #[arg(long, short = 'n')]
-    pub population: Option<usize>,
-    /// Generations to evaluate, counting the random first one (>= 1): they
-    /// are numbered 0 to G - 1. [default: 50]
-    #[arg(long, short = 'g')]
-    pub generations: Option<u32>,
-    /// Stop early once the best fitness reaches this value (m).
-    #[arg(long, allow_negative_numbers = true)]
-    pub target: Option<f64>,
-    /// Simulated seconds per evaluation. Default 5 for walk and climb, 3 for jump.
-    #[arg(long, short = 's', allow_negative_numbers = true)]
+    /// Simulated seconds per evaluation. [default: 5 for walk and climb, 3 for jump]
+    #[arg(long, short = 's', allow_negative_numbers = true, help_heading = TASK)]
     pub seconds: Option<f64>,
     /// The upright gate, effort term and speed target.
     #[command(flatten)]
     pub scoring: ScoringArgs,
-    /// Seed of the run's random generator; the same seed gives the same run. Default 1.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Worker threads (0 = one per core). Never changes the result.
-    #[arg(long, short = 'j')]
-    pub threads: Option<usize>,
-    /// Crossover probability per pair, 0..=1. Default 0.7 (the paper's is 0.8 or more).
-    #[arg(long, allow_negative_numbers = true)]
-    pub crossover: Option<f64>,
-    /// A child identical to a parent (an uncrossed pair no mutator changed):
-    /// mutate it until it differs (the default), or keep it and evaluate it
-    /// again (the paper's GA).
-    #[arg(long, value_parser = ["mutate", "keep"])]
-    pub clones: Option<String>,
-    /// Probability of each of the four mutators per child, 0..=1 (sets all four). Defaults 0.05 to 0.1.
-    #[arg(long, allow_negative_numbers = true)]
-    pub mutation: Option<f64>,
-    /// Parent selection: tournament (best of 3, the default), roulette (fitness-proportional, the paper's) or rank.
-    #[arg(long, value_parser = ["roulette", "tournament", "rank"])]
-    pub selection: Option<String>,
-    /// Best programs copied unchanged into the next generation (per island). Default 2.
-    #[arg(long)]
-    pub elitism: Option<usize>,
-    /// Islands: split each generation into N populations bred apart, each
-    /// island's best moving to the next every 10 generations, so one run
-    /// keeps several families of gaits alive. The population is split among
-    /// them. Default: one island per 60 programs (4 at the default
-    /// population); 1 is one population, the paper's.
-    #[arg(long, value_name = "N")]
-    pub islands: Option<usize>,
-    /// Crossover: `one-point` cuts each parent at its own point (the
-    /// paper's), `aligned` cuts both at the same op-code, so the op-codes
-    /// after the cut play at the same time in the child as in its parent.
-    /// Default aligned.
-    #[arg(long, value_name = "one-point|aligned")]
-    pub crossover_kind: Option<String>,
-    /// Evaluate every program on this ground (repeat for several): a
-    /// terrain file of [[terrain]] tables (docs/terrain.md), or `flat`. Each
-    /// replaces the creature's own [[world.terrain]]; see --terrain-score.
-    #[arg(long, value_name = "FILE.toml|flat")]
-    pub terrain: Vec<String>,
-    /// With several --terrain: a program's fitness is the mean over them
-    /// (the default) or the min (its worst ground).
-    #[arg(long, value_parser = ["mean", "min"])]
-    pub terrain_score: Option<String>,
     /// Every muscle's contraction time, s (0..=60), replacing the creature's
     /// `[world] contraction_time` and each muscle's own; 0 is the paper's
-    /// instant switch. Default: the creature's own.
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    /// instant switch. [default: the creature's own]
+    #[arg(long, value_name = "S", allow_negative_numbers = true, help_heading = TASK)]
     pub contraction_time: Option<f64>,
     /// `off` removes every force cap the creature sets (`max_force`,
     /// `max_torque`, `[world] muscle_strength`), as in the paper; `creature`
-    /// (the default) keeps them.
-    #[arg(long, value_name = "creature|off")]
+    /// keeps them. [default: creature]
+    #[arg(long, value_name = "creature|off", help_heading = TASK)]
     pub force_caps: Option<String>,
     /// A TOML file with any of the settings (flags given here override it); see docs/evolution.md.
-    #[arg(long, value_name = "FILE.toml")]
+    #[arg(long, value_name = "FILE.toml", help_heading = TASK)]
     pub config: Option<PathBuf>,
+
+    /// Programs per generation, over all islands (>= 2). [default: 240, four islands of 60]
+    #[arg(long, short = 'n', value_name = "N", help_heading = BUDGET)]
+    pub population: Option<usize>,
+    /// Generations to evaluate, counting the random first one (>= 1): they
+    /// are numbered 0 to G - 1. [default: 50]
+    #[arg(long, short = 'g', value_name = "G", help_heading = BUDGET)]
+    pub generations: Option<u32>,
+    /// Stop early once the best fitness reaches this value (m). [default: none]
+    #[arg(long, alias = "target", value_name = "F", allow_negative_numbers = true, help_heading = BUDGET)]
+    pub target_fitness: Option<f64>,
+    /// Seed of the run's random generator; the same seed gives the same run. [default: 1]
+    #[arg(long, help_heading = BUDGET)]
+    pub seed: Option<u64>,
+    /// Worker threads (0 = one per core). Never changes the result. [default: 0]
+    #[arg(long, short = 'j', value_name = "N", help_heading = BUDGET)]
+    pub threads: Option<usize>,
+
+    /// Crossover probability per pair, 0..=1 (the paper's is 0.8 or more). [default: 0.7]
+    #[arg(long, value_name = "P", allow_negative_numbers = true, help_heading = GA)]
+    pub crossover: Option<f64>,
+    /// Crossover: `one-point` cuts each parent at its own point (the
+    /// paper's), `aligned` cuts both at the same op-code, so the op-codes
+    /// after the cut play at the same time in the child as in its parent.
+    /// [default: aligned]
+    #[arg(long, value_name = "one-point|aligned", help_heading = GA)]
+    pub crossover_kind: Option<String>,
+    /// A child identical to a parent (an uncrossed pair no mutator changed):
+    /// mutate it until it differs, or keep it and evaluate it again (the
+    /// paper's GA). [default: mutate]
+    #[arg(long, value_parser = ["mutate", "keep"], help_heading = GA)]
+    pub clones: Option<String>,
+    /// Probability of each of the four mutators per child, 0..=1 (sets all
+    /// four). [default: insert, remove and swap 0.05, replace 0.1]
+    #[arg(long, value_name = "P", allow_negative_numbers = true, help_heading = GA)]
+    pub mutation: Option<f64>,
+    /// Parent selection: tournament (best of 3), roulette (fitness-proportional,
+    /// the paper's) or rank. [default: tournament]
+    #[arg(long, value_parser = ["roulette", "tournament", "rank"], help_heading = GA)]
+    pub selection: Option<String>,
+    /// Best programs copied unchanged into the next generation (per island). [default: 2]
+    #[arg(long, value_name = "N", help_heading = GA)]
+    pub elitism: Option<usize>,
+    /// Islands: split each generation into N populations bred apart, each
+    /// island's best moving to the next every 10 generations, so one run
+    /// keeps several families of gaits alive; 1 is one population, the
+    /// paper's. [default: one per 60 programs, 4 at the default population]
+    #[arg(long, value_name = "N", help_heading = GA)]
+    pub islands: Option<usize>,
+
+    /// Evaluate every program on this ground (repeat for several): a
+    /// terrain file of [[terrain]] tables (docs/terrain.md), or `flat`. Each
+    /// replaces the creature's own [[world.terrain]]; see --terrain-score.
+    /// [default: the creature's own ground]
+    #[arg(long, value_name = "FILE.toml|flat", help_heading = TERRAIN)]
+    pub terrain: Vec<String>,
+    /// With several --terrain: a program's fitness is the mean over them
+    /// or the min (its worst ground). [default: mean]
+    #[arg(long, value_parser = ["mean", "min"], help_heading = TERRAIN)]
+    pub terrain_score: Option<String>,
 }
+
+/// The help headings of `sinew evolve`.
+const TASK: &str = "Task and scoring";
+const BUDGET: &str = "Budget";
+const GA: &str = "GA";
+const TERRAIN: &str = "Terrain";
+const OUTPUT: &str = "Store and output";
 
 impl SettingsArgs {
     /// The flags as options (terrains and `--config` aside: they name files).
@@ -398,7 +442,7 @@ impl SettingsArgs {
             task: self.task.clone(),
             population: self.population,
             generations: self.generations,
-            target: self.target,
+            target: self.target_fitness,
             seconds: self.seconds,
             seed: self.seed,
             threads: self.threads,
@@ -424,34 +468,34 @@ impl SettingsArgs {
 pub struct ScoringArgs {
     /// Upright gate: the run ends the moment the body tilts past DEG degrees
     /// (a walk scores its distance then, a jump scores 0). `off` for wheels,
-    /// rollers and climbers. Default 60 for walk and jump, off for climb.
-    #[arg(long, value_name = "DEG|off", allow_negative_numbers = true)]
+    /// rollers and climbers. [default: 60 for walk and jump, off for climb]
+    #[arg(long, value_name = "DEG|off", allow_negative_numbers = true, help_heading = TASK)]
     pub max_tilt: Option<String>,
     /// Froude limit F (walk): a walk faster than Froude number F (speed² /
     /// (g × starting height of the centre of mass)) earns only the distance
-    /// it would cover at F. `off` for runners. Default 0.5.
-    #[arg(long, value_name = "F|off", allow_negative_numbers = true)]
+    /// it would cover at F. `off` for runners. [default: 0.5]
+    #[arg(long, value_name = "F|off", allow_negative_numbers = true, help_heading = TASK)]
     pub max_froude: Option<String>,
     /// Walk: count the distance covered in flight (no part touching the
-    /// floor). By default a walk progresses on the ground only, so hopping
+    /// floor). Without it a walk progresses on the ground only, so hopping
     /// and leaping do not pay; give this for hoppers and runners.
-    #[arg(long)]
+    #[arg(long, help_heading = TASK)]
     pub count_flight: bool,
     /// Effort weight W >= 0: fitness minus W × (muscle work / body weight, m),
-    /// so that of two equal gaits the economical one wins. Default 0.1 for
-    /// walk (a gait with a cost of transport of 10 scores nothing), 0 otherwise.
-    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    /// so that of two equal gaits the economical one wins; at 0.1 a gait with
+    /// a cost of transport of 10 scores nothing. [default: 0.1 for walk, 0 otherwise]
+    #[arg(long, value_name = "W", allow_negative_numbers = true, help_heading = TASK)]
     pub effort: Option<f64>,
     /// Speed target V (m/s, walk and climb): progress beyond V × time earns
-    /// nothing, for a stroll or a trot instead of a sprint. Default none.
-    #[arg(long, value_name = "V", allow_negative_numbers = true)]
+    /// nothing, for a stroll or a trot instead of a sprint. [default: none]
+    #[arg(long, value_name = "V", allow_negative_numbers = true, help_heading = TASK)]
     pub target_speed: Option<f64>,
     /// Walk and climb: `on` scores the gait the body settles into: the
     /// pace over the playback's last whole program periods (at least 1 s),
     /// paid in proportion to how nearly that span repeats itself, so a
     /// lunge, a fall or a walk that stops earns little. `off` scores the
-    /// whole playback (as sinew did before). Default on.
-    #[arg(long, value_name = "on|off")]
+    /// whole playback (as sinew did before). [default: on]
+    #[arg(long, value_name = "on|off", help_heading = TASK)]
     pub steady: Option<String>,
 }
 
@@ -470,7 +514,8 @@ impl ScoringArgs {
 /// `sinew bench ...`
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
-    /// The creature (TOML). Default: examples/creatures/quadruped.toml.
+    /// The creature (TOML). [default: examples/creatures/quadruped.toml, or the same body built in
+    /// when that file is not there]
     #[arg(conflicts_with = "all")]
     pub creature: Option<PathBuf>,
     /// The program to play (JSON). Default: examples/programs/<creature name>.json.
@@ -506,9 +551,11 @@ pub enum RunsCommand {
         json: bool,
     },
     /// Show one run: settings and per-generation history.
+    #[command(after_help = "Example:\n  sinew runs show --run 3 --json")]
     Show {
-        /// The run's id (from `sinew runs list`).
-        run_id: String,
+        /// Which run.
+        #[command(flatten)]
+        run: RunArg,
         /// The run store (SQLite).
         #[arg(long, default_value = "sinew.db", value_name = "PATH")]
         store: PathBuf,
@@ -518,16 +565,17 @@ pub enum RunsCommand {
     },
     /// Export a run's best program (JSON) or its history (CSV).
     #[command(after_help = "Examples:
-  sinew runs export 1 --best -o best.json
-  sinew runs export 1 --history -o history.csv")]
+  sinew runs export --run 1 -o best.json             # the best program (--best, the default)
+  sinew runs export --run 1 --history -o history.csv")]
     Export {
-        /// The run's id.
-        run_id: String,
+        /// Which run.
+        #[command(flatten)]
+        run: RunArg,
         /// The run store (SQLite).
         #[arg(long, default_value = "sinew.db", value_name = "PATH")]
         store: PathBuf,
-        /// Export the best program of the run.
-        #[arg(long, conflicts_with = "history", required_unless_present = "history")]
+        /// Export the best program of the run (the default).
+        #[arg(long, conflicts_with = "history")]
         best: bool,
         /// Export the per-generation statistics as CSV.
         #[arg(long)]
@@ -561,15 +609,20 @@ pub enum ProgramCommand {
         #[arg(long)]
         once: bool,
     },
-    /// List a program in words, with the time each op-code is issued.
+    /// List a program in words, with the time each op-code is issued (a run
+    /// of "nothing" on one line).
     #[command(
-        after_help = "Example:\n  sinew program explain examples/creatures/inchworm.toml examples/programs/inchworm.json"
+        after_help = "Example:\n  sinew program explain examples/creatures/inchworm.toml -p examples/programs/inchworm.json"
     )]
     Explain {
         /// The creature file (TOML).
         creature: PathBuf,
         /// The program file (JSON).
-        program: PathBuf,
+        #[arg(long, short = 'p', required_unless_present = "program_file")]
+        program: Option<PathBuf>,
+        /// The older form: the program file as the second argument.
+        #[arg(value_name = "PROGRAM", hide = true, conflicts_with = "program")]
+        program_file: Option<PathBuf>,
     },
 }
 

@@ -252,3 +252,43 @@ pub fn check_output(path: &Path) -> CliResult {
     }
     Ok(())
 }
+
+/// The largest share of "nothing" op-codes below which [`load_program_for`]
+/// stays silent: op-codes from `N` up are "nothing" by the paper's rule, and
+/// random or evolved programs draw them below `N / (1 - share)`.
+const NOTHING_SHARE_WARNED_ABOVE: f64 = 0.9;
+
+/// Reads a program to play on `creature`, warning on stderr (it still plays)
+/// about what plays as "nothing" without saying so: op-codes far outside the
+/// creature's table (no draw of sinew's makes them for it: was the program
+/// made for another creature?), or no op-codes at all.
+pub fn load_program_for(path: &Path, creature: &Creature) -> CliResult<Program> {
+    let program = load_program(path)?;
+    let valid = sinew_core::OpcodeTable::new(creature).len();
+    let drawn_below = sinew_ga::OpcodeSampler::new(valid, NOTHING_SHARE_WARNED_ABOVE)
+        .map_or(u64::MAX, |s| s.bound());
+    let outside: Vec<(usize, u32)> = program
+        .opcodes
+        .iter()
+        .copied()
+        .enumerate()
+        .filter(|&(_, op)| u64::from(op) >= drawn_below)
+        .collect();
+    if program.opcodes.is_empty() {
+        eprintln!(
+            "warning: {}: the program has no op-codes, so the creature does nothing",
+            path.display()
+        );
+    } else if let Some(&(at, op)) = outside.first() {
+        eprintln!(
+            "warning: {}: {} of its {} op-codes (the first: {op} at position {at}) are far \
+             outside this creature's {valid} op-codes and play as \"nothing\" (sinew draws \
+             this creature's \"nothing\" op-codes below {drawn_below}); was the program made \
+             for another creature? `sinew check` lists the op-codes",
+            path.display(),
+            outside.len(),
+            program.opcodes.len(),
+        );
+    }
+    Ok(program)
+}

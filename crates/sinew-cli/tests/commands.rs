@@ -242,3 +242,91 @@ fn run_reports_the_motion_measures_and_with_a_task_its_fitness() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("need --task"));
 }
+
+#[test]
+fn explain_takes_the_program_with_p_and_puts_a_run_of_nothing_on_one_line() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let p = dir.path().join("p.json");
+    std::fs::write(&p, r#"{"opcodes": [0, 9, 12, 30, 5, 8], "loop": true}"#).expect("written");
+    let c = example("creatures", "inchworm");
+    let out = sinew(&[
+        os("program"),
+        os("explain"),
+        c.as_os_str(),
+        os("-p"),
+        p.as_os_str(),
+    ]);
+    let text = String::from_utf8(out.stdout).expect("utf-8");
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "t=0.005 s  spring belly: contract");
+    assert_eq!(lines[1], "t=0.010 to 0.020 s  nothing (3 op-codes)");
+    assert_eq!(lines[2], "t=0.025 s  claw front_foot: grip");
+    assert_eq!(lines[3], "t=0.030 s  nothing");
+    assert!(lines[4].contains("repeats every 0.030 s"), "{text}");
+    // Op-codes 9 to 30 are "nothing" the way sinew draws them: no warning.
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn programs_that_silently_do_nothing_are_warned_about() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let c = example("creatures", "inchworm");
+    let far = dir.path().join("far.json");
+    std::fs::write(&far, r#"{"opcodes": [0, 999, 5]}"#).expect("written");
+    let out = sinew(&[os("run"), c.as_os_str(), os("-p"), far.as_os_str()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("1 of its 3 op-codes (the first: 999 at position 1) are far outside"),
+        "{stderr}"
+    );
+    let empty = dir.path().join("empty.json");
+    std::fs::write(&empty, r#"{"opcodes": []}"#).expect("written");
+    let out = sinew(&[os("run"), c.as_os_str(), os("-p"), empty.as_os_str()]);
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("has no op-codes"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("from a program of 0 (looped)"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
+
+#[test]
+fn a_creature_without_muscles_is_warned_about_and_not_evolved() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let c = dir.path().join("rock.toml");
+    std::fs::write(
+        &c,
+        "name = \"rock\"\n[[particle]]\nname = \"a\"\nposition = [0.0, 0.1]\n\
+         [[particle]]\nname = \"b\"\nposition = [0.3, 0.1]\n[[bone]]\nbetween = [\"a\", \"b\"]\n",
+    )
+    .expect("written");
+    let out = sinew(&[os("check"), c.as_os_str(), os("--json")]);
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["warnings"].as_array().map(Vec::len), Some(1), "{v}");
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("warning:"),
+        "the warning is on stderr too"
+    );
+    let store = dir.path().join("runs.db");
+    let refused = Command::new(env!("CARGO_BIN_EXE_sinew"))
+        .arg("evolve")
+        .arg(&c)
+        .arg("--store")
+        .arg(&store)
+        .output()
+        .expect("runs");
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&refused.stderr).contains("nothing to evolve"),
+        "{}",
+        String::from_utf8_lossy(&refused.stderr)
+    );
+}

@@ -242,7 +242,7 @@ fn the_best_program_plays_back_to_the_reported_fitness_and_exports() {
 
     let show = json(&run_ok(
         sinew()
-            .args(["runs", "show", "1", "--json", "--store"])
+            .args(["runs", "show", "--run", "1", "--json", "--store"])
             .arg(&store),
     ));
     assert_eq!(show["settings"]["ga"]["population_size"], 16);
@@ -251,7 +251,7 @@ fn the_best_program_plays_back_to_the_reported_fitness_and_exports() {
     let exported = dir.path().join("exported.json");
     run_ok(
         sinew()
-            .args(["runs", "export", "1", "--best", "-o"])
+            .args(["runs", "export", "--run", "1", "-o"])
             .arg(&exported)
             .arg("--store")
             .arg(&store),

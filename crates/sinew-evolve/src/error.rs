@@ -33,6 +33,16 @@ pub enum EvolveError {
         /// What the OS said.
         message: String,
     },
+    /// The creature has no muscle and no claw: every program plays as "nothing".
+    #[error(
+        "creature `{creature}` has no springs, torsion springs or claws, so every op-code is \
+         \"nothing\" and there is nothing to evolve; add a [[spring]] between two particles \
+         (a muscle across a joint) or a [[claw]] (docs/creature-format.md)"
+    )]
+    NothingToEvolve {
+        /// The creature's name.
+        creature: String,
+    },
     /// A stored run cannot be resumed.
     #[error("run {run_id} cannot be resumed: {reason}")]
     NotResumable {

@@ -270,6 +270,11 @@ impl<S: BorrowMut<Store>> Driver<S> {
     ) -> Result<Self, EvolveError> {
         settings.validate()?;
         let creature = Creature::from_toml(creature_text)?;
+        if sinew_core::OpcodeTable::new(&creature).actuator_count() == 0 {
+            return Err(EvolveError::NothingToEvolve {
+                creature: creature.name().to_owned(),
+            });
+        }
         let grounds = Grounds::new(&creature, settings)?;
         let resolved = settings.resolved();
         let sampler = opcode_sampler(&creature, &resolved.ga)?;

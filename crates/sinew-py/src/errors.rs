@@ -108,7 +108,9 @@ pub fn evolve_error(e: EvolveError) -> PyErr {
         EvolveError::Settings(_) | EvolveError::FitnessCount { .. } => {
             PyValueError::new_err(message)
         }
-        EvolveError::Creature(_) => CreatureError::new_err(message),
+        EvolveError::Creature(_) | EvolveError::NothingToEvolve { .. } => {
+            CreatureError::new_err(message)
+        }
         EvolveError::Store(_) => StoreError::new_err(message),
         EvolveError::OutOfTurn(_) => PyRuntimeError::new_err(message),
         EvolveError::Threads { .. } => PyRuntimeError::new_err(message),

@@ -18,7 +18,7 @@ pub const SETTING_NAMES: [&str; 26] = [
     "task",
     "population",
     "generations",
-    "target",
+    "target_fitness",
     "seconds",
     "max_tilt",
     "max_froude",
@@ -113,6 +113,12 @@ pub fn settings_args(
     };
     for (key, value) in kwargs.iter() {
         let key: String = key.extract()?;
+        // `target` is the older name of `target_fitness`.
+        let key = if key == "target" {
+            "target_fitness".to_owned()
+        } else {
+            key
+        };
         if !allowed.contains(&key.as_str()) {
             return Err(PyTypeError::new_err(format!(
                 "{function}() got an unexpected keyword argument '{key}'; it takes {}",
@@ -125,7 +131,7 @@ pub fn settings_args(
             "task" => args.task = opt(v, "task", "\"walk\", \"jump\" or \"climb\"")?,
             "population" => args.population = opt(v, "population", "an integer >= 2")?,
             "generations" => args.generations = opt(v, "generations", "an integer >= 1")?,
-            "target" => args.target = opt(v, "target", "a number")?,
+            "target_fitness" => args.target_fitness = opt(v, "target_fitness", "a number")?,
             "seconds" => args.seconds = opt(v, "seconds", "a number of seconds")?,
             "max_tilt" => args.scoring.max_tilt = limit(v, "max_tilt")?,
             "max_froude" => args.scoring.max_froude = limit(v, "max_froude")?,

@@ -94,7 +94,7 @@ pub enum StoreError {
     /// The run has no such generation recorded.
     #[error(
         "run {run_id} in `{path}` has no generation {generation}; {}; \
-         run `sinew runs show {run_id}` to see its history",
+         run `sinew runs show --run {run_id}` to see its history",
         describe_range(*.available)
     )]
     UnknownGeneration {

@@ -8,9 +8,28 @@ use sinew_evolve::BenchReport;
 use super::{json_line, print_out};
 use crate::cli::BenchArgs;
 use crate::error::{CliError, CliResult};
-use crate::input::{load_creature, load_program};
+use crate::input::{creature_from_bytes, load_creature, load_program, program_from_bytes};
 
 const EXAMPLES: &str = "examples";
+
+/// The reference quadruped and its program, built in: `sinew bench` with no
+/// arguments measures the same body anywhere, not only inside the checkout.
+const QUADRUPED: &str = include_str!("../../../../examples/creatures/quadruped.toml");
+const QUADRUPED_PROGRAM: &str = include_str!("../../../../examples/programs/quadruped.json");
+
+/// The program to play on a creature file, with the hint for the example's one.
+fn load_program_of(program_path: &Path, args: &BenchArgs) -> CliResult<sinew_core::Program> {
+    load_program(program_path).map_err(|e| match e {
+        CliError::Input(mut r) if args.program.is_none() => {
+            r.push(miette::Report::msg(format!(
+                "sinew bench plays the example program of a creature; give one with --program (looked for {})",
+                program_path.display()
+            )));
+            CliError::Input(r)
+        }
+        other => other,
+    })
+}
 
 pub fn run(args: &BenchArgs) -> CliResult {
     if !(args.sample_seconds.is_finite()
@@ -40,17 +59,24 @@ pub fn run(args: &BenchArgs) -> CliResult {
     };
     let mut reports = Vec::new();
     for (creature_path, program_path) in &pairs {
-        let (creature, _) = load_creature(creature_path)?;
-        let program = load_program(program_path).map_err(|e| match e {
-            CliError::Input(mut r) if args.program.is_none() => {
-                r.push(miette::Report::msg(format!(
-                    "sinew bench plays the example program of a creature; give one with --program (looked for {})",
-                    program_path.display()
-                )));
-                CliError::Input(r)
-            }
-            other => other,
-        })?;
+        let built_in = !args.all
+            && args.creature.is_none()
+            && args.program.is_none()
+            && !creature_path.exists();
+        let (creature, program) = if built_in {
+            (
+                creature_from_bytes("quadruped.toml (built in)", QUADRUPED.as_bytes())?.0,
+                program_from_bytes(
+                    "quadruped.json (built in)",
+                    QUADRUPED_PROGRAM.as_bytes().to_vec(),
+                )?,
+            )
+        } else {
+            (
+                load_creature(creature_path)?.0,
+                load_program_of(program_path, args)?,
+            )
+        };
         if !args.json {
             eprintln!("measuring {} ...", creature.name());
         }

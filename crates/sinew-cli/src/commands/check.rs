@@ -33,6 +33,8 @@ struct Summary<'a> {
     physics_hz: u32,
     opcode_hz: u32,
     iterations: u32,
+    /// What is valid but probably not what the author meant, each a sentence.
+    warnings: Vec<String>,
 }
 
 pub fn run(path: &Path, json: bool) -> CliResult {
@@ -68,7 +70,20 @@ pub fn run(path: &Path, json: bool) -> CliResult {
         physics_hz: s.physics_hz,
         opcode_hz: s.opcode_hz,
         iterations: s.iterations,
+        warnings: if table.actuator_count() == 0 {
+            vec![
+                "no springs, torsion springs or claws: every op-code is \"nothing\", so no \
+                 program can move the body and `sinew evolve` refuses it; add a [[spring]] \
+                 across a joint (docs/creature-format.md)"
+                    .to_owned(),
+            ]
+        } else {
+            Vec::new()
+        },
     };
+    for warning in &summary.warnings {
+        eprintln!("warning: {}: {warning}", path.display());
+    }
     if json {
         return print_out(&json_line(&summary)?);
     }

@@ -184,6 +184,7 @@ fn evolve_error(e: EvolveError, store: &Path) -> CliError {
     match e {
         EvolveError::Store(s) => store_error(s),
         EvolveError::Settings(s) => settings_error(&s, None),
+        EvolveError::NothingToEvolve { .. } => CliError::input(e.to_string(), None),
         EvolveError::NotResumable { .. } | EvolveError::Creature(_) => CliError::input(
             e.to_string(),
             Some(format!("see `sinew runs list --store {}`", store.display())),
@@ -379,7 +380,7 @@ fn tell_how_to_watch(outcome: &Outcome, settings: &EvolveSettings, args: &Evolve
             settings.task
         ),
         None => eprintln!(
-            "watch it:  sinew runs export {}{store} --best -o best.json && sinew run {creature} --program best.json --seconds {seconds} --task {}",
+            "watch it:  sinew runs export --run {}{store} -o best.json && sinew run {creature} --program best.json --seconds {seconds} --task {}",
             outcome.run_id, settings.task
         ),
     }

@@ -96,9 +96,17 @@ pub fn run(argv: Vec<OsString>, host: Option<&mut dyn EvolveHost>) -> CliResult 
             nothing_ratio,
             once,
         }) => program::random(&creature, length, seed, nothing_ratio, once),
-        Command::Program(ProgramCommand::Explain { creature, program }) => {
-            program::explain(&creature, &program)
-        }
+        Command::Program(ProgramCommand::Explain {
+            creature,
+            program,
+            program_file,
+        }) => match program.or(program_file) {
+            Some(program) => program::explain(&creature, &program),
+            None => Err(CliError::input(
+                "give the program to explain with -p/--program",
+                Some("for example: sinew program explain CREATURE.toml -p best.json".to_owned()),
+            )),
+        },
         Command::Creature(CreatureCommand::Random {
             seed,
             kind,
@@ -149,7 +157,7 @@ pub fn run(argv: Vec<OsString>, host: Option<&mut dyn EvolveHost>) -> CliResult 
         Command::Render(args) => render::run(&args),
         Command::Export(args) => export::run(&args),
         Command::Plot {
-            run_id,
+            run,
             store,
             output,
             kind,
@@ -157,7 +165,7 @@ pub fn run(argv: Vec<OsString>, host: Option<&mut dyn EvolveHost>) -> CliResult 
             every,
             size,
         } => plot::run(&plot::PlotArgs {
-            run_id: &run_id,
+            run_id: run.id(),
             store: &store,
             output: &output,
             kind: &kind,

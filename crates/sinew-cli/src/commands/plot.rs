@@ -275,7 +275,7 @@ fn histogram(
                     format!("run {run_id} has no generation {g}; {range}"),
                     Some(format!(
                         "give one of them with --generation, or leave it out for the latest; \
-                         `sinew runs show {run_id}` lists them"
+                         `sinew runs show --run {run_id}` lists them"
                     )),
                 )
             })?,

@@ -8,7 +8,7 @@ use sinew_rng::SinewRng;
 
 use super::{format_seconds, print_out};
 use crate::error::{CliError, CliResult};
-use crate::input::{load_creature, load_program};
+use crate::input::{load_creature, load_program_for};
 
 /// Longest random program `program random` makes.
 const MAX_LENGTH: usize = 1_000_000;
@@ -52,14 +52,32 @@ pub fn random_program(
 
 pub fn explain(creature: &Path, program: &Path) -> CliResult {
     let (creature, _) = load_creature(creature)?;
-    let program = load_program(program)?;
+    let program = load_program_for(program, &creature)?;
     let table = OpcodeTable::new(&creature);
     let hz = f64::from(creature.simulation().opcode_hz);
     let mut out = String::new();
     // Each run of conditions indents the op-code it guards, one step per condition.
     let mut depth = 0;
+    // A run of plain "nothing" is one line: its first time, its last, how many.
+    let mut idle: Option<(f64, f64, usize)> = None;
+    let flush = |idle: &mut Option<(f64, f64, usize)>, out: &mut String| match idle.take() {
+        Some((first, _, 1)) => {
+            out.push_str(&format!("t={} s  nothing\n", format_seconds(first)));
+        }
+        Some((first, last, n)) => out.push_str(&format!(
+            "t={} to {} s  nothing ({n} op-codes)\n",
+            format_seconds(first),
+            format_seconds(last)
+        )),
+        None => {}
+    };
     for (i, &op) in program.opcodes.iter().enumerate() {
         let t = (i as f64 + 1.0) / hz;
+        if depth == 0 && matches!(table.decode_any(op), Decoded::Nothing) {
+            idle = Some(idle.map_or((t, t, 1), |(first, _, n)| (first, t, n + 1)));
+            continue;
+        }
+        flush(&mut idle, &mut out);
         let indent = "  ".repeat(depth);
         let line = match table.decode_any(op) {
             Decoded::If(_) => {
@@ -83,6 +101,7 @@ pub fn explain(creature: &Path, program: &Path) -> CliResult {
         };
         out.push_str(&format!("t={} s  {indent}{line}\n", format_seconds(t)));
     }
+    flush(&mut idle, &mut out);
     if depth > 0 {
         out.push_str(if program.looped {
             "(the conditions at the end guard the first op-code of the next loop)\n"

@@ -9,7 +9,7 @@ use sinew_render::{DEFAULT_SECONDS, RenderError, RenderOptions, Scene};
 use super::runs::{open_store, parse_run_id, store_error};
 use crate::cli::RenderArgs;
 use crate::error::{CliError, CliResult};
-use crate::input::{check_output, check_seconds, load_creature, load_program, on_terrain};
+use crate::input::{check_output, check_seconds, load_creature, load_program_for, on_terrain};
 
 /// The output formats, chosen by the file extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -118,7 +118,8 @@ pub fn load_source(
     };
     let (c, _) = load_creature(creature)?;
     let c = on_terrain(c, source.terrain)?;
-    Ok((c, load_program(program)?, None, String::new()))
+    let program = load_program_for(program, &c)?;
+    Ok((c, program, None, String::new()))
 }
 
 /// The creature, the best program of a generation (default: the best generation), the run's

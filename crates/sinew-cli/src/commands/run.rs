@@ -9,7 +9,7 @@ use sinew_evolve::EvolveSettings;
 use super::{json_line, print_out, scoring};
 use crate::cli::ScoringArgs;
 use crate::error::{CliError, CliResult};
-use crate::input::{check_seconds, load_creature, load_program, on_terrain};
+use crate::input::{check_seconds, load_creature, load_program_for, on_terrain};
 
 /// The JSON form of a run report (the state hash as a 16-digit hex string).
 #[derive(Serialize)]
@@ -150,7 +150,7 @@ pub fn run(
     scored_task(task, scoring_args, check_seconds(seconds)?)?;
     let (creature, _) = load_creature(creature)?;
     let creature = on_terrain(creature, terrain)?;
-    let program = load_program(program)?;
+    let program = load_program_for(program, &creature)?;
     let played = play(&creature, &program, seconds, task, scoring_args)?;
     if json {
         return print_out(&json_line(&played.json())?);
@@ -161,11 +161,12 @@ pub fn run(
         fitness,
     } = played;
     let mut out = format!(
-        "{}: {} s, {} steps, {} op-codes ({})\n  displacement {:+.4} m\n  peak height gain {:.4} m\n{}  state hash {:016x}\n",
+        "{}: {} s, {} steps, {} op-codes issued from a program of {} ({})\n  displacement {:+.4} m\n  peak height gain {:.4} m\n{}  state hash {:016x}\n",
         creature.name(),
         report.seconds,
         report.steps,
         report.opcodes_issued,
+        program.opcodes.len(),
         if program.looped { "looped" } else { "once" },
         report.displacement,
         report.max_height,

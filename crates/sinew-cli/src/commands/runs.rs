@@ -35,12 +35,10 @@ pub fn store_error(e: StoreError) -> CliError {
 
 /// Parses a run id, with a clear message.
 pub fn parse_run_id(text: &str) -> CliResult<RunId> {
-    text.trim().parse::<RunId>().map_err(|e| {
-        CliError::input(
-            format!("`{text}` is not a run id: {e}"),
-            Some("run ids are the numbers `sinew runs list` shows".to_owned()),
-        )
-    })
+    // The parse error says what a run id is and where to find one.
+    text.trim()
+        .parse::<RunId>()
+        .map_err(|e| CliError::input(e.to_string(), None))
 }
 
 #[derive(Serialize)]
@@ -73,18 +71,14 @@ fn run_json(s: &sinew_store::RunSummary) -> RunJson<'_> {
 pub fn run(command: &RunsCommand) -> CliResult {
     match command {
         RunsCommand::List { store, json } => list(store, *json),
-        RunsCommand::Show {
-            run_id,
-            store,
-            json,
-        } => show(&parse_run_id(run_id)?, store, *json),
+        RunsCommand::Show { run, store, json } => show(&parse_run_id(run.id())?, store, *json),
         RunsCommand::Export {
-            run_id,
+            run,
             store,
-            best,
-            history: _,
+            best: _,
+            history,
             output,
-        } => export(&parse_run_id(run_id)?, store, *best, output),
+        } => export(&parse_run_id(run.id())?, store, !*history, output),
     }
 }
 

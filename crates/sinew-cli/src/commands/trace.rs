@@ -6,7 +6,7 @@ use std::path::Path;
 use sinew_core::{Playback, steps_for_seconds};
 
 use crate::error::{CliError, CliResult};
-use crate::input::{check_seconds, load_creature, load_program, on_terrain};
+use crate::input::{check_seconds, load_creature, load_program_for, on_terrain};
 
 pub fn run(
     creature: &Path,
@@ -19,7 +19,7 @@ pub fn run(
     let seconds = check_seconds(seconds)?;
     let (creature, _) = load_creature(creature)?;
     let creature = on_terrain(creature, terrain)?;
-    let program = load_program(program)?;
+    let program = load_program_for(program, &creature)?;
     let steps = steps_for_seconds(seconds, creature.simulation().physics_hz);
     let write_error = |e: std::io::Error| {
         CliError::failure(format!("could not write `{}`: {e}", output.display()))
