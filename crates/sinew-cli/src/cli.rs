@@ -302,9 +302,11 @@ pub struct EvolveArgs {
     /// Every setting of the run.
     #[command(flatten)]
     pub settings: SettingsArgs,
-    /// Continue a stored run from its last checkpoint, with its stored settings.
+    /// Continue a stored run from its last checkpoint, with its stored
+    /// settings. With --generations N, extend it (finished or not) to N
+    /// generations in all, exactly as if it had been started with N.
     #[arg(long, value_name = "RUN_ID", help_heading = OUTPUT, conflicts_with_all = [
-        "creature", "task", "population", "generations", "target_fitness", "seconds", "seed",
+        "creature", "task", "population", "target_fitness", "seconds", "seed",
         "crossover", "clones", "mutation", "selection", "elitism", "config", "max_tilt", "max_froude",
         "count_flight", "effort", "target_speed", "steady", "preset", "contraction_time", "force_caps",
         "islands", "crossover_kind",

@@ -539,3 +539,52 @@ fn generations_are_numbered_from_zero_in_every_message_and_quiet_keeps_one_line(
         "{quiet}"
     );
 }
+
+#[test]
+fn a_finished_run_extended_is_the_longer_run_bit_for_bit() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let small = ["--population", "12", "--seconds", "0.5", "--seed", "3"];
+    let longer = dir.path().join("longer.db");
+    let reference = json(&run_ok(
+        sinew()
+            .arg("evolve")
+            .arg(inchworm())
+            .args(small)
+            .args(["--generations", "6", "--json", "--quiet", "--store"])
+            .arg(&longer),
+    ));
+    let store = dir.path().join("extended.db");
+    run_ok(
+        sinew()
+            .arg("evolve")
+            .arg(inchworm())
+            .args(small)
+            .args(["--generations", "3", "--quiet", "--store"])
+            .arg(&store),
+    );
+    // Not more than it has: refused, and the run is left as it was.
+    let refused = sinew()
+        .args(["evolve", "--resume", "1", "--generations", "3", "--store"])
+        .arg(&store)
+        .output()
+        .expect("runs");
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&refused.stderr).contains("it has 3 generations already (0 to 2)"),
+        "{}",
+        String::from_utf8_lossy(&refused.stderr)
+    );
+    let extended = json(&run_ok(
+        sinew()
+            .args(["evolve", "--resume", "1", "--generations", "6", "--json", "--quiet", "--store"])
+            .arg(&store),
+    ));
+    assert_eq!(essence(&extended), essence(&reference));
+    let show = json(&run_ok(
+        sinew()
+            .args(["runs", "show", "--run", "1", "--json", "--store"])
+            .arg(&store),
+    ));
+    assert_eq!(show["settings"]["ga"]["termination"]["generations"], 6);
+    assert_eq!(show["status"], "finished");
+}

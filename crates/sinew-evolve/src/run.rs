@@ -243,6 +243,10 @@ pub struct Driver<S: BorrowMut<Store>> {
     task: Box<dyn Task>,
     evolution: Evolution<OpcodeGenome, OpcodeSampler>,
     asked_at: Option<Instant>,
+    // The run was finished and has been extended: its last generation must
+    // be scored again (fitness is a pure function of the program) to breed
+    // the next one, as the longer run would have (`Evolution::reopen`).
+    reopen_pending: bool,
 }
 
 impl<S: BorrowMut<Store>> std::fmt::Debug for Driver<S> {
@@ -322,7 +326,7 @@ impl<S: BorrowMut<Store>> Driver<S> {
         let not_resumable = |reason: String| EvolveError::NotResumable { run_id, reason };
         if detail.summary.status == RunStatus::Finished {
             return Err(not_resumable(
-                "it has already finished; start a new run with `sinew evolve`".to_owned(),
+                "it has already finished; extend it with `--resume ID --generations N` (more than it has), or start a new run".to_owned(),
             ));
         }
         let mut settings = EvolveSettings::from_stored_json(&detail.settings_json)
@@ -350,13 +354,96 @@ impl<S: BorrowMut<Store>> Driver<S> {
             )?,
         };
         store.borrow_mut().set_status(run_id, RunStatus::Running)?;
-        Ok(Self::new(
+        // Finished under a limit the (extended) settings have raised since.
+        let reopen_pending = evolution.is_finished()
+            && settings
+                .ga
+                .termination
+                .generations
+                .is_some_and(|limit| detail.summary.generations_done < limit);
+        let mut driver = Self::new(
             store,
             run_id,
             (detail.creature_text, creature, grounds),
             settings,
             evolution,
-        ))
+        );
+        driver.reopen_pending = reopen_pending;
+        Ok(driver)
+    }
+
+    /// Extends run `run_id` of `store` to `generations` generations in all
+    /// (more than it has), finished or not, and continues it as
+    /// [`Driver::resume`] does. The result is the run it would have been had
+    /// it been started with `generations`, bit for bit.
+    ///
+    /// # Errors
+    /// As [`Driver::resume`], and [`EvolveError::NotResumable`] when the run
+    /// has `generations` generations or more already.
+    pub fn extend(
+        mut store: S,
+        run_id: RunId,
+        generations: u32,
+        threads: Option<usize>,
+    ) -> Result<Self, EvolveError> {
+        let detail = store.borrow_mut().run(run_id)?;
+        let not_resumable = |reason: String| EvolveError::NotResumable { run_id, reason };
+        let done = detail.summary.generations_done;
+        if generations <= done {
+            return Err(not_resumable(format!(
+                "it has {done} generations already (0 to {}); give a larger --generations, \
+                 such as {}",
+                done.saturating_sub(1),
+                done.saturating_mul(2).max(1)
+            )));
+        }
+        let mut settings = EvolveSettings::from_stored_json(&detail.settings_json)
+            .map_err(|e| not_resumable(format!("its stored settings cannot be read: {e}")))?;
+        settings.ga.termination.generations = Some(generations);
+        settings.validate()?;
+        let json = serde_json::to_string(&settings)
+            .map_err(|e| not_resumable(format!("settings could not be encoded: {e}")))?;
+        store.borrow_mut().extend_run(run_id, &json)?;
+        Self::resume(store, run_id, threads)
+    }
+
+    /// `true` when an extended run must score its last finished generation
+    /// again before it goes on: give that fitness to [`Driver::reopen`].
+    #[must_use]
+    pub fn reopen_pending(&self) -> bool {
+        self.reopen_pending
+    }
+
+    /// Continues an extended run: `fitness` is the fitness of the programs
+    /// of its last recorded generation ([`Driver::last_programs`]), in order.
+    ///
+    /// # Errors
+    /// [`EvolveError::OutOfTurn`] when no reopening is pending, or the GA's
+    /// error (a wrong number of values, a target fitness already met).
+    pub fn reopen(&mut self, fitness: &[f64]) -> Result<(), EvolveError> {
+        if !self.reopen_pending {
+            return Err(EvolveError::OutOfTurn(
+                "reopen() is only for an extended run that had finished",
+            ));
+        }
+        self.evolution
+            .reopen(self.settings.resolved_ga(), fitness)
+            .map_err(|e| match e {
+                sinew_ga::GaError::Finished => EvolveError::NotResumable {
+                    run_id: self.run_id,
+                    reason: "its last generation already meets the run's target fitness".to_owned(),
+                },
+                other => EvolveError::from(other),
+            })?;
+        self.reopen_pending = false;
+        Ok(())
+    }
+
+    /// The programs of the generation the run finished on (what
+    /// [`Driver::reopen`] needs the fitness of).
+    #[must_use]
+    pub fn last_programs(&self) -> &[Vec<u32>] {
+        &self.evolution.population().individuals
     }
 
     fn new(
@@ -377,6 +464,7 @@ impl<S: BorrowMut<Store>> Driver<S> {
             task,
             evolution,
             asked_at: None,
+            reopen_pending: false,
         }
     }
 
@@ -675,6 +763,40 @@ pub fn resume(
     drive(driver, observer, &mut evaluator)
 }
 
+/// Extends run `run_id` to `generations` generations in all and continues
+/// it: a finished run goes on from its last generation, exactly as if it had
+/// been started with `generations`. `threads` as in [`resume`].
+///
+/// # Errors
+/// As [`resume`], and a `generations` not above the run's count.
+pub fn extend(
+    store: &mut Store,
+    run_id: RunId,
+    generations: u32,
+    threads: Option<usize>,
+    observer: &mut dyn Observer,
+) -> Result<Outcome, EvolveError> {
+    let driver = Driver::extend(store, run_id, generations, threads)?;
+    let mut evaluator = LocalEvaluator::new(driver.settings().threads)?;
+    drive(driver, observer, &mut evaluator)
+}
+
+/// [`extend`] with another evaluator (a cluster).
+///
+/// # Errors
+/// As [`extend`], and the evaluator's own.
+pub fn extend_with(
+    store: &mut Store,
+    run_id: RunId,
+    generations: u32,
+    threads: Option<usize>,
+    observer: &mut dyn Observer,
+    evaluator: &mut dyn PopulationEvaluator,
+) -> Result<Outcome, EvolveError> {
+    let driver = Driver::extend(store, run_id, generations, threads)?;
+    drive(driver, observer, evaluator)
+}
+
 /// [`resume`] with another evaluator (a cluster).
 ///
 /// # Errors
@@ -701,11 +823,16 @@ fn drive(
         .termination
         .generations
         .map(|count| count.saturating_sub(1));
-    if !driver.is_finished() {
+    if !driver.is_finished() || driver.reopen_pending() {
         if let Err(e) = evaluator.begin(driver.creature_text(), driver.settings()) {
             driver.interrupt()?;
             return Err(e);
         }
+    }
+    if driver.reopen_pending() {
+        let programs = driver.last_programs().to_vec();
+        let fitness = evaluator.evaluate(driver.grounds(), driver.task(), &programs)?;
+        driver.reopen(&fitness)?;
     }
     observer.started(driver.run_id(), driver.generation(), driver.evaluations());
     while !driver.is_finished() {

@@ -218,34 +218,82 @@ where
         let next_number = generation.checked_add(1);
         match next_number {
             Some(number) if !self.config.termination.is_met(generation, stats.best) => {
-                let size = self.config.population_size;
-                // A first generation larger than `population_size` breeds
-                // from its best `population_size` (ties by lower index).
-                let (parents, parent_fitness): (Cow<'_, [G]>, Cow<'_, [f64]>) =
-                    if individuals.len() > size {
-                        let best = &rank_order(&fitness)[..size];
-                        (
-                            best.iter().map(|&i| individuals[i].clone()).collect(),
-                            best.iter().map(|&i| fitness[i]).collect(),
-                        )
-                    } else {
-                        (Cow::Borrowed(individuals), Cow::Borrowed(&fitness))
-                    };
-                let next = next_generation_of_islands(
-                    &self.config,
-                    &parents,
-                    &parent_fitness,
-                    generation,
-                    &self.sampler,
-                    &mut self.rng,
-                )?;
-                self.known = known_fitness(individuals, &fitness, &next);
-                self.population = Population::new(next, number);
+                self.breed(&fitness, number)?;
             }
             _ => self.finished = true,
         }
         self.evaluations = evaluations;
         Ok(stats)
+    }
+
+    /// Continues a finished evolution whose configuration now asks for more
+    /// generations (`config`, the same but for `termination`): breeds the
+    /// next generation from the current one, whose fitness is `fitness` (the
+    /// same values [`Evolution::step`] was given for it), exactly as `step`
+    /// would have had the termination not been met. Evaluations are not
+    /// counted again.
+    ///
+    /// # Errors
+    ///
+    /// [`GaError::Config`] for an invalid configuration,
+    /// [`GaError::FitnessLengthMismatch`], or [`GaError::Finished`] when the
+    /// new termination is met by the current generation too (nothing to
+    /// continue). The state is then unchanged.
+    pub fn reopen(&mut self, config: GaConfig, fitness: &[f64]) -> Result<(), GaError> {
+        config.validate()?;
+        let individuals = self.population.individuals.len();
+        if fitness.len() != individuals {
+            return Err(GaError::FitnessLengthMismatch {
+                individuals,
+                fitness: fitness.len(),
+            });
+        }
+        let generation = self.population.generation;
+        let best = fitness.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let Some(number) = generation.checked_add(1) else {
+            return Err(GaError::Finished);
+        };
+        if config.termination.is_met(generation, best) {
+            return Err(GaError::Finished);
+        }
+        let before = (self.config.clone(), self.rng.clone());
+        self.config = config;
+        if let Err(e) = self.breed(fitness, number) {
+            (self.config, self.rng) = before;
+            return Err(e);
+        }
+        self.finished = false;
+        Ok(())
+    }
+
+    /// Breeds generation `number` from the current population and its `fitness`.
+    fn breed(&mut self, fitness: &[f64], number: u32) -> Result<(), GaError> {
+        let generation = self.population.generation;
+        let individuals = &self.population.individuals;
+        let size = self.config.population_size;
+        // A first generation larger than `population_size` breeds
+        // from its best `population_size` (ties by lower index).
+        let (parents, parent_fitness): (Cow<'_, [G]>, Cow<'_, [f64]>) = if individuals.len() > size
+        {
+            let best = &rank_order(fitness)[..size];
+            (
+                best.iter().map(|&i| individuals[i].clone()).collect(),
+                best.iter().map(|&i| fitness[i]).collect(),
+            )
+        } else {
+            (Cow::Borrowed(individuals), Cow::Borrowed(fitness))
+        };
+        let next = next_generation_of_islands(
+            &self.config,
+            &parents,
+            &parent_fitness,
+            generation,
+            &self.sampler,
+            &mut self.rng,
+        )?;
+        self.known = known_fitness(individuals, fitness, &next);
+        self.population = Population::new(next, number);
+        Ok(())
     }
 }
 
@@ -290,6 +338,43 @@ mod tests {
 
     fn sampler() -> OpcodeSampler {
         OpcodeSampler::new(12, 1.0 / 3.0).unwrap()
+    }
+
+    #[test]
+    fn a_reopened_finished_evolution_continues_as_a_longer_one_would() {
+        let mut longer = config();
+        longer.termination.generations = Some(10);
+        let mut whole = Evolution::new(longer.clone(), sampler(), SinewRng::from_seed(4)).unwrap();
+        let mut expected = Vec::new();
+        while !whole.is_finished() {
+            expected.push(whole.step(sevens).unwrap());
+        }
+        let mut short = Evolution::new(config(), sampler(), SinewRng::from_seed(4)).unwrap();
+        let mut got = Vec::new();
+        while !short.is_finished() {
+            got.push(short.step(sevens).unwrap());
+        }
+        assert_eq!(got.len(), 6);
+        // Nothing to continue under the same limit, and the state is kept.
+        let fitness = sevens(&short.population().individuals);
+        assert_eq!(short.reopen(config(), &fitness), Err(GaError::Finished));
+        assert!(short.is_finished());
+        assert_eq!(
+            short.reopen(longer.clone(), &fitness[1..]),
+            Err(GaError::FitnessLengthMismatch {
+                individuals: 12,
+                fitness: 11
+            })
+        );
+        short.reopen(longer, &fitness).unwrap();
+        while !short.is_finished() {
+            got.push(short.step(sevens).unwrap());
+        }
+        assert_eq!(
+            got, expected,
+            "the reopened run is the longer run, statistics included"
+        );
+        assert_eq!(short.checkpoint(), whole.checkpoint());
     }
 
     #[test]

@@ -339,6 +339,34 @@ impl Store {
         Ok(())
     }
 
+    /// Extends a run: its settings become `settings_json` (the same settings
+    /// with a larger generation limit) and its status `running`, in one
+    /// transaction, so a crash leaves either the old run or the extended one.
+    pub fn extend_run(&mut self, run_id: RunId, settings_json: &str) -> Result<(), StoreError> {
+        self.check_writable()?;
+        let path = self.path.clone();
+        let err = sqlite(&path, "extend a run in");
+        let tx = self
+            .conn
+            .transaction_with_behavior(TransactionBehavior::Immediate)
+            .map_err(&err)?;
+        let changed = tx
+            .execute(
+                &format!(
+                    "UPDATE runs SET settings_json = ?1, status = ?2, updated_at = {NOW} \
+                     WHERE run_id = ?3"
+                ),
+                params![settings_json, RunStatus::Running.as_str(), run_id.0],
+            )
+            .map_err(&err)?;
+        if changed == 0 {
+            return Err(StoreError::UnknownRun { path, run_id });
+        }
+        bump_change_counter(&tx).map_err(&err)?;
+        tx.commit().map_err(&err)?;
+        Ok(())
+    }
+
     /// Sets a run's status (and its `updated_at`), e.g. to [`RunStatus::Interrupted`] after
     /// Ctrl-C, [`RunStatus::Finished`] at the end, or back to [`RunStatus::Running`] on resume.
     pub fn set_status(&mut self, run_id: RunId, status: RunStatus) -> Result<(), StoreError> {

@@ -43,11 +43,21 @@ pub fn run(args: &EvolveArgs, evaluator: Option<&mut dyn PopulationEvaluator>) -
     let stop = install_ctrl_c()?;
     let mut observer = Progress::new(args.quiet, Arc::clone(&stop));
     let threads = args.settings.threads;
+    // With --resume, --generations extends the run to that many in all.
+    let extend_to = args.settings.generations.filter(|_| resume.is_some());
     let result = match (resume, creature_input, evaluator) {
-        (Some(run_id), _, None) => sinew_evolve::resume(&mut store, run_id, threads, &mut observer),
-        (Some(run_id), _, Some(evaluator)) => {
-            sinew_evolve::resume_with(&mut store, run_id, threads, &mut observer, evaluator)
-        }
+        (Some(run_id), _, None) => match extend_to {
+            Some(g) => sinew_evolve::extend(&mut store, run_id, g, threads, &mut observer),
+            None => sinew_evolve::resume(&mut store, run_id, threads, &mut observer),
+        },
+        (Some(run_id), _, Some(evaluator)) => match extend_to {
+            Some(g) => {
+                sinew_evolve::extend_with(&mut store, run_id, g, threads, &mut observer, evaluator)
+            }
+            None => {
+                sinew_evolve::resume_with(&mut store, run_id, threads, &mut observer, evaluator)
+            }
+        },
         (None, Some((settings, _, text, _)), None) => {
             sinew_evolve::start(&mut store, &text, &settings, &mut observer)
         }
