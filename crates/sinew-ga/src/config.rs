@@ -220,7 +220,7 @@ pub const DEFAULT_INITIAL_LENGTHS: (usize, usize) = (16, 64);
 
 /// The share of conditional op-codes among a sensing creature's random
 /// valid op-codes that sinew's runs use ([`GaConfig::conditional_ratio`]):
-/// 0.15, measured in `docs/senses.md`.
+/// 0.15, measured in `experiments/2026-12-21-senses-on-unseen-ground/`.
 pub const DEFAULT_CONDITIONAL_RATIO: f64 = 0.15;
 
 /// The programs per island of sinew's runs: a run that sets no `islands`

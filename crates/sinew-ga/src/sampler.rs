@@ -56,7 +56,7 @@ const U32_SPAN: u64 = 1 << 32;
 /// and each one makes the op-code after it play only when its sense holds,
 /// so random programs do little and the GA starts far below a blind
 /// creature's. [`OpcodeSampler::with_conditional_ratio`] draws them with a
-/// set share instead (`docs/senses.md` measures it): a "nothing" op-code with
+/// set share instead (`docs/senses.md` summarises its measurement): a "nothing" op-code with
 /// probability `nothing_ratio`, else a conditional one with probability
 /// `conditional_ratio`, else an actuator's, each uniform in its range.
 #[derive(Clone, Copy, Debug, PartialEq)]
