@@ -330,3 +330,38 @@ fn a_creature_without_muscles_is_warned_about_and_not_evolved() {
         String::from_utf8_lossy(&refused.stderr)
     );
 }
+
+#[test]
+fn a_joint_whose_range_misses_the_starting_pose_is_warned_about() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let c = dir.path().join("leg.toml");
+    // A straight leg (bend 0°) with a knee that may only bend -120..-5°.
+    std::fs::write(
+        &c,
+        "name = \"leg\"\n\
+         [[particle]]\nname = \"hip\"\nposition = [0.0, 0.3]\n\
+         [[particle]]\nname = \"knee\"\nposition = [0.0, 0.15]\n\
+         [[particle]]\nname = \"foot\"\nposition = [0.0, 0.0]\n\
+         [[bone]]\nbetween = [\"hip\", \"knee\"]\n[[bone]]\nbetween = [\"knee\", \"foot\"]\n\
+         [[spring]]\nbetween = [\"hip\", \"foot\"]\nstiffness = 200.0\n\
+         [[joint]]\nparticles = [\"hip\", \"knee\", \"foot\"]\nmin_angle = -120.0\nmax_angle = -5.0\n",
+    )
+    .expect("written");
+    let out = sinew(&[os("check"), c.as_os_str(), os("--json")]);
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let warnings = v["warnings"].as_array().expect("warnings");
+    assert_eq!(warnings.len(), 1, "{v}");
+    let w = warnings[0].as_str().expect("text");
+    assert!(
+        w.contains("[[joint]] number 1 (at `knee`) starts bent 0.0°, outside its range -120.0..-5.0°"),
+        "{w}"
+    );
+    // Inside its range: no warning.
+    let bent = std::fs::read_to_string(&c)
+        .expect("read")
+        .replace("position = [0.0, 0.15]", "position = [0.04, 0.15]");
+    std::fs::write(&c, bent).expect("written");
+    let out = sinew(&[os("check"), c.as_os_str(), os("--json")]);
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["warnings"].as_array().map(Vec::len), Some(0), "{v}");
+}

@@ -1564,6 +1564,46 @@ fn the_complete_example_matches_its_annotations() {
 }
 
 #[test]
+fn the_complete_example_has_every_key_but_those_of_senses_and_terrain() {
+    let doc = format_doc();
+    let example = &doc_toml_blocks()[0];
+    let senses = doc.find("## `[senses]`").expect("the senses section");
+    let terrain = doc.find("## `[[world.terrain]]`").expect("the terrain section");
+    let after_terrain = doc[terrain + 3..]
+        .find("\n## ")
+        .map_or(doc.len(), |i| terrain + 3 + i);
+    let senses_end = doc[senses + 3..]
+        .find("\n## ")
+        .map_or(doc.len(), |i| senses + 3 + i);
+    let mut missing = Vec::new();
+    for (at, _) in doc.match_indices("\n| `") {
+        let in_own_section = (senses..senses_end).contains(&at) || (terrain..after_terrain).contains(&at);
+        let key: String = doc[at + 4..]
+            .chars()
+            .take_while(|c| c.is_ascii_lowercase() || *c == '_')
+            .collect();
+        let is_key_row = doc[at + 4 + key.len()..].starts_with('`');
+        if key.is_empty() || !is_key_row || in_own_section {
+            continue;
+        }
+        // A key is a `key = ...` line, or a list of tables (`[[world.segment]]`).
+        let written = example.lines().any(|l| {
+            let l = l.trim_start();
+            l.starts_with(&format!("{key} =")) || l.starts_with(&format!("[[world.{key}]]"))
+        });
+        if !written {
+            missing.push(key);
+        }
+    }
+    missing.sort();
+    missing.dedup();
+    // `[world] terrain` is the terrain section's own; the bend-angle table's
+    // `c` is a particle of a worked example, not a key.
+    missing.retain(|k| k != "terrain" && k != "c");
+    assert!(missing.is_empty(), "keys missing from the complete example: {missing:?}");
+}
+
+#[test]
 fn the_documented_bend_angles_hold() {
     use sinew_core::Vec2;
     let a = Vec2::new(0.0, 0.0);

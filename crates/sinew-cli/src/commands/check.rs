@@ -37,6 +37,40 @@ struct Summary<'a> {
     warnings: Vec<String>,
 }
 
+/// What is valid but probably not meant: no muscles, or a joint whose range
+/// does not hold the starting pose (the first step snaps it into range).
+fn warnings(creature: &sinew_core::Creature, table: &OpcodeTable) -> Vec<String> {
+    let mut out = Vec::new();
+    if table.actuator_count() == 0 {
+        out.push(
+            "no springs, torsion springs or claws: every op-code is \"nothing\", so no program \
+             can move the body and `sinew evolve` refuses it; add a [[spring]] across a joint \
+             (docs/creature-format.md)"
+                .to_owned(),
+        );
+    }
+    let particles = creature.particles();
+    for (i, joint) in creature.joints().iter().enumerate() {
+        let [a, b, c] = joint.particles.map(|p| particles[p].position);
+        let bend = sinew_core::creature::bend_angle(a, b, c);
+        if bend < joint.min_angle || bend > joint.max_angle {
+            let name = |p: usize| particles[joint.particles[p]].name.as_str();
+            out.push(format!(
+                "[[joint]] number {} (at `{}`) starts bent {:.1}°, outside its range \
+                 {:.1}..{:.1}°: the first step snaps it into range, a jolt the body starts with; \
+                 draw `{}` so that the bend is inside the range, or widen the range",
+                i + 1,
+                name(1),
+                bend.to_degrees(),
+                joint.min_angle.to_degrees(),
+                joint.max_angle.to_degrees(),
+                name(1),
+            ));
+        }
+    }
+    out
+}
+
 pub fn run(path: &Path, json: bool) -> CliResult {
     let (creature, _) = load_creature(path)?;
     let table = OpcodeTable::new(&creature);
@@ -70,16 +104,7 @@ pub fn run(path: &Path, json: bool) -> CliResult {
         physics_hz: s.physics_hz,
         opcode_hz: s.opcode_hz,
         iterations: s.iterations,
-        warnings: if table.actuator_count() == 0 {
-            vec![
-                "no springs, torsion springs or claws: every op-code is \"nothing\", so no \
-                 program can move the body and `sinew evolve` refuses it; add a [[spring]] \
-                 across a joint (docs/creature-format.md)"
-                    .to_owned(),
-            ]
-        } else {
-            Vec::new()
-        },
+        warnings: warnings(&creature, &table),
     };
     for warning in &summary.warnings {
         eprintln!("warning: {}: {warning}", path.display());
