@@ -43,6 +43,22 @@ def test_creature_error_has_the_cli_message_and_place(tmp_path, cli):
     assert err.problems[0]["line"] == 2
 
 
+def test_exceptions_are_shown_as_sinew_classes_and_pickle(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[world]\ngravity = "down"\n')
+    with pytest.raises(sinew.CreatureError) as info:
+        sinew.Creature.from_file(str(bad))
+    for cls in (sinew.SinewError, sinew.CreatureError, sinew.ProgramError,
+                sinew.StoreError, sinew.EvolutionError):
+        assert cls.__module__ == "sinew", cls
+        assert repr(cls) == f"<class 'sinew.{cls.__name__}'>"
+    import traceback
+    shown = "".join(traceback.format_exception_only(type(info.value), info.value))
+    assert shown.startswith("sinew.CreatureError: "), shown
+    again = pickle.loads(pickle.dumps(info.value))
+    assert type(again) is sinew.CreatureError and str(again) == str(info.value)
+
+
 def test_creature_from_toml_labels_errors(inchworm_path):
     text = open(inchworm_path).read()
     c = sinew.Creature.from_toml(text)

@@ -8,31 +8,31 @@ use sinew_cli::embed::{ProblemKind, Problems};
 use sinew_evolve::EvolveError;
 
 create_exception!(
-    _sinew,
+    sinew,
     SinewError,
     PyException,
     "The base of every sinew error."
 );
 create_exception!(
-    _sinew,
+    sinew,
     CreatureError,
     SinewError,
     "A creature file or text is invalid (the message `sinew check` prints; attributes file, line, column, help, problems)."
 );
 create_exception!(
-    _sinew,
+    sinew,
     ProgramError,
     SinewError,
     "A program file or text is invalid (attributes file, line, column, help)."
 );
 create_exception!(
-    _sinew,
+    sinew,
     StoreError,
     SinewError,
     "The run store cannot be opened, read or written, or a run is not in it."
 );
 create_exception!(
-    _sinew,
+    sinew,
     EvolutionError,
     SinewError,
     "A run cannot go on: every program was unstable, it has finished, or a stored run cannot be resumed."
