@@ -353,7 +353,9 @@ fn a_joint_whose_range_misses_the_starting_pose_is_warned_about() {
     assert_eq!(warnings.len(), 1, "{v}");
     let w = warnings[0].as_str().expect("text");
     assert!(
-        w.contains("[[joint]] number 1 (at `knee`) starts bent 0.0°, outside its range -120.0..-5.0°"),
+        w.contains(
+            "[[joint]] number 1 (at `knee`) starts bent 0.0°, outside its range -120.0..-5.0°"
+        ),
         "{w}"
     );
     // Inside its range: no warning.

@@ -121,7 +121,11 @@ fn every_relative_link_and_anchor_of_the_docs_resolves() {
             } else {
                 &doc.parent().expect("parent").join(file)
             };
-            let shown = doc.strip_prefix(root()).unwrap_or(doc).display().to_string();
+            let shown = doc
+                .strip_prefix(root())
+                .unwrap_or(doc)
+                .display()
+                .to_string();
             if !path.exists() {
                 broken.push(format!("{shown}:{line}: no file {target}"));
                 continue;
@@ -141,7 +145,13 @@ fn every_relative_link_and_anchor_of_the_docs_resolves() {
 #[test]
 fn slugs_follow_githubs_rule() {
     assert_eq!(slug(" Why these defaults"), "why-these-defaults");
-    assert_eq!(slug(" Choosing the GA's defaults"), "choosing-the-gas-defaults");
-    assert_eq!(slug(" 17. Islands and aligned crossover"), "17-islands-and-aligned-crossover");
+    assert_eq!(
+        slug(" Choosing the GA's defaults"),
+        "choosing-the-gas-defaults"
+    );
+    assert_eq!(
+        slug(" 17. Islands and aligned crossover"),
+        "17-islands-and-aligned-crossover"
+    );
     assert_eq!(anchors("# A\n## A\n```\n# A\n```\n"), vec!["a", "a-1"]);
 }

@@ -576,7 +576,16 @@ fn a_finished_run_extended_is_the_longer_run_bit_for_bit() {
     );
     let extended = json(&run_ok(
         sinew()
-            .args(["evolve", "--resume", "1", "--generations", "6", "--json", "--quiet", "--store"])
+            .args([
+                "evolve",
+                "--resume",
+                "1",
+                "--generations",
+                "6",
+                "--json",
+                "--quiet",
+                "--store",
+            ])
             .arg(&store),
     ));
     assert_eq!(essence(&extended), essence(&reference));

@@ -183,7 +183,11 @@ fn walk(doc: &str, setup: impl Fn(&Path), skip: &[(&str, &str)]) {
 
 #[test]
 fn the_tutorial_runs_as_written_and_prints_what_it_shows() {
-    walk("docs/tutorial.md", |_| {}, &[("sinew serve", "a server: the web tests cover it")]);
+    walk(
+        "docs/tutorial.md",
+        |_| {},
+        &[("sinew serve", "a server: the web tests cover it")],
+    );
 }
 
 #[test]

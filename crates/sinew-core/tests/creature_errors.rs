@@ -1568,7 +1568,9 @@ fn the_complete_example_has_every_key_but_those_of_senses_and_terrain() {
     let doc = format_doc();
     let example = &doc_toml_blocks()[0];
     let senses = doc.find("## `[senses]`").expect("the senses section");
-    let terrain = doc.find("## `[[world.terrain]]`").expect("the terrain section");
+    let terrain = doc
+        .find("## `[[world.terrain]]`")
+        .expect("the terrain section");
     let after_terrain = doc[terrain + 3..]
         .find("\n## ")
         .map_or(doc.len(), |i| terrain + 3 + i);
@@ -1577,7 +1579,8 @@ fn the_complete_example_has_every_key_but_those_of_senses_and_terrain() {
         .map_or(doc.len(), |i| senses + 3 + i);
     let mut missing = Vec::new();
     for (at, _) in doc.match_indices("\n| `") {
-        let in_own_section = (senses..senses_end).contains(&at) || (terrain..after_terrain).contains(&at);
+        let in_own_section =
+            (senses..senses_end).contains(&at) || (terrain..after_terrain).contains(&at);
         let key: String = doc[at + 4..]
             .chars()
             .take_while(|c| c.is_ascii_lowercase() || *c == '_')
@@ -1600,7 +1603,10 @@ fn the_complete_example_has_every_key_but_those_of_senses_and_terrain() {
     // `[world] terrain` is the terrain section's own; the bend-angle table's
     // `c` is a particle of a worked example, not a key.
     missing.retain(|k| k != "terrain" && k != "c");
-    assert!(missing.is_empty(), "keys missing from the complete example: {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "keys missing from the complete example: {missing:?}"
+    );
 }
 
 #[test]
