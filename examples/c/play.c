@@ -5,6 +5,10 @@
  *   cc examples/c/play.c -I crates/sinew-ffi/include target/release/libsinew.a -lm -lpthread -ldl -o play
  *   ./play examples/creatures/inchworm.toml examples/programs/inchworm.json 5
  *
+ * or, with libsinew installed (scripts/install-libsinew PREFIX):
+ *
+ *   cc examples/c/play.c $(pkg-config --cflags --libs --static sinew) -o play
+ *
  * Frames of irregular length (a jittery frame rate between about 20 and 200
  * frames per second) drive sinew_player_tick; after every frame the
  * particle positions are printed as CSV: step,particle,x,y. The motion is
@@ -40,6 +44,10 @@ int main(int argc, char **argv) {
     }
     double seconds = atof(argv[3]);
     uint64_t seed = argc > 4 ? strtoull(argv[4], NULL, 10) : 1;
+    if (sinew_version() != SINEW_VERSION) {
+        fprintf(stderr, "sinew.h is for libsinew %d but the library is %u\n", SINEW_VERSION, sinew_version());
+        return 1;
+    }
     fprintf(stderr, "libsinew %u\n", sinew_version());
 
     SinewCreature *creature = NULL;
@@ -49,9 +57,16 @@ int main(int argc, char **argv) {
     if (check(sinew_program_from_file(argv[2], &program), "loading the program")) return 2;
     if (check(sinew_player_new(creature, program, &player), "making the player")) return 1;
 
-    size_t particles = sinew_creature_particle_count(creature);
-    double *xy = malloc(sizeof(double) * 2 * particles);
+    /* Ask how large the positions buffer must be: a null buffer of capacity 0. */
+    size_t needed = 0;
+    if (check(sinew_player_positions(player, NULL, 0, &needed), "sizing the buffer")) return 1;
+    size_t particles = needed / 2;
+    double *xy = malloc(sizeof(double) * needed);
     if (xy == NULL) return 1;
+    fprintf(stderr, "%s: %zu particles, first `%s`, %u op-codes at %u Hz, physics at %u Hz\n",
+            argv[1], particles, sinew_creature_particle_name(creature, 0),
+            sinew_creature_opcode_count(creature), sinew_creature_opcode_hz(creature),
+            sinew_creature_physics_hz(creature));
 
     printf("step,particle,x,y\n");
     double elapsed = 0.0;
@@ -61,7 +76,7 @@ int main(int argc, char **argv) {
         elapsed += frame;
         uint64_t ran = 0;
         if (check(sinew_player_tick(player, frame, &ran), "ticking")) return 1;
-        if (check(sinew_player_positions(player, xy, 2 * particles), "reading positions")) return 1;
+        if (check(sinew_player_positions(player, xy, needed, NULL), "reading positions")) return 1;
         uint64_t step = sinew_player_steps(player);
         for (size_t i = 0; i < particles; i++) {
             printf("%" PRIu64 ",%zu,%.17g,%.17g\n", step, i, xy[2 * i], xy[2 * i + 1]);

@@ -530,12 +530,16 @@ pub fn play(creature: &Creature, program: &Program, seconds: f64) -> RunReport {
 ///
 /// Frame times are accumulated in integer nanoseconds and the number of steps
 /// due is `⌊elapsed_ns · physics_hz / 10⁹⌋`, so any sequence of frames that
-/// adds up to the same time has taken the same steps, bit for bit.
+/// adds up to the same time has taken the same steps, bit for bit, as long
+/// as no frame meets the cap on steps per frame
+/// ([`GameTick::set_max_steps_per_advance`]).
 #[derive(Clone, Debug)]
 pub struct GameTick {
     playback: Playback,
     elapsed_ns: u128,
     physics_hz: u128,
+    // At most this many steps per `advance`; the time beyond them is dropped.
+    max_steps: Option<u64>,
 }
 
 impl GameTick {
@@ -547,15 +551,42 @@ impl GameTick {
             playback,
             elapsed_ns: 0,
             physics_hz,
+            max_steps: None,
         }
     }
 
-    /// Accounts for one frame of `frame` wall time and runs every step now due. Returns the steps run.
+    /// Caps the steps one [`GameTick::advance`] runs (`None`: no cap, the
+    /// default). A frame longer than the cap allows (a debugger pause, a
+    /// level load) runs the cap's steps and drops the rest of its time, so
+    /// the body falls behind the wall clock instead of freezing the game
+    /// while thousands of steps run; `alpha` is then 0.
+    pub fn set_max_steps_per_advance(&mut self, max: Option<u64>) {
+        self.max_steps = max;
+    }
+
+    /// The cap on steps per [`GameTick::advance`], if any.
+    #[must_use]
+    pub fn max_steps_per_advance(&self) -> Option<u64> {
+        self.max_steps
+    }
+
+    /// Accounts for one frame of `frame` wall time and runs every step now
+    /// due, up to the cap. Returns the steps run.
     pub fn advance(&mut self, frame: Duration) -> u64 {
         self.elapsed_ns = self.elapsed_ns.saturating_add(frame.as_nanos());
         let due = self.elapsed_ns * self.physics_hz / 1_000_000_000;
         let due = u64::try_from(due).unwrap_or(u64::MAX);
         let before = self.playback.steps();
+        let due = match self.max_steps {
+            Some(max) if due.saturating_sub(before) > max => {
+                let capped = before.saturating_add(max);
+                // The time of exactly `capped` steps, rounded up: the steps
+                // due are then `capped`, and the rest of the frame is dropped.
+                self.elapsed_ns = (u128::from(capped) * 1_000_000_000).div_ceil(self.physics_hz);
+                capped
+            }
+            _ => due,
+        };
         while self.playback.steps() < due && !self.playback.is_stopped() {
             self.playback.step();
         }

@@ -128,6 +128,38 @@ fn a_game_tick_runs_the_steps_each_frame_is_due_and_says_how_far_into_the_next()
 }
 
 #[test]
+fn a_capped_game_tick_drops_the_time_of_a_long_frame_and_goes_on_from_there() {
+    use sinew_core::GameTick;
+    use std::time::Duration;
+    let stick = Creature::from_toml(STICK).expect("valid");
+    let mut tick = GameTick::new(Playback::new(&stick, &Program::new(Vec::new(), true)));
+    let mut uncapped = tick.clone();
+    tick.set_max_steps_per_advance(Some(250));
+    assert_eq!(tick.max_steps_per_advance(), Some(250));
+    // A 60 s hitch: 30,000 steps due, 250 run, the rest of the time dropped.
+    assert_eq!(uncapped.advance(Duration::from_secs(60)), 30_000);
+    assert_eq!(tick.advance(Duration::from_secs(60)), 250);
+    assert_eq!(tick.alpha(), 0.0, "nothing carried over");
+    // The next frames run from there as if the game had started 250 steps ago.
+    assert_eq!(tick.advance(Duration::from_millis(10)), 5);
+    assert_eq!(tick.playback().steps(), 255);
+    // Under the cap, frames are as without it.
+    assert_eq!(tick.advance(Duration::from_nanos(16_666_667)), 8);
+    let mut fresh = GameTick::new(Playback::new(&stick, &Program::new(Vec::new(), true)));
+    fresh.set_max_steps_per_advance(Some(250));
+    assert_eq!(fresh.advance(Duration::from_nanos(16_666_667)), 8);
+    assert!((tick.alpha() - fresh.alpha()).abs() < 1e-12);
+    // The capped body is where an uncapped one is after the same 263 steps.
+    let mut same = GameTick::new(Playback::new(&stick, &Program::new(Vec::new(), true)));
+    same.advance(Duration::from_millis(526));
+    assert_eq!(same.playback().steps(), 263);
+    assert_eq!(
+        same.playback().simulation().state_hash(),
+        tick.playback().simulation().state_hash()
+    );
+}
+
+#[test]
 fn a_game_tick_switches_programs_without_a_restart() {
     use sinew_core::GameTick;
     use std::time::Duration;

@@ -1,4 +1,18 @@
-/* libsinew: play sinew creatures and programs live, deterministically. See docs/embedding.md. */
+/* libsinew: play sinew creatures and programs live, deterministically. See docs/embedding.md.
+ *
+ * Threads: a creature and a program are immutable once made, and may be read
+ * from any number of threads at once (players made from them keep their own
+ * copies). A player is not shared: one thread at a time calls functions on it;
+ * players on different threads are independent. sinew_last_error() is per
+ * thread; apart from that message, no function keeps state between calls
+ * outside the objects it is given.
+ *
+ * Buffers: a function that fills a caller's buffer takes its capacity in
+ * doubles and writes the doubles it needs to *needed (if not null), also when
+ * the buffer is too small; a null buffer of capacity 0 asks (SINEW_STATUS_OK).
+ *
+ * Failure: every function that makes an object sets *out to NULL first, so a
+ * failed call leaves it NULL; the status says why, sinew_last_error() how to fix it. */
 
 #ifndef SINEW_H
 #define SINEW_H
@@ -8,6 +22,13 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+
+// The libsinew version this header is for; `sinew_version()` gives the
+// library's own, as SINEW_VERSION: major * 10000 + minor * 100 + patch.
+#define SINEW_VERSION_MAJOR 0
+#define SINEW_VERSION_MINOR 1
+#define SINEW_VERSION_PATCH 0
+#define SINEW_VERSION (SINEW_VERSION_MAJOR * 10000 + SINEW_VERSION_MINOR * 100 + SINEW_VERSION_PATCH)
 
 // What a libsinew call returns: `SINEW_STATUS_OK` (0) or why it failed. The
 // message is in `sinew_last_error()` until the next failing call on the
@@ -31,13 +52,17 @@ typedef enum {
   SINEW_STATUS_PANIC = 99,
 } SinewStatus;
 
-// A validated creature (opaque).
+// A validated creature (opaque). Immutable once made: it may be read from
+// several threads at once.
 typedef struct SinewCreature SinewCreature;
 
-// A creature playing a program in real time (opaque).
+// A creature playing a program in real time (opaque). Not shared: one
+// thread at a time may call functions on a player (players of the same
+// creature on different threads are independent).
 typedef struct SinewPlayer SinewPlayer;
 
-// A program: op-codes and whether they loop (opaque).
+// A program: op-codes and whether they loop (opaque). Immutable once made:
+// it may be read from several threads at once.
 typedef struct SinewProgram SinewProgram;
 
 #ifdef __cplusplus
@@ -85,6 +110,43 @@ size_t sinew_creature_particle_count(const SinewCreature *creature);
 // `creature` must be null or a live creature.
 size_t sinew_creature_bone_count(const SinewCreature *creature);
 
+// The name of particle `index` (from 0, in file order) as a NUL-terminated
+// UTF-8 string owned by the creature (valid until it is freed), or null
+// when `creature` is null or `index` is not below the particle count.
+//
+// # Safety
+// `creature` must be null or a live creature.
+const char *sinew_creature_particle_name(const SinewCreature *creature, size_t index);
+
+// The two particles bone `index` joins (indices from 0, in file order;
+// `*a` is its first, the one its transform's angle points away from).
+//
+// # Safety
+// `creature` must be live (or null: reported); `a` and `b` valid for one write each.
+SinewStatus sinew_creature_bone_particles(const SinewCreature *creature,
+                                          size_t index,
+                                          size_t *a,
+                                          size_t *b);
+
+// The number of valid op-codes (actuators first, then conditional ones);
+// every op-code from this number up is "nothing" (0 for null).
+//
+// # Safety
+// `creature` must be null or a live creature.
+uint32_t sinew_creature_opcode_count(const SinewCreature *creature);
+
+// Physics steps per simulated second (`[simulation] physics_hz`; 0 for null).
+//
+// # Safety
+// `creature` must be null or a live creature.
+uint32_t sinew_creature_physics_hz(const SinewCreature *creature);
+
+// Op-codes issued per simulated second (`[simulation] opcode_hz`; 0 for null).
+//
+// # Safety
+// `creature` must be null or a live creature.
+uint32_t sinew_creature_opcode_hz(const SinewCreature *creature);
+
 // Reads a program from JSON text (`{"opcodes": [...], "loop": true}`). On
 // success `*out` holds a program to free with `sinew_program_free`.
 //
@@ -131,10 +193,11 @@ SinewStatus sinew_player_new(const SinewCreature *creature,
 void sinew_player_free(SinewPlayer *player);
 
 // Accounts for one frame of `frame_seconds` (>= 0, finite, at most one
-// hour) and runs every physics step and op-code now due; writes the number
+// hour) and runs every physics step and op-code now due, up to the cap on
+// steps per tick (`sinew_player_set_max_steps_per_tick`); writes the number
 // of steps run to `*steps_run` if it is not null. Frame times are
 // accumulated in integer nanoseconds, so any frames that add up to the
-// same time have run the same steps, bit for bit.
+// same time have run the same steps, bit for bit, while no frame meets the cap.
 //
 // # Safety
 // `player` must be live (or null: reported); `steps_run` null or valid for one write.
@@ -167,20 +230,84 @@ bool sinew_player_is_unstable(const SinewPlayer *player);
 
 // Copies the particle positions (m), as x, y pairs in creature file order,
 // into `xy`, which holds `capacity` doubles (at least 2 × particle count).
+// Writes the doubles needed to `*needed` if it is not null, even when the
+// buffer is too small: call with `xy` null, `capacity` 0 and `needed` to
+// ask (OK, and nothing else written).
 //
 // # Safety
-// `player` must be live; `xy` valid for `capacity` writes.
-SinewStatus sinew_player_positions(const SinewPlayer *player, double *xy, size_t capacity);
+// `player` must be live; `xy` valid for `capacity` writes; `needed` null or valid for one write.
+SinewStatus sinew_player_positions(const SinewPlayer *player,
+                                   double *xy,
+                                   size_t capacity,
+                                   size_t *needed);
+
+// The particle positions one physics step before the current ones, as
+// [`sinew_player_positions`] writes them (at the start, the starting pose;
+// a particle a claw holds is where it is held). Draw between this state and
+// the current one with `sinew_player_alpha()`.
+//
+// # Safety
+// As `sinew_player_positions`.
+SinewStatus sinew_player_previous_positions(const SinewPlayer *player,
+                                            double *xy,
+                                            size_t capacity,
+                                            size_t *needed);
+
+// The positions blended between the previous state (`alpha` 0) and the
+// current one (`alpha` 1), each coordinate `previous + alpha × (current −
+// previous)`: pass `sinew_player_alpha()` to draw the body where it is
+// between two physics steps at this frame's time. `alpha` must be in 0..=1.
+//
+// # Safety
+// As `sinew_player_positions`.
+SinewStatus sinew_player_interpolated_positions(const SinewPlayer *player,
+                                                double alpha,
+                                                double *xy,
+                                                size_t capacity,
+                                                size_t *needed);
 
 // Copies each bone's transform, in creature file order, into `out` (which
 // holds `capacity` doubles, at least 3 × bone count): the midpoint x, y (m)
 // and the angle (radians, counter-clockwise from +x) of the direction from
 // its first particle to its second. A rigid 2-D limb drawn at that
-// transform follows the bone.
+// transform follows the bone. `*needed`, if not null, gets the doubles
+// needed; a creature without bones needs none, and `out` may then be null.
 //
 // # Safety
-// `player` must be live; `out` valid for `capacity` writes.
-SinewStatus sinew_player_bone_transforms(const SinewPlayer *player, double *out, size_t capacity);
+// `player` must be live; `out` valid for `capacity` writes; `needed` null or valid for one write.
+SinewStatus sinew_player_bone_transforms(const SinewPlayer *player,
+                                         double *out,
+                                         size_t capacity,
+                                         size_t *needed);
+
+// The bone transforms of the positions `sinew_player_interpolated_positions`
+// gives for `alpha` (each bone's midpoint and angle from the blended ends).
+//
+// # Safety
+// As `sinew_player_bone_transforms`.
+SinewStatus sinew_player_interpolated_bone_transforms(const SinewPlayer *player,
+                                                      double alpha,
+                                                      double *out,
+                                                      size_t capacity,
+                                                      size_t *needed);
+
+// Caps the physics steps one `sinew_player_tick` runs: a frame longer than
+// `max_steps` steps (a debugger pause, a level load) runs `max_steps` and
+// drops the rest of its time, so the game does not freeze while thousands
+// of steps run and the body goes on from where it was. `0` removes the cap.
+// The default is half a second of steps (250 at the default 500 Hz). Frames
+// under the cap are unaffected: any that add up to the same time run the
+// same steps, bit for bit.
+//
+// # Safety
+// `player` must be live (or null: reported).
+SinewStatus sinew_player_set_max_steps_per_tick(SinewPlayer *player, uint64_t max_steps);
+
+// The cap on steps per tick (0: none; 0 for null).
+//
+// # Safety
+// `player` must be null or live.
+uint64_t sinew_player_max_steps_per_tick(const SinewPlayer *player);
 
 // Switches to `program` from the next op-code on, keeping the body where it
 // is (the op-code clock restarts at the program's first op-code).

@@ -13,17 +13,35 @@ use sinew_core::{Creature, GameTick, Playback, Program};
 
 use crate::error::{SinewStatus, fail, last_error_ptr};
 
-/// A validated creature (opaque).
+/// A validated creature (opaque). Immutable once made: it may be read from
+/// several threads at once.
 pub struct SinewCreature {
     creature: Creature,
+    // The particle names as C strings, kept for `sinew_creature_particle_name`.
+    names: Vec<std::ffi::CString>,
 }
 
-/// A program: op-codes and whether they loop (opaque).
+impl SinewCreature {
+    fn new(creature: Creature) -> Self {
+        let names = creature
+            .particles()
+            .iter()
+            // A name with a NUL cannot be a C string: it reads as empty.
+            .map(|p| std::ffi::CString::new(p.name.clone()).unwrap_or_default())
+            .collect();
+        Self { creature, names }
+    }
+}
+
+/// A program: op-codes and whether they loop (opaque). Immutable once made:
+/// it may be read from several threads at once.
 pub struct SinewProgram {
     program: Program,
 }
 
-/// A creature playing a program in real time (opaque).
+/// A creature playing a program in real time (opaque). Not shared: one
+/// thread at a time may call functions on a player (players of the same
+/// creature on different threads are independent).
 pub struct SinewPlayer {
     creature: Creature,
     tick: GameTick,
@@ -133,7 +151,7 @@ fn creature_message(name: &str, text: &str, err: &sinew_core::CreatureError) -> 
 fn parse_creature(name: &str, text: &str, out: *mut *mut SinewCreature) -> SinewStatus {
     match Creature::from_toml(text) {
         // SAFETY: `out` was checked non-null by the caller.
-        Ok(creature) => unsafe { give(out, SinewCreature { creature }) },
+        Ok(creature) => unsafe { give(out, SinewCreature::new(creature)) },
         Err(e) => fail(
             SinewStatus::InvalidCreature,
             creature_message(name, text, &e),
@@ -155,6 +173,8 @@ pub unsafe extern "C" fn sinew_creature_from_toml(
         if out.is_null() {
             return null("out");
         }
+        // SAFETY: checked non-null; a failed call leaves `*out` null.
+        unsafe { *out = std::ptr::null_mut() };
         // SAFETY: the caller's contract on `toml`.
         match unsafe { text(toml, "toml") } {
             Ok(t) => parse_creature("<creature>", t, out),
@@ -177,6 +197,8 @@ pub unsafe extern "C" fn sinew_creature_from_file(
         if out.is_null() {
             return null("out");
         }
+        // SAFETY: checked non-null; a failed call leaves `*out` null.
+        unsafe { *out = std::ptr::null_mut() };
         // SAFETY: the caller's contract on `path`.
         match unsafe { file_text(path, "creature") } {
             Ok((path, t)) => parse_creature(path, &t, out),
@@ -219,6 +241,94 @@ pub unsafe extern "C" fn sinew_creature_bone_count(creature: *const SinewCreatur
     unsafe { creature.as_ref() }.map_or(0, |c| c.creature.bones().len())
 }
 
+/// The name of particle `index` (from 0, in file order) as a NUL-terminated
+/// UTF-8 string owned by the creature (valid until it is freed), or null
+/// when `creature` is null or `index` is not below the particle count.
+///
+/// # Safety
+/// `creature` must be null or a live creature.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sinew_creature_particle_name(
+    creature: *const SinewCreature,
+    index: usize,
+) -> *const c_char {
+    // SAFETY: null or live, by contract.
+    unsafe { creature.as_ref() }
+        .and_then(|c| c.names.get(index))
+        .map_or(std::ptr::null(), |n| n.as_ptr())
+}
+
+/// The two particles bone `index` joins (indices from 0, in file order;
+/// `*a` is its first, the one its transform's angle points away from).
+///
+/// # Safety
+/// `creature` must be live (or null: reported); `a` and `b` valid for one write each.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sinew_creature_bone_particles(
+    creature: *const SinewCreature,
+    index: usize,
+    a: *mut usize,
+    b: *mut usize,
+) -> SinewStatus {
+    guard(|| {
+        // SAFETY: null or live, by contract.
+        let Some(c) = (unsafe { creature.as_ref() }) else {
+            return null("creature");
+        };
+        if a.is_null() || b.is_null() {
+            return null(if a.is_null() { "a" } else { "b" });
+        }
+        let bones = c.creature.bones();
+        let Some(bone) = bones.get(index) else {
+            return fail(
+                SinewStatus::InvalidArgument,
+                format!(
+                    "bone {index} does not exist: the creature has {} bones (0 to {})",
+                    bones.len(),
+                    bones.len().saturating_sub(1)
+                ),
+            );
+        };
+        // SAFETY: both checked non-null; valid for one write each, by contract.
+        unsafe {
+            *a = bone.a;
+            *b = bone.b;
+        }
+        SinewStatus::Ok
+    })
+}
+
+/// The number of valid op-codes (actuators first, then conditional ones);
+/// every op-code from this number up is "nothing" (0 for null).
+///
+/// # Safety
+/// `creature` must be null or a live creature.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sinew_creature_opcode_count(creature: *const SinewCreature) -> u32 {
+    // SAFETY: null or live, by contract.
+    unsafe { creature.as_ref() }.map_or(0, |c| c.creature.opcode_count())
+}
+
+/// Physics steps per simulated second (`[simulation] physics_hz`; 0 for null).
+///
+/// # Safety
+/// `creature` must be null or a live creature.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sinew_creature_physics_hz(creature: *const SinewCreature) -> u32 {
+    // SAFETY: null or live, by contract.
+    unsafe { creature.as_ref() }.map_or(0, |c| c.creature.simulation().physics_hz)
+}
+
+/// Op-codes issued per simulated second (`[simulation] opcode_hz`; 0 for null).
+///
+/// # Safety
+/// `creature` must be null or a live creature.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sinew_creature_opcode_hz(creature: *const SinewCreature) -> u32 {
+    // SAFETY: null or live, by contract.
+    unsafe { creature.as_ref() }.map_or(0, |c| c.creature.simulation().opcode_hz)
+}
+
 fn parse_program(name: &str, text: &str, out: *mut *mut SinewProgram) -> SinewStatus {
     match Program::from_json(text) {
         // SAFETY: `out` was checked non-null by the caller.
@@ -247,6 +357,8 @@ pub unsafe extern "C" fn sinew_program_from_json(
         if out.is_null() {
             return null("out");
         }
+        // SAFETY: checked non-null; a failed call leaves `*out` null.
+        unsafe { *out = std::ptr::null_mut() };
         // SAFETY: the caller's contract on `json`.
         match unsafe { text(json, "json") } {
             Ok(t) => parse_program("<program>", t, out),
@@ -269,6 +381,8 @@ pub unsafe extern "C" fn sinew_program_from_file(
         if out.is_null() {
             return null("out");
         }
+        // SAFETY: checked non-null; a failed call leaves `*out` null.
+        unsafe { *out = std::ptr::null_mut() };
         // SAFETY: the caller's contract on `path`.
         match unsafe { file_text(path, "program") } {
             Ok((path, t)) => parse_program(path, &t, out),
@@ -293,6 +407,8 @@ pub unsafe extern "C" fn sinew_program_from_opcodes(
         if out.is_null() {
             return null("out");
         }
+        // SAFETY: checked non-null; a failed call leaves `*out` null.
+        unsafe { *out = std::ptr::null_mut() };
         let ops = if len == 0 {
             Vec::new()
         } else if opcodes.is_null() {
@@ -340,6 +456,8 @@ pub unsafe extern "C" fn sinew_player_new(
         if out.is_null() {
             return null("out");
         }
+        // SAFETY: checked non-null; a failed call leaves `*out` null.
+        unsafe { *out = std::ptr::null_mut() };
         // SAFETY: null or live, by contract.
         let (Some(c), Some(p)) = (unsafe { creature.as_ref() }, unsafe { program.as_ref() }) else {
             return null(if creature.is_null() {
@@ -348,7 +466,10 @@ pub unsafe extern "C" fn sinew_player_new(
                 "program"
             });
         };
-        let tick = GameTick::new(Playback::new(&c.creature, &p.program));
+        let mut tick = GameTick::new(Playback::new(&c.creature, &p.program));
+        // Half a second of steps: see `sinew_player_set_max_steps_per_tick`.
+        let half_second = u64::from(c.creature.simulation().physics_hz).div_ceil(2);
+        tick.set_max_steps_per_advance(Some(half_second.max(1)));
         // SAFETY: checked non-null above.
         unsafe {
             give(
@@ -375,10 +496,11 @@ pub unsafe extern "C" fn sinew_player_free(player: *mut SinewPlayer) {
 }
 
 /// Accounts for one frame of `frame_seconds` (>= 0, finite, at most one
-/// hour) and runs every physics step and op-code now due; writes the number
+/// hour) and runs every physics step and op-code now due, up to the cap on
+/// steps per tick (`sinew_player_set_max_steps_per_tick`); writes the number
 /// of steps run to `*steps_run` if it is not null. Frame times are
 /// accumulated in integer nanoseconds, so any frames that add up to the
-/// same time have run the same steps, bit for bit.
+/// same time have run the same steps, bit for bit, while no frame meets the cap.
 ///
 /// # Safety
 /// `player` must be live (or null: reported); `steps_run` null or valid for one write.
@@ -451,91 +573,294 @@ pub unsafe extern "C" fn sinew_player_is_unstable(player: *const SinewPlayer) ->
     unsafe { player.as_ref() }.is_some_and(|p| p.tick.playback().is_unstable())
 }
 
-/// Copies the particle positions (m), as x, y pairs in creature file order,
-/// into `xy`, which holds `capacity` doubles (at least 2 × particle count).
+/// The caller's buffer of `capacity` doubles at `ptr` for `needed` of them
+/// (`what` names it in messages): writes `needed` to `*needed_out` when that
+/// is not null, whatever happens. A null buffer of capacity 0 with
+/// `needed_out` given is a question: the answer is `*needed_out`, the status
+/// OK, and nothing else is written. A buffer of no doubles may be null.
 ///
 /// # Safety
-/// `player` must be live; `xy` valid for `capacity` writes.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn sinew_player_positions(
+/// `ptr` must be null or valid for `capacity` writes; `needed_out` null or
+/// valid for one write.
+unsafe fn buffer<'a>(
+    ptr: *mut f64,
+    capacity: usize,
+    needed: usize,
+    needed_out: *mut usize,
+    what: &str,
+) -> Result<&'a mut [f64], SinewStatus> {
+    if !needed_out.is_null() {
+        // SAFETY: non-null and valid for one write, by contract.
+        unsafe { *needed_out = needed };
+    }
+    if needed == 0 || (ptr.is_null() && capacity == 0 && !needed_out.is_null()) {
+        return Ok(&mut []);
+    }
+    if ptr.is_null() {
+        return Err(null(what));
+    }
+    if capacity < needed {
+        return Err(fail(
+            SinewStatus::BufferTooSmall,
+            format!("the {what} buffer holds {capacity} doubles but {needed} are needed"),
+        ));
+    }
+    // SAFETY: non-null and valid for `capacity >= needed` writes, by contract.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, needed) })
+}
+
+/// Which state of the player to read: the current one, the one a step
+/// before, or a blend of the two.
+#[derive(Clone, Copy)]
+enum Pose {
+    Current,
+    Previous,
+    Between(f64),
+}
+
+impl Pose {
+    /// `alpha` as a blend, checked: finite, `0..=1`.
+    fn between(alpha: f64) -> Result<Self, SinewStatus> {
+        if alpha.is_finite() && (0.0..=1.0).contains(&alpha) {
+            Ok(Self::Between(alpha))
+        } else {
+            Err(fail(
+                SinewStatus::InvalidArgument,
+                format!(
+                    "alpha must be a number from 0 (the previous state) to 1 (the current one), \
+                     not {alpha}; sinew_player_alpha() gives the one for this frame"
+                ),
+            ))
+        }
+    }
+
+    /// The particle positions of this pose.
+    fn positions(self, player: &SinewPlayer) -> Vec<sinew_core::Vec2> {
+        let sim = player.tick.playback().simulation();
+        let (now, before) = (sim.positions(), sim.previous_positions());
+        match self {
+            Self::Current => now.to_vec(),
+            Self::Previous => before.to_vec(),
+            Self::Between(alpha) => before
+                .iter()
+                .zip(now)
+                .map(|(b, n)| *b + (*n - *b) * alpha)
+                .collect(),
+        }
+    }
+}
+
+/// Writes `pose`'s positions as x, y pairs.
+fn write_positions(player: &SinewPlayer, pose: Pose, out: &mut [f64]) {
+    for (pair, p) in out.chunks_exact_mut(2).zip(pose.positions(player)) {
+        pair[0] = p.x;
+        pair[1] = p.y;
+    }
+}
+
+/// Writes `pose`'s bone transforms as midpoint x, y and angle triples.
+fn write_bones(player: &SinewPlayer, pose: Pose, out: &mut [f64]) {
+    let positions = pose.positions(player);
+    for (t, bone) in out.chunks_exact_mut(3).zip(player.creature.bones()) {
+        let (a, b) = (positions[bone.a], positions[bone.b]);
+        t[0] = 0.5 * (a.x + b.x);
+        t[1] = 0.5 * (a.y + b.y);
+        // libm, not the platform's atan2: the same bits on every machine.
+        t[2] = libm::atan2(b.y - a.y, b.x - a.x);
+    }
+}
+
+/// The positions of `pose` into the caller's buffer.
+///
+/// # Safety
+/// As [`buffer`]; `player` null or live.
+unsafe fn positions_of(
     player: *const SinewPlayer,
+    pose: Result<Pose, SinewStatus>,
     xy: *mut f64,
     capacity: usize,
+    needed: *mut usize,
 ) -> SinewStatus {
     guard(|| {
         // SAFETY: null or live, by contract.
         let Some(p) = (unsafe { player.as_ref() }) else {
             return null("player");
         };
-        let positions = p.tick.playback().simulation().positions();
-        let needed = positions.len() * 2;
-        if xy.is_null() {
-            return null("xy");
+        let count = p.creature.particles().len() * 2;
+        // SAFETY: the caller's contract on `xy` and `needed`.
+        let out = match unsafe { buffer(xy, capacity, count, needed, "positions") } {
+            Ok(out) => out,
+            Err(status) => return status,
+        };
+        match pose {
+            Ok(pose) => {
+                write_positions(p, pose, out);
+                SinewStatus::Ok
+            }
+            Err(status) => status,
         }
-        if capacity < needed {
-            return fail(
-                SinewStatus::BufferTooSmall,
-                format!(
-                    "the positions buffer holds {capacity} doubles but {} particles need {needed}",
-                    positions.len()
-                ),
-            );
-        }
-        // SAFETY: non-null and valid for `capacity >= needed` writes, by contract.
-        let out = unsafe { std::slice::from_raw_parts_mut(xy, needed) };
-        for (pair, p) in out.chunks_exact_mut(2).zip(positions) {
-            pair[0] = p.x;
-            pair[1] = p.y;
-        }
-        SinewStatus::Ok
     })
+}
+
+/// The bone transforms of `pose` into the caller's buffer.
+///
+/// # Safety
+/// As [`buffer`]; `player` null or live.
+unsafe fn bones_of(
+    player: *const SinewPlayer,
+    pose: Result<Pose, SinewStatus>,
+    out: *mut f64,
+    capacity: usize,
+    needed: *mut usize,
+) -> SinewStatus {
+    guard(|| {
+        // SAFETY: null or live, by contract.
+        let Some(p) = (unsafe { player.as_ref() }) else {
+            return null("player");
+        };
+        let count = p.creature.bones().len() * 3;
+        // SAFETY: the caller's contract on `out` and `needed`.
+        let out = match unsafe { buffer(out, capacity, count, needed, "bone") } {
+            Ok(out) => out,
+            Err(status) => return status,
+        };
+        match pose {
+            Ok(pose) => {
+                write_bones(p, pose, out);
+                SinewStatus::Ok
+            }
+            Err(status) => status,
+        }
+    })
+}
+
+/// Copies the particle positions (m), as x, y pairs in creature file order,
+/// into `xy`, which holds `capacity` doubles (at least 2 × particle count).
+/// Writes the doubles needed to `*needed` if it is not null, even when the
+/// buffer is too small: call with `xy` null, `capacity` 0 and `needed` to
+/// ask (OK, and nothing else written).
+///
+/// # Safety
+/// `player` must be live; `xy` valid for `capacity` writes; `needed` null or valid for one write.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sinew_player_positions(
+    player: *const SinewPlayer,
+    xy: *mut f64,
+    capacity: usize,
+    needed: *mut usize,
+) -> SinewStatus {
+    // SAFETY: the caller's contract.
+    unsafe { positions_of(player, Ok(Pose::Current), xy, capacity, needed) }
+}
+
+/// The particle positions one physics step before the current ones, as
+/// [`sinew_player_positions`] writes them (at the start, the starting pose;
+/// a particle a claw holds is where it is held). Draw between this state and
+/// the current one with `sinew_player_alpha()`.
+///
+/// # Safety
+/// As `sinew_player_positions`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sinew_player_previous_positions(
+    player: *const SinewPlayer,
+    xy: *mut f64,
+    capacity: usize,
+    needed: *mut usize,
+) -> SinewStatus {
+    // SAFETY: the caller's contract.
+    unsafe { positions_of(player, Ok(Pose::Previous), xy, capacity, needed) }
+}
+
+/// The positions blended between the previous state (`alpha` 0) and the
+/// current one (`alpha` 1), each coordinate `previous + alpha × (current −
+/// previous)`: pass `sinew_player_alpha()` to draw the body where it is
+/// between two physics steps at this frame's time. `alpha` must be in 0..=1.
+///
+/// # Safety
+/// As `sinew_player_positions`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sinew_player_interpolated_positions(
+    player: *const SinewPlayer,
+    alpha: f64,
+    xy: *mut f64,
+    capacity: usize,
+    needed: *mut usize,
+) -> SinewStatus {
+    // SAFETY: the caller's contract.
+    unsafe { positions_of(player, Pose::between(alpha), xy, capacity, needed) }
 }
 
 /// Copies each bone's transform, in creature file order, into `out` (which
 /// holds `capacity` doubles, at least 3 × bone count): the midpoint x, y (m)
 /// and the angle (radians, counter-clockwise from +x) of the direction from
 /// its first particle to its second. A rigid 2-D limb drawn at that
-/// transform follows the bone.
+/// transform follows the bone. `*needed`, if not null, gets the doubles
+/// needed; a creature without bones needs none, and `out` may then be null.
 ///
 /// # Safety
-/// `player` must be live; `out` valid for `capacity` writes.
+/// `player` must be live; `out` valid for `capacity` writes; `needed` null or valid for one write.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn sinew_player_bone_transforms(
     player: *const SinewPlayer,
     out: *mut f64,
     capacity: usize,
+    needed: *mut usize,
+) -> SinewStatus {
+    // SAFETY: the caller's contract.
+    unsafe { bones_of(player, Ok(Pose::Current), out, capacity, needed) }
+}
+
+/// The bone transforms of the positions `sinew_player_interpolated_positions`
+/// gives for `alpha` (each bone's midpoint and angle from the blended ends).
+///
+/// # Safety
+/// As `sinew_player_bone_transforms`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sinew_player_interpolated_bone_transforms(
+    player: *const SinewPlayer,
+    alpha: f64,
+    out: *mut f64,
+    capacity: usize,
+    needed: *mut usize,
+) -> SinewStatus {
+    // SAFETY: the caller's contract.
+    unsafe { bones_of(player, Pose::between(alpha), out, capacity, needed) }
+}
+
+/// Caps the physics steps one `sinew_player_tick` runs: a frame longer than
+/// `max_steps` steps (a debugger pause, a level load) runs `max_steps` and
+/// drops the rest of its time, so the game does not freeze while thousands
+/// of steps run and the body goes on from where it was. `0` removes the cap.
+/// The default is half a second of steps (250 at the default 500 Hz). Frames
+/// under the cap are unaffected: any that add up to the same time run the
+/// same steps, bit for bit.
+///
+/// # Safety
+/// `player` must be live (or null: reported).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sinew_player_set_max_steps_per_tick(
+    player: *mut SinewPlayer,
+    max_steps: u64,
 ) -> SinewStatus {
     guard(|| {
         // SAFETY: null or live, by contract.
-        let Some(p) = (unsafe { player.as_ref() }) else {
+        let Some(p) = (unsafe { player.as_mut() }) else {
             return null("player");
         };
-        let bones = p.creature.bones();
-        let needed = bones.len() * 3;
-        if out.is_null() {
-            return null("out");
-        }
-        if capacity < needed {
-            return fail(
-                SinewStatus::BufferTooSmall,
-                format!(
-                    "the bone buffer holds {capacity} doubles but {} bones need {needed}",
-                    bones.len()
-                ),
-            );
-        }
-        let positions = p.tick.playback().simulation().positions();
-        // SAFETY: non-null and valid for `capacity >= needed` writes, by contract.
-        let buffer = unsafe { std::slice::from_raw_parts_mut(out, needed) };
-        for (t, bone) in buffer.chunks_exact_mut(3).zip(bones) {
-            let (a, b) = (positions[bone.a], positions[bone.b]);
-            t[0] = 0.5 * (a.x + b.x);
-            t[1] = 0.5 * (a.y + b.y);
-            // libm, not the platform's atan2: the same bits on every machine.
-            t[2] = libm::atan2(b.y - a.y, b.x - a.x);
-        }
+        p.tick
+            .set_max_steps_per_advance((max_steps > 0).then_some(max_steps));
         SinewStatus::Ok
     })
+}
+
+/// The cap on steps per tick (0: none; 0 for null).
+///
+/// # Safety
+/// `player` must be null or live.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn sinew_player_max_steps_per_tick(player: *const SinewPlayer) -> u64 {
+    // SAFETY: null or live, by contract.
+    unsafe { player.as_ref() }.map_or(0, |p| p.tick.max_steps_per_advance().unwrap_or(0))
 }
 
 /// Switches to `program` from the next op-code on, keeping the body where it

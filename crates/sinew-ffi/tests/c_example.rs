@@ -192,8 +192,9 @@ int main(void) {
     s = sinew_player_tick(pl, -1.0, NULL);
     printf("%d|%s\036", (int)s, sinew_last_error());
     double one[1];
-    s = sinew_player_positions(pl, one, 1);
-    printf("%d|%s\036", (int)s, sinew_last_error());
+    size_t need = 0;
+    s = sinew_player_positions(pl, one, 1, &need);
+    printf("%d|%s (needed %zu)\036", (int)s, sinew_last_error(), need);
     sinew_player_free(pl); sinew_program_free(q); sinew_creature_free(c);
     sinew_creature_free(NULL);
     return 0;
@@ -240,5 +241,218 @@ int main(void) {
     assert_eq!(lines[5].0, 6);
     assert!(lines[5].1.contains("frame_seconds"));
     assert_eq!(lines[6].0, 5);
-    assert!(lines[6].1.contains("3 particles need 6"), "{}", lines[6].1);
+    assert!(
+        lines[6]
+            .1
+            .contains("holds 1 doubles but 6 are needed (needed 6)"),
+        "{}",
+        lines[6].1
+    );
+}
+
+/// Compiles and runs a C program, returning its stdout.
+fn run_c(source_text: &str) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let source = dir.path().join("probe.c");
+    std::fs::write(&source, source_text).unwrap();
+    let exe = dir.path().join("probe");
+    compile(&source, &exe);
+    let out = Command::new(&exe).output().expect("run");
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}{}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn failures_leave_out_null_and_buffers_say_what_they_need() {
+    let text = run_c(
+        r#"
+#include <stdio.h>
+#include "sinew.h"
+int main(void) {
+    /* A failed constructor sets *out to NULL, whatever it held. */
+    SinewCreature *c = (SinewCreature *)0x1;
+    SinewStatus s = sinew_creature_from_toml("name = 3\n", &c);
+    printf("creature %d %s\n", (int)s, c == NULL ? "null" : "kept");
+    SinewProgram *p = (SinewProgram *)0x1;
+    s = sinew_program_from_json("{", &p);
+    printf("program %d %s\n", (int)s, p == NULL ? "null" : "kept");
+    SinewPlayer *pl = (SinewPlayer *)0x1;
+    s = sinew_player_new(NULL, NULL, &pl);
+    printf("player %d %s\n", (int)s, pl == NULL ? "null" : "kept");
+    /* A creature without bones needs no bone buffer: NULL and 0 are fine. */
+    s = sinew_creature_from_toml("name = \"dot\"\n[[particle]]\nname = \"p\"\nposition = [0.0, 1.0]\n", &c);
+    unsigned none = 7;
+    s = sinew_program_from_opcodes(&none, 1, true, &p);
+    s = sinew_player_new(c, p, &pl);
+    size_t need = 99;
+    s = sinew_player_bone_transforms(pl, NULL, 0, &need);
+    printf("bones %d %zu\n", (int)s, need);
+    s = sinew_player_positions(pl, NULL, 0, &need);
+    printf("asked %d %zu\n", (int)s, need);
+    s = sinew_player_positions(pl, NULL, 2, &need);
+    printf("positions %d %zu\n", (int)s, need);
+    printf("version %d %d\n", SINEW_VERSION == (int)sinew_version(), SINEW_VERSION_MAJOR * 10000 + SINEW_VERSION_MINOR * 100 + SINEW_VERSION_PATCH == SINEW_VERSION);
+    sinew_player_free(pl); sinew_program_free(p); sinew_creature_free(c);
+    return 0;
+}
+"#,
+    );
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "creature 2 null");
+    assert_eq!(lines[1], "program 3 null");
+    assert_eq!(lines[2], "player 1 null");
+    assert_eq!(
+        lines[3], "bones 0 0",
+        "no bones: nothing needed, a null buffer is fine"
+    );
+    assert_eq!(
+        lines[4], "asked 0 2",
+        "a null buffer of capacity 0 asks the size"
+    );
+    assert_eq!(
+        lines[5], "positions 1 2",
+        "a null buffer said to hold 2: reported, size given"
+    );
+    assert_eq!(lines[6], "version 1 1");
+}
+
+#[test]
+fn a_game_reads_names_bones_rates_and_draws_between_steps() {
+    let quadruped = root().join("examples/creatures/quadruped.toml");
+    let text = run_c(
+        &r#"
+#include <stdio.h>
+#include "sinew.h"
+int main(void) {
+    SinewCreature *c = NULL; SinewProgram *p = NULL; SinewPlayer *pl = NULL;
+    if (sinew_creature_from_file("CREATURE", &c) != SINEW_STATUS_OK) return 1;
+    unsigned ops[3] = {0, 3, 9};
+    sinew_program_from_opcodes(ops, 3, true, &p);
+    sinew_player_new(c, p, &pl);
+    printf("name0 %s\n", sinew_creature_particle_name(c, 0));
+    printf("name11 %s\n", sinew_creature_particle_name(c, 11));
+    printf("name12 %s\n", sinew_creature_particle_name(c, 12) == NULL ? "null" : "?");
+    size_t a = 0, b = 0;
+    SinewStatus s = sinew_creature_bone_particles(c, 6, &a, &b);
+    printf("bone6 %d %zu %zu\n", (int)s, a, b);
+    s = sinew_creature_bone_particles(c, 14, &a, &b);
+    printf("bone14 %d\n", (int)s);
+    printf("rates %u %u %u\n", sinew_creature_opcode_count(c), sinew_creature_physics_hz(c), sinew_creature_opcode_hz(c));
+    /* A frame that ends a third of the way into a step. */
+    uint64_t ran = 0;
+    sinew_player_tick(pl, 0.0509, &ran);
+    double alpha = sinew_player_alpha(pl);
+    double now[24], before[24], half[24], zero[24], one[24];
+    sinew_player_positions(pl, now, 24, NULL);
+    sinew_player_previous_positions(pl, before, 24, NULL);
+    sinew_player_interpolated_positions(pl, 0.5, half, 24, NULL);
+    sinew_player_interpolated_positions(pl, 0.0, zero, 24, NULL);
+    sinew_player_interpolated_positions(pl, 1.0, one, 24, NULL);
+    int ends = 1, middle = 1, moved = 0;
+    for (int i = 0; i < 24; i++) {
+        ends = ends && zero[i] == before[i] && one[i] == now[i];
+        middle = middle && half[i] == before[i] + (now[i] - before[i]) * 0.5;
+        moved = moved || now[i] != before[i];
+    }
+    printf("steps %llu alpha %.3f ends %d middle %d moved %d\n", (unsigned long long)ran, alpha, ends, middle, moved);
+    s = sinew_player_interpolated_positions(pl, 1.5, half, 24, NULL);
+    printf("alpha15 %d\n", (int)s);
+    double bones[42];
+    size_t need = 0;
+    s = sinew_player_interpolated_bone_transforms(pl, alpha, bones, 42, &need);
+    printf("ibones %d %zu\n", (int)s, need);
+    /* The cap: a 60 s hitch runs half a second of steps by default, all of them without a cap. */
+    printf("cap %llu\n", (unsigned long long)sinew_player_max_steps_per_tick(pl));
+    sinew_player_tick(pl, 60.0, &ran);
+    printf("hitch %llu\n", (unsigned long long)ran);
+    sinew_player_set_max_steps_per_tick(pl, 0);
+    sinew_player_tick(pl, 60.0, &ran);
+    printf("uncapped %llu\n", (unsigned long long)ran);
+    sinew_player_free(pl); sinew_program_free(p); sinew_creature_free(c);
+    return 0;
+}
+"#
+        .replace("CREATURE", &quadruped.display().to_string()),
+    );
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "name0 back_top");
+    assert_eq!(lines[1], "name11 front_foot_2");
+    assert_eq!(lines[2], "name12 null");
+    // The seventh bone is the first thigh: back_hip (2) to back_knee_1 (4).
+    assert_eq!(lines[3], "bone6 0 2 4");
+    assert_eq!(lines[4], "bone14 6", "14 bones: index 14 is out of range");
+    assert_eq!(lines[5], "rates 24 500 200");
+    assert_eq!(lines[6], "steps 25 alpha 0.450 ends 1 middle 1 moved 1");
+    assert_eq!(lines[7], "alpha15 6");
+    assert_eq!(lines[8], "ibones 0 42");
+    assert_eq!(lines[9], "cap 250");
+    assert_eq!(lines[10], "hitch 250");
+    assert_eq!(lines[11], "uncapped 30000");
+}
+
+#[test]
+fn an_installed_libsinew_builds_the_example_through_pkg_config() {
+    let lib = build_library();
+    let prefix = tempfile::tempdir().unwrap();
+    let status = Command::new("bash")
+        .arg(root().join("scripts/install-libsinew"))
+        .arg("--from")
+        .arg(lib.parent().expect("library folder"))
+        .arg(prefix.path())
+        .status()
+        .expect("run scripts/install-libsinew");
+    assert!(status.success());
+    let pc = std::fs::read_to_string(prefix.path().join("lib/pkgconfig/sinew.pc")).unwrap();
+    assert!(
+        pc.contains(&format!("Version: {}", env!("CARGO_PKG_VERSION"))),
+        "{pc}"
+    );
+    let flags = Command::new("pkg-config")
+        .args(["--cflags", "--libs", "--static", "sinew"])
+        .env("PKG_CONFIG_PATH", prefix.path().join("lib/pkgconfig"))
+        .output()
+        .expect("pkg-config runs");
+    assert!(
+        flags.status.success(),
+        "{}",
+        String::from_utf8_lossy(&flags.stderr)
+    );
+    let flags = String::from_utf8(flags.stdout).unwrap();
+    let exe = prefix.path().join("play");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_owned());
+    // Static: the archive is picked over the shared library by naming it.
+    let static_lib = prefix.path().join("lib/libsinew.a");
+    let mut args: Vec<String> = flags
+        .split_whitespace()
+        .filter(|f| *f != "-lsinew")
+        .map(str::to_owned)
+        .collect();
+    args.insert(0, static_lib.display().to_string());
+    let status = Command::new(&cc)
+        .arg("-std=c99")
+        .arg(root().join("examples/c/play.c"))
+        .args(&args)
+        .arg("-o")
+        .arg(&exe)
+        .status()
+        .expect("cc runs");
+    assert!(status.success(), "{cc} with {flags}");
+    let out = Command::new(&exe)
+        .arg(root().join("examples/creatures/inchworm.toml"))
+        .arg(root().join("examples/programs/inchworm.json"))
+        .arg("0.1")
+        .output()
+        .expect("run play");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).starts_with("step,particle,x,y"));
 }
