@@ -254,14 +254,14 @@ docs/rendering.md.")]
         #[arg(long, default_value = "fitness", value_parser = ["fitness", "histogram", "percentiles", "length", "measures"])]
         kind: String,
         /// The generation of the histogram (--kind histogram), numbered from 0
-        /// (the random first one). Default: the latest.
+        /// (the random first one). [default: the latest]
         #[arg(long, value_name = "G")]
         generation: Option<u32>,
-        /// Replay every Nth generation's best and the last (--kind measures); default 1.
+        /// Replay every Nth generation's best and the last (--kind measures). [default: 1]
         #[arg(long, value_name = "N")]
         every: Option<u32>,
-        /// Chart size in pixels, WIDTHxHEIGHT, each 16 to 4096 (default 640x360; 640x720
-        /// for --kind measures).
+        /// Chart size in pixels, WIDTHxHEIGHT, each 16 to 4096. [default: 640x360; 640x720
+        /// for --kind measures]
         #[arg(long, value_name = "WxH")]
         size: Option<String>,
     },
@@ -520,7 +520,7 @@ pub struct BenchArgs {
     /// when that file is not there]
     #[arg(conflicts_with = "all")]
     pub creature: Option<PathBuf>,
-    /// The program to play (JSON). Default: examples/programs/<creature name>.json.
+    /// The program to play (JSON). [default: examples/programs/<creature name>.json]
     #[arg(long, short = 'p', conflicts_with = "all")]
     pub program: Option<PathBuf>,
     /// Measure every creature in examples/creatures with its program in examples/programs.
@@ -653,13 +653,13 @@ that does not is drawn again). See docs/creature-format.md#random-creatures.")]
         /// or caterpillar), crab (legs fanned out at both ends), or any.
         #[arg(long, default_value = "any", value_parser = ["legged", "segmented", "crab", "any"])]
         kind: String,
-        /// Number of legs, 2 to 8 (legged, crab). Default: drawn.
+        /// Number of legs, 2 to 8 (legged, crab). [default: drawn]
         #[arg(long, value_name = "N")]
         legs: Option<u32>,
-        /// Number of segments, 2 to 16 (segmented). Default: drawn.
+        /// Number of segments, 2 to 16 (segmented). [default: drawn]
         #[arg(long, value_name = "N")]
         segments: Option<u32>,
-        /// Body length in metres, 0.1 to 10 (the width of the rest pose). Default: drawn.
+        /// Body length in metres, 0.1 to 10 (the width of the rest pose). [default: drawn]
         #[arg(long, value_name = "M", allow_negative_numbers = true)]
         size: Option<f64>,
         /// Write the creature to this file instead of stdout.
@@ -685,8 +685,8 @@ pub struct ExportArgs {
     /// The file to write: .glb (binary glTF), .gltf (text glTF, buffer embedded) or .json (sinew-animation).
     #[arg(long, short = 'o', value_name = "OUT.glb|gltf|json")]
     pub output: PathBuf,
-    /// Simulated seconds to play, 0 < S <= 3600. Default 5 (with --run, the run's evaluation time;
-    /// with --cycle at least 10, the time searched for a steady cycle).
+    /// Simulated seconds to play, 0 < S <= 3600. [default: 5; with --run, the run's evaluation
+    /// time; with --cycle at least 10, the time searched for a steady cycle]
     #[arg(long, short = 's', allow_negative_numbers = true)]
     pub seconds: Option<f64>,
     /// Keyframes per second, 1 to 500. Keyframes fall on simulated states.
@@ -710,7 +710,7 @@ pub struct ExportArgs {
     #[arg(long, value_name = "RUN_ID")]
     pub run: Option<String>,
     /// With --run: the generation whose best program to export, numbered
-    /// from 0 (the random first one). Default: the run's best generation.
+    /// from 0 (the random first one). [default: the run's best generation]
     #[arg(long, requires = "run")]
     pub generation: Option<u32>,
     /// Play on this ground instead of the creature's own (or the run's): a
@@ -739,7 +739,8 @@ pub struct RenderArgs {
     /// The picture to write: .gif (animation), .png or .svg (strobe).
     #[arg(long, short = 'o', value_name = "OUT.gif|png|svg")]
     pub output: PathBuf,
-    /// Simulated time to play, in seconds (0 < S <= 3600). Default 5; with --run, the run's evaluation time.
+    /// Simulated time to play, in seconds (0 < S <= 3600). [default: 5; with --run, the run's
+    /// evaluation time]
     #[arg(long, short = 's', allow_negative_numbers = true)]
     pub seconds: Option<f64>,
     /// Frames per second of simulated time, 1 to 50 (GIF frames; the strobe's path detail).
@@ -755,7 +756,7 @@ pub struct RenderArgs {
     #[arg(long, value_name = "RUN_ID")]
     pub run: Option<String>,
     /// With --run: the generation whose best program to render, numbered
-    /// from 0 (the random first one). Default: the run's best generation.
+    /// from 0 (the random first one). [default: the run's best generation]
     #[arg(long, requires = "run")]
     pub generation: Option<u32>,
     /// Play on this ground instead of the creature's own (or the run's): a
