@@ -444,7 +444,7 @@ impl SettingsArgs {
             task: self.task.clone(),
             population: self.population,
             generations: self.generations,
-            target: self.target_fitness,
+            target_fitness: self.target_fitness,
             seconds: self.seconds,
             seed: self.seed,
             threads: self.threads,

@@ -37,8 +37,10 @@ pub struct SettingsOptions {
     pub population: Option<usize>,
     /// Generations to evaluate, `>= 1` (the first is generation 0). Default 50.
     pub generations: Option<u32>,
-    /// Stop as soon as a best fitness reaches this. Default none.
-    pub target: Option<f64>,
+    /// Stop as soon as a best fitness reaches this. Default none. (`target`,
+    /// the older name, is read too.)
+    #[serde(alias = "target")]
+    pub target_fitness: Option<f64>,
     /// Simulated seconds of one evaluation, `(0, 3600]`. Default: the task's.
     pub seconds: Option<f64>,
     /// The upright gate in degrees, or `off`. Default: the task's.
@@ -204,8 +206,8 @@ impl SettingsOptions {
                 &["`termination.generations`"],
             ),
             (
-                "target",
-                self.target.is_some(),
+                "target_fitness",
+                self.target_fitness.is_some(),
                 &["`termination.target_fitness`"],
             ),
             ("crossover", self.crossover.is_some(), &["`crossover_rate`"]),
@@ -301,7 +303,7 @@ impl SettingsOptions {
             task,
             population,
             generations,
-            target,
+            target_fitness,
             seconds,
             max_tilt,
             max_froude,
@@ -347,7 +349,7 @@ impl SettingsOptions {
             }
             s.ga.termination.generations = Some(g);
         }
-        if let Some(t) = self.target {
+        if let Some(t) = self.target_fitness {
             s.ga.termination.target_fitness = Some(t);
         }
         if let Some(sec) = self.seconds {

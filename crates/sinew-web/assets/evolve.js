@@ -17,7 +17,7 @@ const FIELDS = [
   ["max_froude", "Froude limit", "or off", "walk: no distance earned faster than this"],
   ["effort", "Effort weight", "", "fitness lost per metre of muscle work per body weight"],
   ["target_speed", "Speed target", "m/s", "progress beyond it earns nothing (blank: none)"],
-  ["target", "Target fitness", "", "stop early once the best fitness reaches this (blank: none)"],
+  ["target_fitness", "Target fitness", "", "stop early once the best fitness reaches this (blank: none)"],
   ["crossover", "Crossover", "0..1", "crossover probability per pair"],
   ["mutation", "Mutation", "0..1", "probability of each of the four mutators per child (sets all four)"],
   ["elitism", "Elitism", "programs", "best programs copied unchanged"],
@@ -28,7 +28,7 @@ const MENUS = [
   ["selection", "Selection", ["tournament", "roulette", "rank"], "how parents are chosen"],
   ["terrain_score", "Several terrains", ["mean", "min"], "a program's fitness: the mean over the terrains, or its worst"],
 ];
-const NUMERIC = new Set(["population", "generations", "seconds", "seed", "effort", "target_speed", "target", "crossover", "mutation", "elitism"]);
+const NUMERIC = new Set(["population", "generations", "seconds", "seed", "effort", "target_speed", "target_fitness", "crossover", "mutation", "elitism"]);
 const INTEGER = new Set(["population", "generations", "seed", "elitism"]);
 
 const params = new URLSearchParams(location.search);
