@@ -1,4 +1,4 @@
-//! Every relative link of the user's documentation (README.md, docs/,
+//! Every relative link of the documentation (README.md, BENCHMARKS.md, DEVELOPERS.md, docs/,
 //! examples/README.md, the experiment records) leads to a file that exists,
 //! and every `#anchor` to a heading of that file, as GitHub makes anchors.
 
@@ -83,7 +83,12 @@ fn links(text: &str) -> Vec<(usize, String)> {
 
 fn documents() -> Vec<PathBuf> {
     let root = root();
-    let mut files = vec![root.join("README.md"), root.join("examples/README.md")];
+    let mut files = vec![
+        root.join("README.md"),
+        root.join("examples/README.md"),
+        root.join("BENCHMARKS.md"),
+        root.join("DEVELOPERS.md"),
+    ];
     for dir in ["docs", "experiments"] {
         let mut stack = vec![root.join(dir)];
         while let Some(d) = stack.pop() {
