@@ -18,7 +18,8 @@ pub const DEFAULT_STORE_PATH: &str = "sinew.db";
 /// How long one connection waits for another's lock before giving up: 5 seconds.
 pub const BUSY_TIMEOUT: Duration = Duration::from_secs(5);
 
-/// How long [`Store::open`] waits before it tries again after "database is locked".
+/// How long [`Store::open`] and [`Store::open_read_only`] wait before they try again after
+/// "database is locked".
 const OPEN_RETRY_PAUSE: Duration = Duration::from_millis(10);
 
 /// The header row of [`Store::history_csv`].
@@ -71,20 +72,7 @@ impl Store {
     /// [`BUSY_TIMEOUT`].
     pub fn open(path: impl AsRef<Path>) -> Result<Store, StoreError> {
         let path = path.as_ref();
-        // SQLite's busy handler does not cover every wait while opening: a process that
-        // finds a store being created by another (its journal mode switching to WAL, its
-        // schema being written) can get "database is locked" at once. Opening changes
-        // nothing until its one transaction commits, so it is tried again, up to
-        // BUSY_TIMEOUT, like any other wait for the lock.
-        let started = Instant::now();
-        loop {
-            match Self::open_once(path) {
-                Err(e) if e.is_busy() && started.elapsed() < BUSY_TIMEOUT => {
-                    std::thread::sleep(OPEN_RETRY_PAUSE);
-                }
-                result => return result,
-            }
-        }
+        retry_while_busy(|| Self::open_once(path))
     }
 
     /// One attempt of [`Store::open`].
@@ -168,6 +156,11 @@ impl Store {
     /// otherwise like [`Store::open`].
     pub fn open_read_only(path: impl AsRef<Path>) -> Result<Store, StoreError> {
         let path = path.as_ref();
+        retry_while_busy(|| Self::open_read_only_once(path))
+    }
+
+    /// One attempt of [`Store::open_read_only`].
+    fn open_read_only_once(path: &Path) -> Result<Store, StoreError> {
         match schema::inspect_file(path)? {
             FileKind::Missing => {
                 return Err(StoreError::NotFound {
@@ -804,6 +797,27 @@ fn parse_json_array<T>(text: &str, read: impl Fn(&str) -> Option<T>) -> Option<V
         return Some(Vec::new());
     }
     inner.split(',').map(|t| read(t.trim())).collect()
+}
+
+/// `attempt`, tried again while it fails with "database is locked", up to [`BUSY_TIMEOUT`].
+///
+/// SQLite's busy handler does not cover every wait while opening: a process that finds a
+/// store being created by another (its journal mode switching to WAL, its schema being
+/// written) can get "database is locked" at once. Opening, to write or to read, changes
+/// nothing until its one transaction commits, so it is tried again like any other wait for
+/// the lock.
+fn retry_while_busy<T>(
+    mut attempt: impl FnMut() -> Result<T, StoreError>,
+) -> Result<T, StoreError> {
+    let started = Instant::now();
+    loop {
+        match attempt() {
+            Err(e) if e.is_busy() && started.elapsed() < BUSY_TIMEOUT => {
+                std::thread::sleep(OPEN_RETRY_PAUSE);
+            }
+            result => return result,
+        }
+    }
 }
 
 /// Opens a connection with `flags` and the busy timeout; never interprets `path` as a URI.

@@ -1175,16 +1175,17 @@ fn open_child() -> TestResult {
     Ok(())
 }
 
-/// Three processes open one new store at the same moment, 20 times over, while a fourth
-/// reads it: each writer must open it (none may read a store being created as another
-/// program's database, or give up on "database is locked"), the reader must never fail
-/// but for a store not created yet, and the store must hold the three runs.
+/// Three processes open one new store at the same moment, 20 times over, while three more
+/// read it: each writer must open it (none may read a store being created as another
+/// program's database, or give up on "database is locked"), a reader must never fail
+/// but for a store not created yet (it retries a locked one, as a writer does), and the
+/// store must hold the three runs.
 #[test]
 fn processes_that_create_one_store_at_once_all_open_it() -> TestResult {
     let dir = TempDir::new()?;
     for round in 0..20 {
         let path = dir.path().join(format!("shared-{round}.db"));
-        let children = ["read", "write", "write", "write"]
+        let children = ["read", "write", "read", "write", "read", "write"]
             .into_iter()
             .map(|mode| {
                 Command::new(std::env::current_exe()?)
