@@ -149,6 +149,11 @@ fn a_capped_game_tick_drops_the_time_of_a_long_frame_and_goes_on_from_there() {
     fresh.set_max_steps_per_advance(Some(250));
     assert_eq!(fresh.advance(Duration::from_nanos(16_666_667)), 8);
     assert!((tick.alpha() - fresh.alpha()).abs() < 1e-12);
+    // Exactly the cap's steps due is not over it: the frame's fraction is kept.
+    let mut at_cap = GameTick::new(Playback::new(&stick, &Program::new(Vec::new(), true)));
+    at_cap.set_max_steps_per_advance(Some(250));
+    assert_eq!(at_cap.advance(Duration::from_millis(501)), 250);
+    assert!((at_cap.alpha() - 0.5).abs() < 1e-9, "{}", at_cap.alpha());
     // The capped body is where an uncapped one is after the same 263 steps.
     let mut same = GameTick::new(Playback::new(&stick, &Program::new(Vec::new(), true)));
     same.advance(Duration::from_millis(526));
