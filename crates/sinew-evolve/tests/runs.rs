@@ -3,7 +3,9 @@
 use std::path::PathBuf;
 
 use sinew_core::{Creature, TaskKind, evaluate};
-use sinew_evolve::{EvolveError, EvolveSettings, GenerationReport, Observer, resume, start};
+use sinew_evolve::{
+    Driver, EvolveError, EvolveSettings, GenerationReport, Observer, extend, resume, start,
+};
 use sinew_ga::{OpcodeSampler, random_genome};
 use sinew_rng::SinewRng;
 use sinew_store::{RunStatus, Store};
@@ -215,6 +217,73 @@ fn an_interrupted_run_resumes_to_the_identical_result() {
         resume(&mut store, partial.run_id, None, &mut Quiet),
         Err(EvolveError::NotResumable { .. })
     ));
+}
+
+/// The parts of a run an extension must reproduce bit for bit.
+fn history_bits(o: &sinew_evolve::Outcome) -> Vec<(u32, u64, u64, u64, String)> {
+    o.history
+        .iter()
+        .map(|g| {
+            (
+                g.generation,
+                g.best.to_bits(),
+                g.mean.to_bits(),
+                g.evaluations,
+                g.best_program_json.clone(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn a_run_extended_finished_or_interrupted_is_the_longer_run() {
+    let text = example("inchworm");
+    let (_dir, mut store) = store();
+    let mut longer = small_settings(2);
+    longer.ga.termination.generations = Some(9);
+    let whole = start(&mut store, &text, &longer, &mut Quiet).expect("runs");
+    assert_eq!(whole.generations, 9);
+
+    // Finished at 6, extended to 9: generation 5 is scored again, not counted.
+    let short = start(&mut store, &text, &small_settings(2), &mut Quiet).expect("runs");
+    assert_eq!(short.status, RunStatus::Finished);
+    let extended = extend(&mut store, short.run_id, 9, Some(1), &mut Quiet).expect("extends");
+    assert_eq!(extended.status, RunStatus::Finished);
+    assert_eq!(history_bits(&extended), history_bits(&whole));
+    assert_eq!(extended.best_program, whole.best_program);
+    let stored = store.run(short.run_id).expect("stored");
+    let settings = EvolveSettings::from_stored_json(&stored.settings_json).expect("readable");
+    assert_eq!(settings.ga.termination.generations, Some(9));
+
+    // Interrupted at 2 of 6, extended to 9: the same longer run.
+    let mut stopper = StopAfter { after: 2, seen: 0 };
+    let partial = start(&mut store, &text, &small_settings(2), &mut stopper).expect("runs");
+    assert_eq!(partial.status, RunStatus::Interrupted);
+    let extended = extend(&mut store, partial.run_id, 9, None, &mut Quiet).expect("extends");
+    assert_eq!(history_bits(&extended), history_bits(&whole));
+
+    // Not more than it has: refused, the run left as it was.
+    let refused = extend(&mut store, partial.run_id, 9, None, &mut Quiet);
+    assert!(
+        matches!(&refused, Err(EvolveError::NotResumable { reason, .. }) if reason.contains("9 generations already")),
+        "{refused:?}"
+    );
+    assert_eq!(
+        store.run(partial.run_id).expect("stored").summary.status,
+        RunStatus::Finished
+    );
+    // A driver of a run that is not being reopened refuses reopen().
+    let (_d2, mut other) = self::store();
+    let fresh = start(&mut other, &text, &small_settings(1), &mut Quiet).expect("runs");
+    let mut driver = Driver::extend(&mut other, fresh.run_id, 7, None).expect("extends");
+    assert!(driver.reopen_pending());
+    let programs = driver.last_programs().to_vec();
+    assert_eq!(programs.len(), 16);
+    assert!(driver.reopen(&[0.0; 3]).is_err(), "wrong number of values");
+    assert!(
+        driver.reopen_pending(),
+        "still pending after a refused reopen"
+    );
 }
 
 #[test]
