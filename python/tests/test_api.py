@@ -106,8 +106,10 @@ def test_run_report_equals_sinew_run_json(inchworm_path, inchworm_program_path, 
 def test_bad_run_arguments_raise_value_error(inchworm_path, inchworm_program_path):
     c = sinew.Creature.from_file(inchworm_path)
     p = sinew.Program.from_file(inchworm_program_path)
-    with pytest.raises(ValueError, match="--seconds must be"):
+    with pytest.raises(ValueError, match="seconds must be") as info:
         sinew.run(c, p, seconds=-1.0)
+    # The keyword, as the caller wrote it: no flag.
+    assert "--" not in str(info.value) and "for example seconds=5" in str(info.value)
     with pytest.raises(ValueError, match="max_tilt|max-tilt"):
         sinew.run(c, p, task="walk", max_tilt="sideways")
     with pytest.raises(TypeError, match="unexpected keyword argument 'population'"):

@@ -102,6 +102,15 @@ def test_bad_use_raises_typed_errors(inchworm_path, tmp_path):
         sinew.Evolution(c, selection="best")
     with pytest.raises(ValueError, match=r"clones.*\"sometimes\""):
         sinew.Evolution(c, clones="sometimes")
+    # A bad value names the keyword the caller gave, not a flag or a setting.
+    with pytest.raises(ValueError) as info:
+        sinew.Evolution(c, population=1)
+    assert "population must be >= 2, got 1" in str(info.value), str(info.value)
+    assert "--" not in str(info.value) and "population_size" not in str(info.value)
+    with pytest.raises(ValueError, match=r"max_tilt is -5 degrees"):
+        sinew.Evolution(c, max_tilt=-5)
+    with pytest.raises(ValueError, match="target_fitness"):
+        sinew.Evolution(c, target=float("nan"))
     with pytest.raises(TypeError, match="unexpected keyword argument 'populaton'"):
         sinew.Evolution(c, populaton=4)
     with pytest.raises(ValueError, match="config"):
