@@ -2,11 +2,10 @@
 
 use std::process::Command;
 
-#[test]
-fn bench_json_has_the_documented_keys() {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+/// `sinew bench --json` (short samples) run in `dir`, with `extra` flags; its JSON.
+fn bench_json(dir: &std::path::Path, extra: &[&str]) -> serde_json::Value {
     let out = Command::new(env!("CARGO_BIN_EXE_sinew"))
-        .current_dir(root)
+        .current_dir(dir)
         .args([
             "bench",
             "--json",
@@ -14,9 +13,8 @@ fn bench_json_has_the_documented_keys() {
             "1",
             "--sample-seconds",
             "0.05",
-            "--threads",
-            "2",
         ])
+        .args(extra)
         .output()
         .expect("runs");
     assert!(
@@ -24,7 +22,16 @@ fn bench_json_has_the_documented_keys() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+fn root() -> &'static std::path::Path {
+    std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+#[test]
+fn bench_json_has_the_documented_keys() {
+    let v = bench_json(root(), &["--threads", "2"]);
     assert_eq!(v["creature"], "quadruped");
     assert_eq!(v["threads"], 2);
     for key in [
@@ -39,7 +46,7 @@ fn bench_json_has_the_documented_keys() {
         );
     }
     let bad = Command::new(env!("CARGO_BIN_EXE_sinew"))
-        .current_dir(root)
+        .current_dir(root())
         .args(["bench", "--sample-seconds", "0"])
         .output()
         .expect("runs");
@@ -49,40 +56,10 @@ fn bench_json_has_the_documented_keys() {
 #[test]
 fn bench_with_no_arguments_measures_the_built_in_quadruped_anywhere() {
     let elsewhere = tempfile::tempdir().expect("temp dir");
-    let out = Command::new(env!("CARGO_BIN_EXE_sinew"))
-        .current_dir(elsewhere.path())
-        .args([
-            "bench",
-            "--json",
-            "--repeats",
-            "1",
-            "--sample-seconds",
-            "0.05",
-        ])
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let v = bench_json(elsewhere.path(), &[]);
     assert_eq!(v["creature"], "quadruped");
     // The built-in body is the example file: the same body.
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
-    let inside = Command::new(env!("CARGO_BIN_EXE_sinew"))
-        .current_dir(root)
-        .args([
-            "bench",
-            "--json",
-            "--repeats",
-            "1",
-            "--sample-seconds",
-            "0.05",
-        ])
-        .output()
-        .expect("runs");
-    let w: serde_json::Value = serde_json::from_slice(&inside.stdout).expect("JSON");
+    let w = bench_json(root(), &[]);
     assert_eq!(v["particles"], w["particles"]);
     assert_eq!(v["constraints"], w["constraints"], "{v}\n{w}");
 }

@@ -336,44 +336,45 @@ impl Store {
     /// with a larger generation limit) and its status `running`, in one
     /// transaction, so a crash leaves either the old run or the extended one.
     pub fn extend_run(&mut self, run_id: RunId, settings_json: &str) -> Result<(), StoreError> {
-        self.check_writable()?;
-        let path = self.path.clone();
-        let err = sqlite(&path, "extend a run in");
-        let tx = self
-            .conn
-            .transaction_with_behavior(TransactionBehavior::Immediate)
-            .map_err(&err)?;
-        let changed = tx
-            .execute(
-                &format!(
-                    "UPDATE runs SET settings_json = ?1, status = ?2, updated_at = {NOW} \
-                     WHERE run_id = ?3"
-                ),
-                params![settings_json, RunStatus::Running.as_str(), run_id.0],
-            )
-            .map_err(&err)?;
-        if changed == 0 {
-            return Err(StoreError::UnknownRun { path, run_id });
-        }
-        bump_change_counter(&tx).map_err(&err)?;
-        tx.commit().map_err(&err)?;
-        Ok(())
+        self.update_run(
+            run_id,
+            "extend a run in",
+            "settings_json = ?2, status = ?3",
+            params![run_id.0, settings_json, RunStatus::Running.as_str()],
+        )
     }
 
     /// Sets a run's status (and its `updated_at`), e.g. to [`RunStatus::Interrupted`] after
     /// Ctrl-C, [`RunStatus::Finished`] at the end, or back to [`RunStatus::Running`] on resume.
     pub fn set_status(&mut self, run_id: RunId, status: RunStatus) -> Result<(), StoreError> {
+        self.update_run(
+            run_id,
+            "set a run's status in",
+            "status = ?2",
+            params![run_id.0, status.as_str()],
+        )
+    }
+
+    /// Sets `columns` (SQL `name = ?2, ...`; `?1` is the run id) and `updated_at` of run
+    /// `run_id` in one transaction, with `doing` in a failure's message.
+    fn update_run(
+        &mut self,
+        run_id: RunId,
+        doing: &'static str,
+        columns: &str,
+        values: &[&dyn rusqlite::ToSql],
+    ) -> Result<(), StoreError> {
         self.check_writable()?;
         let path = self.path.clone();
-        let err = sqlite(&path, "set a run's status in");
+        let err = sqlite(&path, doing);
         let tx = self
             .conn
             .transaction_with_behavior(TransactionBehavior::Immediate)
             .map_err(&err)?;
         let changed = tx
             .execute(
-                &format!("UPDATE runs SET status = ?1, updated_at = {NOW} WHERE run_id = ?2"),
-                params![status.as_str(), run_id.0],
+                &format!("UPDATE runs SET {columns}, updated_at = {NOW} WHERE run_id = ?1"),
+                values,
             )
             .map_err(&err)?;
         if changed == 0 {
