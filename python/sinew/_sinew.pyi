@@ -2,17 +2,36 @@
 
 from collections.abc import Sequence
 from os import PathLike
-from typing import Any, Literal
+from typing import Any, Literal, TypeAlias, final
 
 import numpy as np
 import numpy.typing as npt
 
+__all__ = [
+    "Creature",
+    "CreatureError",
+    "Evolution",
+    "EvolutionError",
+    "Program",
+    "ProgramError",
+    "SETTINGS",
+    "Simulator",
+    "SinewError",
+    "StoreError",
+    "TaskEvaluator",
+    "__version__",
+    "cli_main",
+    "evaluate",
+    "run",
+    "trace",
+]
 __version__: str
 SETTINGS: list[str]
 
-Task = Literal["walk", "jump", "climb"]
-Limit = float | Literal["off"] | None
-ProgramLike = Program | Sequence[int]
+# Type aliases of the stub only (stubtest's allowlist names them).
+Task: TypeAlias = Literal["walk", "jump", "climb"]
+Limit: TypeAlias = float | Literal["off"] | None
+ProgramLike: TypeAlias = Program | Sequence[int]
 
 class SinewError(Exception): ...
 
@@ -33,11 +52,12 @@ class ProgramError(SinewError):
 class StoreError(SinewError): ...
 class EvolutionError(SinewError): ...
 
+@final
 class Creature:
     @staticmethod
     def from_file(path: str | PathLike[str]) -> Creature: ...
     @staticmethod
-    def from_toml(text: str, name: str = "<string>") -> Creature: ...
+    def from_toml(text: str, name: str = ...) -> Creature: ...
     @property
     def name(self) -> str: ...
     @property
@@ -55,12 +75,13 @@ class Creature:
     @property
     def parts(self) -> dict[str, int]: ...
 
+@final
 class Program:
-    def __init__(self, opcodes: Sequence[int], loop: bool = True) -> None: ...
+    def __new__(cls, opcodes: Sequence[int], loop: bool = True) -> Program: ...
     @staticmethod
     def from_file(path: str | PathLike[str]) -> Program: ...
     @staticmethod
-    def from_json(text: str, name: str = "<string>") -> Program: ...
+    def from_json(text: str, name: str = ...) -> Program: ...
     @staticmethod
     def random(
         creature: Creature, seed: int = 0, length: int = 20, nothing_ratio: float = ..., loop: bool = True
@@ -112,9 +133,10 @@ def evaluate(
     config: str | PathLike[str] | None = None,
 ) -> npt.NDArray[np.float64]: ...
 
+@final
 class TaskEvaluator:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         creature: Creature,
         *,
         preset: Literal["default", "paper"] | None = None,
@@ -131,7 +153,7 @@ class TaskEvaluator:
         contraction_time: float | None = None,
         force_caps: Literal["creature", "off"] | None = None,
         config: str | PathLike[str] | None = None,
-    ) -> None: ...
+    ) -> TaskEvaluator: ...
     @staticmethod
     def from_settings_json(creature_text: str, settings_json: str) -> TaskEvaluator: ...
     def evaluate(self, programs: Sequence[ProgramLike], threads: int = 0) -> npt.NDArray[np.float64]: ...
@@ -140,9 +162,10 @@ class TaskEvaluator:
     @property
     def settings_json(self) -> str: ...
 
+@final
 class Evolution:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         creature: Creature,
         store: str | PathLike[str] | None = None,
         *,
@@ -172,7 +195,7 @@ class Evolution:
         contraction_time: float | None = None,
         force_caps: Literal["creature", "off"] | None = None,
         config: str | PathLike[str] | None = None,
-    ) -> None: ...
+    ) -> Evolution: ...
     @staticmethod
     def resume(run_id: int, store: str | PathLike[str], threads: int | None = None) -> Evolution: ...
     def ask(self) -> list[Program]: ...
@@ -207,8 +230,9 @@ class Evolution:
     @property
     def best_fitness(self) -> float | None: ...
 
+@final
 class Simulator:
-    def __init__(self, creature: Creature) -> None: ...
+    def __new__(cls, creature: Creature) -> Simulator: ...
     def reset(self) -> None: ...
     def set_actuators(self, springs: Sequence[int], torsion_springs: Sequence[int], claws: Sequence[int]) -> None: ...
     def advance(self, steps: int | None = None) -> None: ...
