@@ -634,25 +634,23 @@ impl Pose {
         }
     }
 
-    /// The particle positions of this pose.
-    fn positions(self, player: &SinewPlayer) -> Vec<sinew_core::Vec2> {
-        let sim = player.tick.playback().simulation();
-        let (now, before) = (sim.positions(), sim.previous_positions());
+    /// Particle `i`'s position in this pose, read in place (a game calls
+    /// this every frame: nothing is allocated).
+    fn at(self, sim: &sinew_core::Simulation, i: usize) -> sinew_core::Vec2 {
+        let (now, before) = (sim.positions()[i], sim.previous_positions()[i]);
         match self {
-            Self::Current => now.to_vec(),
-            Self::Previous => before.to_vec(),
-            Self::Between(alpha) => before
-                .iter()
-                .zip(now)
-                .map(|(b, n)| *b + (*n - *b) * alpha)
-                .collect(),
+            Self::Current => now,
+            Self::Previous => before,
+            Self::Between(alpha) => before + (now - before) * alpha,
         }
     }
 }
 
 /// Writes `pose`'s positions as x, y pairs.
 fn write_positions(player: &SinewPlayer, pose: Pose, out: &mut [f64]) {
-    for (pair, p) in out.chunks_exact_mut(2).zip(pose.positions(player)) {
+    let sim = player.tick.playback().simulation();
+    for (i, pair) in out.chunks_exact_mut(2).enumerate() {
+        let p = pose.at(sim, i);
         pair[0] = p.x;
         pair[1] = p.y;
     }
@@ -660,9 +658,9 @@ fn write_positions(player: &SinewPlayer, pose: Pose, out: &mut [f64]) {
 
 /// Writes `pose`'s bone transforms as midpoint x, y and angle triples.
 fn write_bones(player: &SinewPlayer, pose: Pose, out: &mut [f64]) {
-    let positions = pose.positions(player);
+    let sim = player.tick.playback().simulation();
     for (t, bone) in out.chunks_exact_mut(3).zip(player.creature.bones()) {
-        let (a, b) = (positions[bone.a], positions[bone.b]);
+        let (a, b) = (pose.at(sim, bone.a), pose.at(sim, bone.b));
         t[0] = 0.5 * (a.x + b.x);
         t[1] = 0.5 * (a.y + b.y);
         // libm, not the platform's atan2: the same bits on every machine.
