@@ -20,7 +20,6 @@ __all__ = [
     "StoreError",
     "TaskEvaluator",
     "__version__",
-    "cli_main",
     "evaluate",
     "run",
     "trace",
@@ -252,4 +251,3 @@ class Simulator:
     def joint_angles(self) -> npt.NDArray[np.float64]: ...
     def contacts(self) -> list[bool]: ...
 
-def cli_main(argv: list[str], ray_factory: Any = None) -> int: ...

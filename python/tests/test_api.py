@@ -110,10 +110,18 @@ def test_bad_run_arguments_raise_value_error(inchworm_path, inchworm_program_pat
         sinew.run(c, p, seconds=-1.0)
     # The keyword, as the caller wrote it: no flag.
     assert "--" not in str(info.value) and "for example seconds=5" in str(info.value)
-    with pytest.raises(ValueError, match="max_tilt|max-tilt"):
+    with pytest.raises(ValueError, match="^max_tilt"):
         sinew.run(c, p, task="walk", max_tilt="sideways")
+    with pytest.raises(ValueError, match="need task") as info:
+        sinew.run(c, p, max_tilt=30)
+    assert "--" not in str(info.value) and 'task="walk" max_tilt=60' in str(info.value)
     with pytest.raises(TypeError, match="unexpected keyword argument 'population'"):
         sinew.run(c, p, population=3)
+    with pytest.raises(ValueError, match="^length must be at most 1000000"):
+        sinew.Program.random(c, length=2_000_000)
+    with pytest.raises(ValueError, match="^nothing_ratio") as info:
+        sinew.Program.random(c, nothing_ratio=1.5)
+    assert "nothing_ratio=0.3333" in str(info.value)
 
 
 def test_trace_equals_sinew_trace_bit_for_bit(inchworm_path, inchworm_program_path, cli, tmp_path):

@@ -188,6 +188,20 @@ Figures are medians of --repeats samples of --sample-seconds each; machines
 shared with other work give noisy figures. See BENCHMARKS.md.")]
     #[command(display_order = 10)]
     Bench(BenchArgs),
+    /// Evaluate generations for `sinew evolve --evaluator` elsewhere: answer its requests on stdin and stdout with this machine's cores.
+    #[command(after_help = "Examples:
+  sinew evolve examples/creatures/quadruped.toml --evaluator \"ssh HOST sinew evaluator\"
+  sinew evolve examples/creatures/quadruped.toml --evaluator \"sinew evaluator --threads 2\"
+
+The run is bit for bit the run evaluated on the machine that runs `sinew
+evolve`, which keeps the store. The protocol (JSON lines, so any program can
+be an evaluator) is in docs/evolution.md, \"Evaluating elsewhere\".")]
+    #[command(display_order = 11)]
+    Evaluator {
+        /// Worker threads (0 = one per core). Never changes the result.
+        #[arg(long, short = 'j', value_name = "N", default_value_t = 0)]
+        threads: usize,
+    },
     /// Draw a program: a GIF animation, or a PNG or SVG strobe of its poses.
     #[command(after_help = "Examples:
   sinew render examples/creatures/inchworm.toml -p best.json -o walk.gif
@@ -315,6 +329,12 @@ pub struct EvolveArgs {
     /// The run store (SQLite), created if missing.
     #[arg(long, default_value = "sinew.db", value_name = "PATH", help_heading = OUTPUT)]
     pub store: PathBuf,
+    /// Evaluate each generation in another program instead of this
+    /// machine's cores: COMMAND is started with the system shell and spoken
+    /// to in JSON lines (docs/evolution.md, "Evaluating elsewhere"). The
+    /// result is bit for bit the same. `python -m sinew evolve --ray` uses it.
+    #[arg(long, value_name = "COMMAND", help_heading = BUDGET)]
+    pub evaluator: Option<String>,
     /// Write the best program to this file (plays back with `sinew run`).
     /// Checked before the run starts. (`--out` is the older name.)
     #[arg(long, short = 'o', alias = "out", value_name = "BEST.json", help_heading = OUTPUT)]
@@ -436,6 +456,16 @@ const TERRAIN: &str = "Terrain";
 const OUTPUT: &str = "Store and output";
 
 impl SettingsArgs {
+    /// The flags as the front end's input: the options, the terrains and `--config`.
+    #[must_use]
+    pub fn input(&self) -> sinew_frontend::SettingsInput {
+        sinew_frontend::SettingsInput {
+            options: self.options(),
+            terrains: self.terrain.clone(),
+            config: self.config.clone(),
+        }
+    }
+
     /// The flags as options (terrains and `--config` aside: they name files).
     #[must_use]
     pub fn options(&self) -> SettingsOptions {

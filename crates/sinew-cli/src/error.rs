@@ -1,7 +1,5 @@
 //! Command errors: what went wrong, rendered for people on stderr, and which exit code it maps to.
 
-use std::process::ExitCode;
-
 /// Why a command failed.
 #[derive(Debug)]
 pub enum CliError {
@@ -35,11 +33,6 @@ impl CliError {
         )))
     }
 
-    /// Prints the diagnostics to stderr and returns the exit code.
-    pub fn report_and_exit_code(self) -> ExitCode {
-        ExitCode::from(self.report_and_exit_code_u8())
-    }
-
     /// Prints the diagnostics to stderr and returns the exit code as a number.
     pub fn report_and_exit_code_u8(self) -> u8 {
         match self {
@@ -55,6 +48,39 @@ impl CliError {
             }
             Self::Exit(code) => code,
         }
+    }
+}
+
+impl From<sinew_frontend::Problems> for CliError {
+    /// The front end's problems as miette diagnostics: each message with its
+    /// code, fix, and the part of the file it points at quoted under it.
+    fn from(p: sinew_frontend::Problems) -> Self {
+        let reports: Vec<miette::Report> = p.problems.into_iter().map(report).collect();
+        match p.fault {
+            sinew_frontend::Fault::Input => Self::Input(reports),
+            sinew_frontend::Fault::Failure => reports
+                .into_iter()
+                .next()
+                .map_or(Self::Exit(EXIT_FAILURE), Self::Failure),
+        }
+    }
+}
+
+fn report(p: sinew_frontend::Problem) -> miette::Report {
+    let mut d = miette::MietteDiagnostic::new(p.message);
+    if let Some(code) = p.code {
+        d = d.with_code(code);
+    }
+    if let Some(help) = p.help {
+        d = d.with_help(help);
+    }
+    match p.quote {
+        Some(q) => {
+            let d = d.with_label(miette::LabeledSpan::new(q.label, q.offset, q.len));
+            miette::Report::new(d)
+                .with_source_code(miette::NamedSource::new(q.name, q.text.to_string()))
+        }
+        None => miette::Report::new(d),
     }
 }
 

@@ -6,5 +6,5 @@
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    ExitCode::from(sinew_cli::embed::main(std::env::args_os().collect(), None))
+    ExitCode::from(sinew_cli::main(std::env::args_os().collect()))
 }

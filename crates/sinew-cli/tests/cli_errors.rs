@@ -5,6 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+use common::flat;
+
 /// The workspace root (where `examples/` lives).
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -29,24 +32,6 @@ where
         .env_remove("RUST_LIB_BACKTRACE")
         .output()
         .expect("the sinew binary runs")
-}
-
-/// stderr with miette's line wrapping undone: gutters removed, wrapped lines
-/// joined (without a space after a hyphen break), whitespace collapsed.
-fn flat(stderr: &[u8]) -> String {
-    let text = String::from_utf8_lossy(stderr);
-    let mut out = String::new();
-    for line in text.lines() {
-        let line = line.trim_start_matches([' ', '│', '·']).trim();
-        if line.is_empty() {
-            continue;
-        }
-        if !out.is_empty() && !out.ends_with('-') {
-            out.push(' ');
-        }
-        out.push_str(line);
-    }
-    out
 }
 
 /// Asserts the shape every bad-input run shares: exit code 2, empty stdout,

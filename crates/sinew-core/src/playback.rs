@@ -35,7 +35,12 @@ use crate::steady::{Closure, ClosureWatch};
 use crate::vec2::Vec2;
 
 /// Measures of a finished (or stopped) playback.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// Its JSON form (serde) is the one every front end gives (`sinew run
+/// --json`, the web app's replay summary, Python's `sinew.run`): these
+/// fields by these names, the state hash as 16 hex digits and the centre of
+/// mass as `[x, y]`.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct RunReport {
     /// Simulated time actually played, s (`steps / physics_hz`).
     pub seconds: f64,
@@ -64,9 +69,21 @@ pub struct RunReport {
     /// that step with a looped, non-empty program.
     pub closure: Option<Closure>,
     /// Hash of the full final state ([`Simulation::state_hash`]).
+    #[serde(serialize_with = "hex_digits")]
     pub state_hash: u64,
     /// The centre of mass at the end (of the last stable step), m.
+    #[serde(serialize_with = "x_y")]
     pub final_center_of_mass: Vec2,
+}
+
+/// A hash as 16 hex digits: a JSON number would lose its low bits in JavaScript.
+fn hex_digits<S: serde::Serializer>(hash: &u64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&format!("{hash:016x}"))
+}
+
+/// A point as `[x, y]`.
+fn x_y<S: serde::Serializer>(p: &Vec2, s: S) -> Result<S::Ok, S::Error> {
+    serde::Serialize::serialize(&[p.x, p.y], s)
 }
 
 /// Number of physics steps in `seconds` of simulated time at `physics_hz`, rounded to the nearest step.
@@ -666,5 +683,20 @@ mod tests {
         let with_condition = vec![vec![0_u32, first_condition, 5]];
         assert!(lanes[0].table.condition(first_condition).is_some());
         assert!(!Playback::can_stay_in_lanes(&lanes, &with_condition));
+    }
+
+    #[test]
+    fn a_report_in_json_has_its_hash_as_hex_and_its_centre_as_x_y() {
+        let mut playback = Playback::new(&example("inchworm"), &Program::new(vec![0, 1, 2], true));
+        playback.run_steps(500);
+        let report = playback.report();
+        let json = serde_json::to_value(&report).expect("plain data");
+        assert_eq!(json["state_hash"], format!("{:016x}", report.state_hash));
+        assert_eq!(json["state_hash"].as_str().map(str::len), Some(16));
+        let com = &json["final_center_of_mass"];
+        assert_eq!(com[0].as_f64(), Some(report.final_center_of_mass.x));
+        assert_eq!(com[1].as_f64(), Some(report.final_center_of_mass.y));
+        assert_eq!(json["steps"], 500);
+        assert!(json["motion"]["max_tilt_deg"].is_number());
     }
 }

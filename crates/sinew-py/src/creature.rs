@@ -5,7 +5,6 @@ use std::sync::Arc;
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use sinew_cli::embed;
 use sinew_core::{Creature, OpcodeTable};
 
 use crate::errors::{About, problems_error};
@@ -36,8 +35,8 @@ impl PyCreature {
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
         let label = path.display().to_string();
-        let (creature, text) =
-            embed::read_creature(&path).map_err(|p| problems_error(About::Creature, &p))?;
+        let (creature, text) = sinew_frontend::load_creature(&path)
+            .map_err(|p| problems_error(About::Creature, &p))?;
         Ok(Self::build(creature, text, label))
     }
 
@@ -45,7 +44,7 @@ impl PyCreature {
     #[staticmethod]
     #[pyo3(signature = (text, name = "<string>".to_owned()))]
     fn from_toml(text: &str, name: String) -> PyResult<Self> {
-        let (creature, text) = embed::parse_creature(&name, text.as_bytes())
+        let (creature, text) = sinew_frontend::creature_from_bytes(&name, text.as_bytes())
             .map_err(|p| problems_error(About::Creature, &p))?;
         Ok(Self::build(creature, text, name))
     }

@@ -1,11 +1,11 @@
-//! The Python exceptions, and the conversion of the command line's
-//! messages ([`Problems`]) and of run errors into them.
+//! The Python exceptions, and the conversion of the front end's messages
+//! ([`Problems`]) and of run errors into them.
 
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use sinew_cli::embed::{ProblemKind, Problems};
 use sinew_evolve::EvolveError;
+use sinew_frontend::{Fault, Problems};
 
 create_exception!(
     sinew,
@@ -60,50 +60,16 @@ pub enum About {
     Settings,
 }
 
-/// A settings message as Python says it: each of `sinew evolve`'s flags
-/// (`--max-tilt`) becomes the keyword the caller gave (`max_tilt`). The
-/// names are the keywords' own list, so nothing else in the text changes.
-fn keywords_for_flags(message: &str) -> String {
-    let mut out = message.to_owned();
-    // Longest first: `--target-speed` before a shorter flag it starts with.
-    let mut names: Vec<&str> = crate::settings::SETTING_NAMES.to_vec();
-    names.sort_by_key(|n| std::cmp::Reverse(n.len()));
-    for name in names {
-        let flag = format!("--{}", name.replace('_', "-"));
-        let mut rest = out.as_str();
-        let mut said = String::with_capacity(out.len());
-        while let Some(at) = rest.find(&flag) {
-            said.push_str(&rest[..at]);
-            rest = &rest[at + flag.len()..];
-            // An example value: `--seconds 5` is `seconds=5` here.
-            let value_follows = rest.strip_prefix(' ').is_some_and(|v| {
-                v.starts_with(|c: char| c.is_ascii_digit() || c == '-' || c == '"' || c == '.')
-            });
-            said.push_str(name);
-            if value_follows {
-                said.push('=');
-                rest = &rest[1..];
-            }
-        }
-        said.push_str(rest);
-        out = said;
-    }
-    out.replace("see `sinew evolve --help`", "see help(sinew.Evolution)")
-}
-
-/// The exception for the command line's messages about `about`: the same
-/// text, with `file`, `line`, `column` and `help` of the first message and
+/// The exception for the front end's messages about `about` (the text
+/// `sinew` prints, options named by their keywords), with `file`, `line`, `column` and `help` of the first message and
 /// `problems` (a list of dicts) for all of them.
 pub fn problems_error(about: About, problems: &Problems) -> PyErr {
-    let message = match about {
-        About::Settings => keywords_for_flags(&problems.to_string()),
-        About::Creature | About::Program => problems.to_string(),
-    };
-    let err = match (problems.kind, about) {
-        (ProblemKind::Failure, _) => SinewError::new_err(message),
-        (ProblemKind::Input, About::Creature) => CreatureError::new_err(message),
-        (ProblemKind::Input, About::Program) => ProgramError::new_err(message),
-        (ProblemKind::Input, About::Settings) => PyValueError::new_err(message),
+    let message = problems.to_string();
+    let err = match (problems.fault, about) {
+        (Fault::Failure, _) => SinewError::new_err(message),
+        (Fault::Input, About::Creature) => CreatureError::new_err(message),
+        (Fault::Input, About::Program) => ProgramError::new_err(message),
+        (Fault::Input, About::Settings) => PyValueError::new_err(message),
     };
     Python::attach(|py| {
         let value = err.value(py);

@@ -2,13 +2,13 @@
 //! same engine as the `sinew` binary, bit for bit, behind a Pythonic API.
 //!
 //! Every rule (reading creatures and programs, their messages, turning
-//! keyword arguments into run settings) is the command line's own, reached
-//! through `sinew_cli::embed`; this crate only converts between Python and
-//! Rust. Long calls release the GIL; no panic crosses into Python (PyO3
+//! keyword arguments into run settings) is the front end's
+//! (`sinew-frontend`), the same the command line uses; this crate only
+//! converts between Python and Rust, and carries no command line, web app
+//! or renderer (`python -m sinew` runs the `sinew` binary). Long calls release the GIL; no panic crosses into Python (PyO3
 //! turns one into `pyo3_runtime.PanicException`, and the code below returns
 //! typed errors instead of panicking on anything a user supplied).
 
-mod cli;
 mod creature;
 mod errors;
 mod evolution;
@@ -31,7 +31,6 @@ fn _sinew(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(play::run, m)?)?;
     m.add_function(wrap_pyfunction!(play::trace, m)?)?;
     m.add_function(wrap_pyfunction!(play::evaluate, m)?)?;
-    m.add_function(wrap_pyfunction!(cli::cli_main, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("SETTINGS", settings::SETTING_NAMES.to_vec())?;
     Ok(())

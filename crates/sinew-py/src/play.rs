@@ -8,9 +8,9 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use sinew_cli::embed;
 use sinew_core::{Creature, Playback, Program, Task, steps_for_seconds};
 use sinew_evolve::{EvolveSettings, Grounds, thread_pool};
+use sinew_frontend::Names;
 
 use crate::creature::PyCreature;
 use crate::errors::{About, evolve_error, problems_error};
@@ -55,13 +55,14 @@ pub fn run<'py>(
     )?;
     let c = Arc::clone(&creature.creature);
     let p = program.program.clone();
-    let scoring = args.scoring;
+    let scoring = args.options;
     let played = py
-        .detach(move || embed::play(&c, &p, seconds, task.as_deref(), &scoring))
+        .detach(move || {
+            sinew_frontend::play(&c, &p, seconds, task.as_deref(), &scoring, Names::Keywords)
+        })
         .map_err(|p| problems_error(About::Settings, &p))?;
-    let json = played
-        .json()
-        .map_err(|p| problems_error(About::Settings, &p))?;
+    let json = serde_json::to_value(played.json())
+        .map_err(|e| PyRuntimeError::new_err(format!("could not encode JSON: {e}")))?;
     json_to_py(py, &json)
 }
 
@@ -78,7 +79,8 @@ pub fn trace<'py>(
     seconds: f64,
     every: u64,
 ) -> PyResult<Bound<'py, PyTuple>> {
-    let seconds = embed::check_seconds(seconds).map_err(|p| problems_error(About::Settings, &p))?;
+    let seconds = sinew_frontend::check_seconds(seconds, Names::Keywords)
+        .map_err(|p| problems_error(About::Settings, &p))?;
     if every == 0 {
         return Err(PyValueError::new_err(
             "every must be at least 1 (1 = every physics step)",
@@ -230,8 +232,9 @@ impl PyTaskEvaluator {
     /// (JSON, as `Evolution.settings_json` gives them).
     #[staticmethod]
     fn from_settings_json(creature_text: &str, settings_json: &str) -> PyResult<Self> {
-        let (creature, text) = embed::parse_creature("<creature>", creature_text.as_bytes())
-            .map_err(|p| problems_error(About::Creature, &p))?;
+        let (creature, text) =
+            sinew_frontend::creature_from_bytes("<creature>", creature_text.as_bytes())
+                .map_err(|p| problems_error(About::Creature, &p))?;
         let settings = EvolveSettings::from_stored_json(settings_json)
             .map_err(|e| PyValueError::new_err(format!("settings_json is not valid: {e}")))?;
         settings

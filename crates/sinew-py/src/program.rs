@@ -5,7 +5,6 @@ use std::path::PathBuf;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
-use sinew_cli::embed;
 use sinew_core::Program;
 
 use crate::creature::PyCreature;
@@ -46,7 +45,8 @@ impl PyProgram {
     /// `ProgramError` with the file, line and column of a mistake.
     #[staticmethod]
     fn from_file(path: PathBuf) -> PyResult<Self> {
-        let program = embed::read_program(&path).map_err(|p| problems_error(About::Program, &p))?;
+        let program =
+            sinew_frontend::load_program(&path).map_err(|p| problems_error(About::Program, &p))?;
         Ok(Self { program })
     }
 
@@ -54,8 +54,8 @@ impl PyProgram {
     #[staticmethod]
     #[pyo3(signature = (text, name = "<string>".to_owned()))]
     fn from_json(text: &str, name: String) -> PyResult<Self> {
-        let program =
-            embed::parse_program(&name, text).map_err(|p| problems_error(About::Program, &p))?;
+        let program = sinew_frontend::program_from_bytes(&name, text.as_bytes().to_vec())
+            .map_err(|p| problems_error(About::Program, &p))?;
         Ok(Self { program })
     }
 
@@ -71,9 +71,15 @@ impl PyProgram {
         nothing_ratio: f64,
         r#loop: bool,
     ) -> PyResult<Self> {
-        let program =
-            embed::random_program(&creature.creature, length, seed, nothing_ratio, r#loop)
-                .map_err(|p| problems_error(About::Settings, &p))?;
+        let program = sinew_frontend::random_program(
+            &creature.creature,
+            length,
+            seed,
+            nothing_ratio,
+            r#loop,
+            sinew_frontend::Names::Keywords,
+        )
+        .map_err(|p| problems_error(About::Settings, &p))?;
         Ok(Self { program })
     }
 

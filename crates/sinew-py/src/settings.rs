@@ -1,14 +1,16 @@
-//! Keyword arguments to run settings: each keyword is a `sinew evolve` flag
-//! of the same name (`max_tilt` for `--max-tilt`), turned into settings by
-//! the command line's own rules (`sinew_cli::embed::evolve_settings`).
+//! Keyword arguments to run settings: each keyword is an option of
+//! [`sinew_evolve::SettingsOptions`] (the `sinew evolve` flag of the same
+//! name: `max_tilt` for `--max-tilt`), turned into settings by the front
+//! end's rules ([`sinew_frontend::SettingsInput`]), with messages that name
+//! the keywords.
 
 use std::path::PathBuf;
 
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use sinew_cli::embed::{self, SettingsArgs};
 use sinew_evolve::EvolveSettings;
+use sinew_frontend::{Names, SettingsInput};
 
 use crate::errors::{About, problems_error};
 
@@ -98,7 +100,7 @@ fn limit(value: Option<Bound<'_, PyAny>>, name: &str) -> PyResult<Option<String>
     }
 }
 
-/// Reads the keywords `allowed` from `kwargs` into the flags of `sinew evolve`.
+/// Reads the keywords `allowed` from `kwargs` into the front end's settings input.
 ///
 /// # Errors
 /// `TypeError` for an unknown keyword (with the list of known ones) or a value of the wrong type.
@@ -106,10 +108,10 @@ pub fn settings_args(
     kwargs: Option<&Bound<'_, PyDict>>,
     allowed: &[&str],
     function: &str,
-) -> PyResult<SettingsArgs> {
-    let mut args = SettingsArgs::default();
+) -> PyResult<SettingsInput> {
+    let mut input = SettingsInput::default();
     let Some(kwargs) = kwargs else {
-        return Ok(args);
+        return Ok(input);
     };
     for (key, value) in kwargs.iter() {
         let key: String = key.extract()?;
@@ -127,61 +129,72 @@ pub fn settings_args(
         }
         let v = Some(value);
         match key.as_str() {
-            "preset" => args.preset = opt(v, "preset", "\"default\" or \"paper\"")?,
-            "task" => args.task = opt(v, "task", "\"walk\", \"jump\" or \"climb\"")?,
-            "population" => args.population = opt(v, "population", "an integer >= 2")?,
-            "generations" => args.generations = opt(v, "generations", "an integer >= 1")?,
-            "target_fitness" => args.target_fitness = opt(v, "target_fitness", "a number")?,
-            "seconds" => args.seconds = opt(v, "seconds", "a number of seconds")?,
-            "max_tilt" => args.scoring.max_tilt = limit(v, "max_tilt")?,
-            "max_froude" => args.scoring.max_froude = limit(v, "max_froude")?,
-            "count_flight" => {
-                args.scoring.count_flight =
-                    opt::<bool>(v, "count_flight", "True or False")?.unwrap_or(false);
+            "preset" => input.options.preset = opt(v, "preset", "\"default\" or \"paper\"")?,
+            "task" => input.options.task = opt(v, "task", "\"walk\", \"jump\" or \"climb\"")?,
+            "population" => input.options.population = opt(v, "population", "an integer >= 2")?,
+            "generations" => input.options.generations = opt(v, "generations", "an integer >= 1")?,
+            "target_fitness" => {
+                input.options.target_fitness = opt(v, "target_fitness", "a number")?
             }
-            "effort" => args.scoring.effort = opt(v, "effort", "a number >= 0")?,
-            "target_speed" => args.scoring.target_speed = opt(v, "target_speed", "a speed, m/s")?,
+            "seconds" => input.options.seconds = opt(v, "seconds", "a number of seconds")?,
+            "max_tilt" => input.options.max_tilt = limit(v, "max_tilt")?,
+            "max_froude" => input.options.max_froude = limit(v, "max_froude")?,
+            "count_flight" => {
+                // As the flag: given and true counts flight; false is the default.
+                input.options.count_flight =
+                    opt::<bool>(v, "count_flight", "True or False")?.filter(|&on| on);
+            }
+            "effort" => input.options.effort = opt(v, "effort", "a number >= 0")?,
+            "target_speed" => input.options.target_speed = opt(v, "target_speed", "a speed, m/s")?,
             "steady" => {
                 let on: Option<bool> = opt(v, "steady", "True or False")?;
-                args.scoring.steady = on.map(|b| if b { "on" } else { "off" }.to_owned());
+                input.options.steady = on.map(|b| if b { "on" } else { "off" }.to_owned());
             }
-            "seed" => args.seed = opt(v, "seed", "an integer >= 0")?,
-            "threads" => args.threads = opt(v, "threads", "an integer >= 0 (0: one per core)")?,
-            "crossover" => args.crossover = opt(v, "crossover", "a probability")?,
-            "clones" => args.clones = opt(v, "clones", "\"mutate\" or \"keep\"")?,
-            "mutation" => args.mutation = opt(v, "mutation", "a probability")?,
+            "seed" => input.options.seed = opt(v, "seed", "an integer >= 0")?,
+            "threads" => {
+                input.options.threads = opt(v, "threads", "an integer >= 0 (0: one per core)")?
+            }
+            "crossover" => input.options.crossover = opt(v, "crossover", "a probability")?,
+            "clones" => input.options.clones = opt(v, "clones", "\"mutate\" or \"keep\"")?,
+            "mutation" => input.options.mutation = opt(v, "mutation", "a probability")?,
             "selection" => {
-                args.selection = opt(v, "selection", "\"tournament\", \"roulette\" or \"rank\"")?;
+                input.options.selection =
+                    opt(v, "selection", "\"tournament\", \"roulette\" or \"rank\"")?;
             }
-            "elitism" => args.elitism = opt(v, "elitism", "an integer >= 0")?,
-            "islands" => args.islands = opt(v, "islands", "an integer >= 1")?,
+            "elitism" => input.options.elitism = opt(v, "elitism", "an integer >= 0")?,
+            "islands" => input.options.islands = opt(v, "islands", "an integer >= 1")?,
             "crossover_kind" => {
-                args.crossover_kind = opt(v, "crossover_kind", "\"one-point\" or \"aligned\"")?;
+                input.options.crossover_kind =
+                    opt(v, "crossover_kind", "\"one-point\" or \"aligned\"")?;
             }
             "terrains" => {
                 let paths: Option<Vec<PathBuf>> =
                     opt(v, "terrains", "a list of terrain file paths (or \"flat\")")?;
-                args.terrain = paths
+                input.terrains = paths
                     .unwrap_or_default()
                     .into_iter()
                     .map(|p| p.to_string_lossy().into_owned())
                     .collect();
             }
             "terrain_score" => {
-                args.terrain_score = opt(v, "terrain_score", "\"mean\" or \"min\"")?;
+                input.options.terrain_score = opt(v, "terrain_score", "\"mean\" or \"min\"")?;
             }
             "contraction_time" => {
-                args.contraction_time = opt(v, "contraction_time", "a number of seconds")?;
+                input.options.contraction_time = opt(v, "contraction_time", "a number of seconds")?;
             }
-            "force_caps" => args.force_caps = opt(v, "force_caps", "\"creature\" or \"off\"")?,
-            "config" => args.config = opt::<PathBuf>(v, "config", "a path to a TOML file")?,
+            "force_caps" => {
+                input.options.force_caps = opt(v, "force_caps", "\"creature\" or \"off\"")?
+            }
+            "config" => input.config = opt::<PathBuf>(v, "config", "a path to a TOML file")?,
             _ => unreachable!("checked against the allowed names"),
         }
     }
-    Ok(args)
+    Ok(input)
 }
 
-/// The settings `sinew evolve` would use with these flags (`ValueError` for a bad one).
-pub fn evolve_settings(args: &SettingsArgs) -> PyResult<EvolveSettings> {
-    embed::evolve_settings(args).map_err(|p| problems_error(About::Settings, &p))
+/// The settings `sinew evolve` would use with the same flags (`ValueError` for a bad one).
+pub fn evolve_settings(input: &SettingsInput) -> PyResult<EvolveSettings> {
+    input
+        .resolve(Names::Keywords)
+        .map_err(|p| problems_error(About::Settings, &p))
 }

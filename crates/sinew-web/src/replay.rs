@@ -5,7 +5,7 @@
 //! (the same bits `sinew run` computes). The browser only draws them.
 
 use serde::Serialize;
-use sinew_core::{Creature, Motion, MuscleState, Playback, Program, Task, steps_for_seconds};
+use sinew_core::{Creature, MuscleState, Playback, Program, RunReport, Task, steps_for_seconds};
 
 /// Frames per second when `?fps=` is not given: 30.
 pub const DEFAULT_FPS: u32 = 30;
@@ -71,29 +71,17 @@ pub struct Frame {
     pub op: Option<usize>,
 }
 
-/// The measures of the whole replay (not only of the sampled frames).
+/// The measures of the whole replay (not only of the sampled frames): the
+/// run report in its one JSON form, the form `sinew run --json` prints
+/// ([`RunReport`]'s JSON form), and the task's fitness.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ReplaySummary {
-    /// Simulated time played, s.
-    pub seconds: f64,
-    /// Physics steps taken.
-    pub steps: u64,
-    /// Horizontal displacement of the centre of mass at the end, m (the distance walked).
-    pub displacement: f64,
-    /// Peak height gain of the centre of mass, m (the height reached).
-    pub max_height: f64,
+    /// The report's fields (seconds, steps, displacement, max height,
+    /// instability, tilt, motion, loop closure, state hash, ...).
+    #[serde(flatten)]
+    pub report: RunReport,
     /// The task's fitness of this replay (`null` when unstable), m.
     pub fitness: Option<f64>,
-    /// `true` when the simulation became unstable; frames stop there.
-    pub unstable: bool,
-    /// When it became unstable, s.
-    pub unstable_at: Option<f64>,
-    /// When the body tilted past the task's gate and the run stopped, s; frames stop there.
-    pub tilted_at: Option<f64>,
-    /// How the body moved: tilt, turns, airborne share, speed, effort.
-    pub motion: Motion,
-    /// The final state's hash as 16 hex digits, as `sinew run --json` prints it.
-    pub state_hash: String,
 }
 
 /// A sampled replay: what `GET /api/runs/{id}/generations/{g}/replay` returns.
@@ -183,16 +171,8 @@ pub fn replay(
         opcode_hz: settings.opcode_hz,
         frames,
         summary: ReplaySummary {
-            seconds: report.seconds,
-            steps: report.steps,
-            displacement: report.displacement,
-            max_height: report.max_height,
+            report,
             fitness: fitness.is_finite().then_some(fitness),
-            unstable: report.unstable,
-            unstable_at: report.unstable_at,
-            tilted_at: report.tilted_at,
-            motion: report.motion,
-            state_hash: format!("{:016x}", report.state_hash),
         },
     })
 }
@@ -251,8 +231,8 @@ mod tests {
             assert!((dt - 1.0 / 30.0).abs() < 0.002 + 1e-9, "{dt}");
         }
         let offline = play(&creature, &program, 2.0);
-        assert_eq!(r.summary.state_hash, format!("{:016x}", offline.state_hash));
-        assert_eq!(r.summary.displacement, offline.displacement);
+        assert_eq!(r.summary.report.state_hash, offline.state_hash);
+        assert_eq!(r.summary.report.displacement, offline.displacement);
         assert_eq!(r.summary.fitness, Some(offline.displacement));
         assert!(r.frames.iter().all(|f| f.positions.len() == 3));
         assert!(

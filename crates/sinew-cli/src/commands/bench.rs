@@ -19,15 +19,17 @@ const QUADRUPED_PROGRAM: &str = include_str!("../../../../examples/programs/quad
 
 /// The program to play on a creature file, with the hint for the example's one.
 fn load_program_of(program_path: &Path, args: &BenchArgs) -> CliResult<sinew_core::Program> {
-    load_program(program_path).map_err(|e| match e {
-        CliError::Input(mut r) if args.program.is_none() => {
-            r.push(miette::Report::msg(format!(
+    load_program(program_path).map_err(|e| {
+        if args.program.is_some() || e.fault != sinew_frontend::Fault::Input {
+            return CliError::from(e);
+        }
+        CliError::from(e.with(sinew_frontend::Problem::new(
+            format!(
                 "sinew bench plays the example program of a creature; give one with --program (looked for {})",
                 program_path.display()
-            )));
-            CliError::Input(r)
-        }
-        other => other,
+            ),
+            None,
+        )))
     })
 }
 

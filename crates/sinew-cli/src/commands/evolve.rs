@@ -9,16 +9,17 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use sinew_evolve::{
-    ApplyError, EvolveError, EvolveSettings, GenerationReport, HistoryEntry, Observer, Outcome,
-    PopulationEvaluator, SettingsError,
+    EvolveError, EvolveSettings, GenerationReport, HistoryEntry, Observer, Outcome,
+    PopulationEvaluator,
 };
 use sinew_store::{RunId, RunStatus};
 
 use super::runs::{open_store, parse_run_id, store_error};
-use super::{json_line, print_out, scoring};
+use super::{json_line, print_out, report_text};
 use crate::cli::{EvolveArgs, SettingsArgs};
 use crate::error::{CliError, CliResult};
-use crate::input::{check_output, load_creature, read_bytes};
+use crate::input::{check_output, load_creature};
+use sinew_frontend::{Names, settings_problem};
 
 /// Exit code after Ctrl-C (128 + SIGINT), as shells expect.
 const EXIT_INTERRUPTED: u8 = 130;
@@ -102,8 +103,8 @@ pub fn run(args: &EvolveArgs, evaluator: Option<&mut dyn PopulationEvaluator>) -
         tell_how_to_watch(&outcome, &settings, args);
         eprint!(
             "  scored with {}\n  the best program's motion:\n{}",
-            scoring::describe(&settings),
-            scoring::motion_text(&best.report.motion)
+            report_text::describe(&settings),
+            report_text::motion_text(&best.report.motion)
         );
     }
     if outcome.status == RunStatus::Interrupted {
@@ -114,86 +115,13 @@ pub fn run(args: &EvolveArgs, evaluator: Option<&mut dyn PopulationEvaluator>) -
 
 /// Settings from `--config` (if any), then each flag on top.
 pub fn settings_from_args(args: &SettingsArgs) -> CliResult<EvolveSettings> {
-    let mut s = match &args.config {
-        Some(path) => {
-            let bytes = read_bytes(path, "config")?;
-            let text = String::from_utf8(bytes).map_err(|_| {
-                CliError::input(
-                    format!("config file `{}` is not UTF-8 text", path.display()),
-                    None,
-                )
-            })?;
-            EvolveSettings::from_toml(&text).map_err(|e| settings_error(&e, Some((path, &text))))?
-        }
-        None => EvolveSettings::default(),
-    };
-    if !args.terrain.is_empty() {
-        s.terrains = args
-            .terrain
-            .iter()
-            .map(|t| crate::input::load_terrain(t))
-            .collect::<CliResult<_>>()?;
-    }
-    args.options().apply(&mut s).map_err(|e| apply_error(&e))?;
-    Ok(s)
-}
-
-/// An option's or a setting's problem as `sinew evolve` says it: options by their flags.
-pub fn apply_error(e: &ApplyError) -> CliError {
-    match e {
-        ApplyError::Option(o) => {
-            let flag = format!("--{}", o.option.replace('_', "-"));
-            // A settings problem names the option in backticks: the flag, here.
-            let named = format!("`{}`", o.option);
-            let message = if o.problem.contains(&named) {
-                o.problem.replace(&named, &flag)
-            } else {
-                format!("{flag}: {}", o.problem)
-            };
-            let help = if o.help.is_empty() {
-                "see `sinew evolve --help`".to_owned()
-            } else {
-                format!("for {flag}: {}", o.help)
-            };
-            CliError::input(message, Some(help))
-        }
-        ApplyError::Settings(s) => settings_error(s, None),
-    }
-}
-
-fn settings_error(e: &SettingsError, file: Option<(&Path, &str)>) -> CliError {
-    let (place, help) = match (e, file) {
-        (
-            SettingsError::Parse {
-                span: Some(span), ..
-            },
-            Some((path, text)),
-        ) => {
-            let (line, col) = sinew_core::line_column(text.get(..span.start).unwrap_or(text));
-            (
-                format!("{}:{line}:{col}: ", path.display()),
-                "see docs/evolution.md for every setting",
-            )
-        }
-        (_, Some((path, _))) => (
-            format!("{}: ", path.display()),
-            "see docs/evolution.md for every setting",
-        ),
-        (_, None) => (
-            String::new(),
-            "see `sinew evolve --help` and docs/evolution.md",
-        ),
-    };
-    CliError::input(
-        format!("{place}invalid setting: {e}"),
-        Some(help.to_owned()),
-    )
+    Ok(args.input().resolve(Names::Flags)?)
 }
 
 fn evolve_error(e: EvolveError, store: &Path) -> CliError {
     match e {
         EvolveError::Store(s) => store_error(s),
-        EvolveError::Settings(s) => settings_error(&s, None),
+        EvolveError::Settings(s) => settings_problem(&s, None, Names::Flags).into(),
         EvolveError::NothingToEvolve { .. } => CliError::input(e.to_string(), None),
         EvolveError::NotResumable { .. } | EvolveError::Creature(_) => CliError::input(
             e.to_string(),

@@ -3,48 +3,29 @@
 mod bench;
 mod check;
 mod creature;
+mod evaluator;
 pub mod evolve;
 mod export;
 mod plot;
 pub mod program;
 mod render;
+mod report_text;
 pub mod run;
 mod runs;
-mod scoring;
 mod serve;
 mod trace;
 
 use std::ffi::OsString;
 
-use clap::{CommandFactory, FromArgMatches};
+use clap::Parser;
 
 use crate::cli::{Cli, Command, CreatureCommand, ProgramCommand};
-use crate::embed::EvolveHost;
 use crate::error::{CliError, CliResult};
 
-/// Parses `argv` (program name first) and runs the chosen command. A
-/// `host` adds its own `evolve` options and may evaluate the generations.
-pub fn run(argv: Vec<OsString>, host: Option<&mut dyn EvolveHost>) -> CliResult {
-    let mut command = Cli::command();
-    if let Some(h) = host.as_deref() {
-        let name = h.program_name();
-        command = command.name(name).bin_name(name);
-        for option in h.options() {
-            command = command.mut_subcommand("evolve", |c| {
-                c.arg(
-                    clap::Arg::new(option.long)
-                        .long(option.long)
-                        .value_name(option.value_name)
-                        .help(option.help),
-                )
-            });
-        }
-    }
-    let parsed = command
-        .try_get_matches_from(argv)
-        .and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
-    let (cli, matches) = match parsed {
-        Ok(parsed) => parsed,
+/// Parses `argv` (program name first) and runs the chosen command.
+pub fn run(argv: Vec<OsString>) -> CliResult {
+    let cli = match Cli::try_parse_from(argv) {
+        Ok(cli) => cli,
         Err(e) => {
             // --help and --version print and succeed; usage errors exit 2.
             let code = e.exit_code();
@@ -122,26 +103,10 @@ pub fn run(argv: Vec<OsString>, host: Option<&mut dyn EvolveHost>) -> CliResult 
             size,
             output: output.as_deref(),
         }),
-        Command::Evolve(args) => match host {
-            Some(h) => {
-                let sub = matches.subcommand_matches("evolve");
-                let values: Vec<(String, String)> = h
-                    .options()
-                    .iter()
-                    .filter_map(|o| {
-                        let value = sub?.get_one::<String>(o.long)?;
-                        Some((o.long.to_owned(), value.clone()))
-                    })
-                    .collect();
-                let mut evaluator = h
-                    .evaluator(&values)
-                    .map_err(|message| CliError::input(message, None))?;
-                let evaluator: Option<&mut dyn sinew_evolve::PopulationEvaluator> =
-                    match &mut evaluator {
-                        Some(e) => Some(e.as_mut()),
-                        None => None,
-                    };
-                evolve::run(&args, evaluator)
+        Command::Evolve(args) => match &args.evaluator {
+            Some(command) => {
+                let mut evaluator = crate::command_evaluator::CommandEvaluator::start(command)?;
+                evolve::run(&args, Some(&mut evaluator))
             }
             None => evolve::run(&args, None),
         },
@@ -154,6 +119,7 @@ pub fn run(argv: Vec<OsString>, host: Option<&mut dyn EvolveHost>) -> CliResult 
             creatures,
         } => serve::run(&store, &host, port, allow_edit, creatures.as_deref()),
         Command::Bench(args) => bench::run(&args),
+        Command::Evaluator { threads } => evaluator::run(threads),
         Command::Render(args) => render::run(&args),
         Command::Export(args) => export::run(&args),
         Command::Plot {

@@ -3,15 +3,10 @@
 use std::path::Path;
 
 use sinew_core::{Decoded, OpcodeTable, Program};
-use sinew_ga::{GeneSampler, OpcodeSampler};
-use sinew_rng::SinewRng;
 
 use super::{format_seconds, print_out};
-use crate::error::{CliError, CliResult};
+use crate::error::CliResult;
 use crate::input::{load_creature, load_program_for};
-
-/// Longest random program `program random` makes.
-const MAX_LENGTH: usize = 1_000_000;
 
 pub fn random(
     creature: &Path,
@@ -33,21 +28,14 @@ pub fn random_program(
     nothing_ratio: f64,
     looped: bool,
 ) -> CliResult<Program> {
-    if length > MAX_LENGTH {
-        return Err(CliError::input(
-            format!("--length must be at most {MAX_LENGTH}, not {length}"),
-            None,
-        ));
-    }
-    let sampler = OpcodeSampler::new(creature.opcode_count(), nothing_ratio).map_err(|e| {
-        CliError::input(
-            format!("--nothing-ratio: {e}"),
-            Some("the paper's ratio is one third: --nothing-ratio 0.3333".to_owned()),
-        )
-    })?;
-    let mut rng = SinewRng::from_seed(seed);
-    let opcodes = (0..length).map(|_| sampler.sample(&mut rng)).collect();
-    Ok(Program::new(opcodes, looped))
+    Ok(sinew_frontend::random_program(
+        creature,
+        length,
+        seed,
+        nothing_ratio,
+        looped,
+        sinew_frontend::Names::Flags,
+    )?)
 }
 
 pub fn explain(creature: &Path, program: &Path) -> CliResult {

@@ -142,7 +142,7 @@ fn best_evaluation(
     let program = sinew_core::Program::from_json(&best.best_program_json).ok()?;
     let evaluation =
         sinew_core::evaluate(&creature, &program.opcodes, settings.build_task().as_ref());
-    Some((super::scoring::describe(&settings), evaluation))
+    Some((super::report_text::describe(&settings), evaluation))
 }
 
 fn show(run_id: &RunId, path: &Path, json: bool) -> CliResult {
@@ -201,7 +201,7 @@ fn show(run_id: &RunId, path: &Path, json: bool) -> CliResult {
         out.push_str(&format!(
             "\nscored with {scoring}\nthe best program (fitness {:.4}) moves like this:\n{}",
             evaluation.fitness,
-            super::scoring::motion_text(&evaluation.report.motion)
+            super::report_text::motion_text(&evaluation.report.motion)
         ));
     }
     print_out(&out)

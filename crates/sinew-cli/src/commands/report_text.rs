@@ -1,26 +1,7 @@
-//! The upright gate, Froude limit, flight, effort and speed target flags, and the motion measures as text: shared by `evolve`, `run` and `runs show`.
+//! A run's scoring, motion measures and loop closure as text: shared by `evolve`, `run` and `runs show`.
 
 use sinew_core::{Closure, Limit, Motion};
-use sinew_evolve::{EvolveSettings, SettingsOptions};
-
-use crate::cli::ScoringArgs;
-use crate::error::CliResult;
-
-/// Puts the scoring flags given into `settings`, validated with them.
-pub fn apply(args: &ScoringArgs, settings: &mut EvolveSettings) -> CliResult {
-    let mut options = SettingsOptions::default();
-    args.add_to(&mut options);
-    options
-        .apply(settings)
-        .map_err(|e| super::evolve::apply_error(&e))
-}
-
-/// `true` when any scoring flag was given.
-pub fn any(args: &ScoringArgs) -> bool {
-    let mut options = SettingsOptions::default();
-    args.add_to(&mut options);
-    options.sets_scoring()
-}
+use sinew_evolve::EvolveSettings;
 
 /// One line saying how a task scores: `upright gate 60°, effort 0, no speed target`.
 pub fn describe(settings: &EvolveSettings) -> String {
