@@ -218,17 +218,19 @@ fn a_run_recorded_without_distributions_is_charted_with_a_note() {
             .expect("run");
         for g in 0..2 {
             let record = GenerationRecord {
-                generation: g,
-                best: 0.1,
-                mean: 0.05,
-                median: 0.05,
-                worst: 0.0,
-                std_dev: 0.01,
-                mean_length: 10.0,
-                diversity: 5,
-                evaluations: 10,
-                wall_seconds: 0.1,
-                best_fitness: 0.1,
+                stats: sinew_store::GenerationStats {
+                    generation: g,
+                    best: 0.1,
+                    mean: 0.05,
+                    median: 0.05,
+                    worst: 0.0,
+                    std_dev: 0.01,
+                    mean_length: 10.0,
+                    diversity: 5,
+                    evaluations: 10,
+                    wall_seconds: 0.1,
+                    non_finite: 0,
+                },
                 best_program_json: r#"{"opcodes": [5, 4, 0, 7], "loop": true}"#.to_owned(),
                 distribution: None,
             };

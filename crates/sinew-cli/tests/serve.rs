@@ -166,9 +166,9 @@ fn a_run_started_in_the_browser_is_the_run_sinew_evolve_makes() {
             .map(|g| {
                 (
                     g.best_program_json.clone(),
-                    g.best.to_bits(),
-                    g.mean.to_bits(),
-                    g.worst.to_bits(),
+                    g.stats.best.to_bits(),
+                    g.stats.mean.to_bits(),
+                    g.stats.worst.to_bits(),
                 )
             })
             .collect::<Vec<_>>()

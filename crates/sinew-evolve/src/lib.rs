@@ -35,9 +35,8 @@ pub use evaluate::{evaluate_population, thread_pool};
 pub use grounds::Grounds;
 pub use options::{ApplyError, OptionError, SettingsOptions};
 pub use run::{
-    Driver, GenerationReport, HistoryEntry, LocalEvaluator, Observer, Outcome, PopulationEvaluator,
-    Told, best_generation, creature_hash, extend, extend_with, resume, resume_with, start,
-    start_with,
+    Driver, GenerationReport, LocalEvaluator, Observer, Outcome, PopulationEvaluator, Told,
+    best_generation, creature_hash, extend, extend_with, resume, resume_with, start, start_with,
 };
 pub use settings::{
     EvolveSettings, ForceCaps, MAX_TERRAINS, Preset, ProgramLengths, SettingsError, TerrainScore,

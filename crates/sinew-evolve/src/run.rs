@@ -79,55 +79,9 @@ pub fn best_generation(history: &[GenerationRecord]) -> Option<&GenerationRecord
     history
         .iter()
         .fold(None, |acc: Option<&GenerationRecord>, g| match acc {
-            Some(b) if b.best_fitness >= g.best_fitness => Some(b),
+            Some(b) if b.stats.best >= g.stats.best => Some(b),
             _ => Some(g),
         })
-}
-
-/// One generation's statistics without its program: the JSON shape of a
-/// history entry, shared by `sinew evolve --json` and the web app.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct HistoryEntry {
-    /// Generation number, from 0 (the random one).
-    pub generation: u32,
-    /// Best fitness of the generation.
-    pub best: f64,
-    /// Mean fitness (finite values only).
-    pub mean: f64,
-    /// Median fitness.
-    pub median: f64,
-    /// Worst finite fitness.
-    pub worst: f64,
-    /// Population standard deviation of the fitness.
-    pub std_dev: f64,
-    /// Mean program length, op-codes.
-    pub mean_length: f64,
-    /// Distinct programs in the generation.
-    pub diversity: u32,
-    /// Evaluations so far, this generation included.
-    pub evaluations: u64,
-    /// Wall time the generation took, s.
-    pub wall_seconds: f64,
-    /// The fitness of the generation's best program (equal to `best`).
-    pub best_fitness: f64,
-}
-
-impl From<&GenerationRecord> for HistoryEntry {
-    fn from(g: &GenerationRecord) -> Self {
-        Self {
-            generation: g.generation,
-            best: g.best,
-            mean: g.mean,
-            median: g.median,
-            worst: g.worst,
-            std_dev: g.std_dev,
-            mean_length: g.mean_length,
-            diversity: g.diversity,
-            evaluations: g.evaluations,
-            wall_seconds: g.wall_seconds,
-            best_fitness: g.best_fitness,
-        }
-    }
 }
 
 /// Where a run's random op-codes come from: the paper's rule with
@@ -632,19 +586,9 @@ impl<S: BorrowMut<Store>> Driver<S> {
             });
         }
         stats.wall_seconds = asked_at.elapsed().as_secs_f64();
-        let best = evaluated[stats.best_index].clone();
+        let best = evaluated[sinew_ga::best_index(fitness)].clone();
         let record = GenerationRecord {
-            generation: stats.generation,
-            best: stats.best,
-            mean: stats.mean,
-            median: stats.median,
-            worst: stats.worst,
-            std_dev: stats.std_dev,
-            mean_length: stats.mean_length,
-            diversity: u32::try_from(stats.diversity).unwrap_or(u32::MAX),
-            evaluations: stats.evaluations,
-            wall_seconds: stats.wall_seconds,
-            best_fitness: stats.best,
+            stats: stats.clone(),
             best_program_json: Program::new(best.clone(), self.task.looped()).to_json(),
             // An output only: nothing reads it back into evolution (a resume reads the checkpoint).
             distribution: Some(Distribution::from_population(
@@ -883,7 +827,7 @@ fn outcome(
                     reason: format!("stored best program cannot be read: {e}"),
                 }
             })?;
-            (g.best_fitness, program)
+            (g.stats.best, program)
         }
         None => (f64::NAN, Program::new(Vec::new(), looped)),
     };
@@ -891,7 +835,7 @@ fn outcome(
         run_id,
         status,
         generations: u32::try_from(history.len()).unwrap_or(u32::MAX),
-        evaluations: history.last().map_or(0, |g| g.evaluations),
+        evaluations: history.last().map_or(0, |g| g.stats.evaluations),
         best_fitness,
         best_program,
         history,

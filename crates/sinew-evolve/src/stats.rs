@@ -394,18 +394,18 @@ impl PopulationStats {
         let lengths: Option<Vec<f64>> =
             d.map(|d| d.lengths.iter().map(|&l| f64::from(l)).collect());
         Self {
-            generation: record.generation,
-            best: record.best,
-            mean: record.mean,
-            median: record.median,
-            worst: record.worst,
+            generation: record.stats.generation,
+            best: record.stats.best,
+            mean: record.stats.mean,
+            median: record.stats.median,
+            worst: record.stats.worst,
             recorded: d.is_some(),
             population: d.map(|d| u32::try_from(d.population()).unwrap_or(u32::MAX)),
             unstable: d.map(|d| d.unstable),
             p10: at(PERCENTILES[0]),
             p50: at(PERCENTILES[1]),
             p90: at(PERCENTILES[2]),
-            length_mean: record.mean_length,
+            length_mean: record.stats.mean_length,
             length_min: d.and_then(|d| d.lengths.first().copied()),
             length_median: lengths.as_deref().and_then(|l| percentile(l, 50.0)),
             length_max: d.and_then(|d| d.lengths.last().copied()),
@@ -579,11 +579,11 @@ pub fn pick_generations(
         usize::MAX
     };
     let picked = |every: u32| -> Vec<usize> {
-        let first = history.first().map_or(0, |g| g.generation);
+        let first = history.first().map_or(0, |g| g.stats.generation);
         let mut out: Vec<usize> = history
             .iter()
             .enumerate()
-            .filter(|(_, g)| (g.generation - first) % every == 0)
+            .filter(|(_, g)| (g.stats.generation - first) % every == 0)
             .map(|(i, _)| i)
             .collect();
         if n > 0 && out.last() != Some(&(n - 1)) {
@@ -670,7 +670,7 @@ pub fn measure_generations(
         .iter()
         .map(|g| {
             Program::from_json(&g.best_program_json).map_err(|e| StatsError::Program {
-                generation: g.generation,
+                generation: g.stats.generation,
                 message: e.to_string(),
             })
         })
@@ -683,8 +683,8 @@ pub fn measure_generations(
         .zip(&programs)
         .zip(evaluations)
         .map(|((g, program), e)| GenerationMeasures {
-            generation: g.generation,
-            recorded_fitness: g.best,
+            generation: g.stats.generation,
+            recorded_fitness: g.stats.best,
             fitness: e.fitness.is_finite().then_some(e.fitness),
             length: program.opcodes.len(),
             tilted_at: e.report.tilted_at,
@@ -703,17 +703,19 @@ mod tests {
     fn record(generation: u32, fitness: &[f64], lengths: &[u32]) -> GenerationRecord {
         let d = Distribution::from_population(fitness, lengths);
         GenerationRecord {
-            generation,
-            best: d.fitness.last().copied().unwrap_or(0.0),
-            mean: 0.0,
-            median: 0.0,
-            worst: d.fitness.first().copied().unwrap_or(0.0),
-            std_dev: 0.0,
-            mean_length: 0.0,
-            diversity: 1,
-            evaluations: 1,
-            wall_seconds: 0.0,
-            best_fitness: 0.0,
+            stats: sinew_store::GenerationStats {
+                generation,
+                best: d.fitness.last().copied().unwrap_or(0.0),
+                mean: 0.0,
+                median: 0.0,
+                worst: d.fitness.first().copied().unwrap_or(0.0),
+                std_dev: 0.0,
+                mean_length: 0.0,
+                diversity: 1,
+                evaluations: 1,
+                non_finite: d.unstable as usize,
+                wall_seconds: 0.0,
+            },
             best_program_json: "{\"opcodes\":[],\"loop\":true}".to_owned(),
             distribution: Some(d),
         }

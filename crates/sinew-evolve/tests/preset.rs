@@ -131,7 +131,7 @@ fn a_paper_run_stores_its_preset_replays_its_muscles_and_resumes_bit_for_bit() {
     small().apply(&mut plain).expect("valid");
     let other = start(&mut store, CRITTER, &plain, &mut Quiet).expect("runs");
     let means = |o: &sinew_evolve::Outcome| -> Vec<u64> {
-        o.history.iter().map(|g| g.mean.to_bits()).collect()
+        o.history.iter().map(|g| g.stats.mean.to_bits()).collect()
     };
     assert_ne!(means(&other), means(&whole));
     let other_json: serde_json::Value =

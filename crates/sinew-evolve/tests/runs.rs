@@ -71,10 +71,10 @@ fn results_do_not_depend_on_the_thread_count() {
             h.iter()
                 .map(|g| {
                     (
-                        g.generation,
-                        g.best.to_bits(),
-                        g.mean.to_bits(),
-                        g.worst.to_bits(),
+                        g.stats.generation,
+                        g.stats.best.to_bits(),
+                        g.stats.mean.to_bits(),
+                        g.stats.worst.to_bits(),
                         g.best_program_json.clone(),
                         g.distribution.clone(),
                     )
@@ -159,8 +159,16 @@ fn a_program_already_scored_is_not_played_again() {
     assert_eq!(every.best_program, skipped.best_program);
     for (a, b) in every.history.iter().zip(&skipped.history) {
         assert_eq!(
-            (a.best.to_bits(), a.mean.to_bits(), a.evaluations),
-            (b.best.to_bits(), b.mean.to_bits(), b.evaluations)
+            (
+                a.stats.best.to_bits(),
+                a.stats.mean.to_bits(),
+                a.stats.evaluations
+            ),
+            (
+                b.stats.best.to_bits(),
+                b.stats.mean.to_bits(),
+                b.stats.evaluations
+            )
         );
     }
 }
@@ -204,8 +212,16 @@ fn an_interrupted_run_resumes_to_the_identical_result() {
     assert_eq!(resumed.history.len(), uninterrupted.history.len());
     for (a, b) in resumed.history.iter().zip(&uninterrupted.history) {
         assert_eq!(
-            (a.generation, a.best.to_bits(), a.mean.to_bits()),
-            (b.generation, b.best.to_bits(), b.mean.to_bits())
+            (
+                a.stats.generation,
+                a.stats.best.to_bits(),
+                a.stats.mean.to_bits()
+            ),
+            (
+                b.stats.generation,
+                b.stats.best.to_bits(),
+                b.stats.mean.to_bits()
+            )
         );
         assert_eq!(a.best_program_json, b.best_program_json);
         // The recorded populations too, bit for bit: recording them changes nothing.
@@ -225,10 +241,10 @@ fn history_bits(o: &sinew_evolve::Outcome) -> Vec<(u32, u64, u64, u64, String)> 
         .iter()
         .map(|g| {
             (
-                g.generation,
-                g.best.to_bits(),
-                g.mean.to_bits(),
-                g.evaluations,
+                g.stats.generation,
+                g.stats.best.to_bits(),
+                g.stats.mean.to_bits(),
+                g.stats.evaluations,
                 g.best_program_json.clone(),
             )
         })
@@ -314,7 +330,7 @@ fn runs_with_a_gate_a_froude_limit_an_effort_term_or_a_speed_target_resume_bit_i
         assert_eq!(stored.scoring(), settings.scoring(), "{name}");
         assert_eq!(stored, settings.resolved(), "{name}");
         let bits = |o: &sinew_evolve::Outcome| -> Vec<u64> {
-            o.history.iter().map(|g| g.mean.to_bits()).collect()
+            o.history.iter().map(|g| g.stats.mean.to_bits()).collect()
         };
         // Some program of the run scores differently (the best need not).
         assert_ne!(bits(&whole), bits(&plain), "{name} changes the result");
@@ -531,7 +547,7 @@ fn a_larger_first_generation_is_evaluated_stored_and_resumed() {
     settings.ga.first_generation_size = Some(40);
     let (_dir, mut store) = store();
     let whole = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
-    let evaluations: Vec<u64> = whole.history.iter().map(|g| g.evaluations).collect();
+    let evaluations: Vec<u64> = whole.history.iter().map(|g| g.stats.evaluations).collect();
     assert_eq!(evaluations[0], 40);
     for pair in evaluations.windows(2) {
         // 16 programs, of which the 2 elites are already scored.
@@ -551,8 +567,16 @@ fn a_larger_first_generation_is_evaluated_stored_and_resumed() {
         assert_eq!(resumed.best_fitness.to_bits(), whole.best_fitness.to_bits());
         for (a, b) in resumed.history.iter().zip(&whole.history) {
             assert_eq!(
-                (a.generation, a.best.to_bits(), a.evaluations),
-                (b.generation, b.best.to_bits(), b.evaluations)
+                (
+                    a.stats.generation,
+                    a.stats.best.to_bits(),
+                    a.stats.evaluations
+                ),
+                (
+                    b.stats.generation,
+                    b.stats.best.to_bits(),
+                    b.stats.evaluations
+                )
             );
         }
     }

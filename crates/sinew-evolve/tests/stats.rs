@@ -42,28 +42,28 @@ fn every_generation_records_its_whole_population() {
     assert_eq!(outcome.history.len(), 6);
     for g in &outcome.history {
         let d = g.distribution.as_ref().expect("a distribution");
-        assert_eq!(d.population(), 20, "generation {}", g.generation);
+        assert_eq!(d.population(), 20, "generation {}", g.stats.generation);
         assert_eq!(d.lengths.len(), 20);
         assert!(d.fitness.windows(2).all(|w| w[0] <= w[1]));
         assert!(d.lengths.windows(2).all(|w| w[0] <= w[1]));
         // The summary statistics are those of the same finite values.
         assert_eq!(
             d.fitness.last().map(|f| f.to_bits()),
-            Some(g.best.to_bits())
+            Some(g.stats.best.to_bits())
         );
         assert_eq!(
             d.fitness.first().map(|f| f.to_bits()),
-            Some(g.worst.to_bits())
+            Some(g.stats.worst.to_bits())
         );
         let median = percentile(&d.fitness, 50.0).expect("a median");
         assert!(
-            (median - g.median).abs() <= 1e-12 * g.median.abs().max(1.0),
+            (median - g.stats.median).abs() <= 1e-12 * g.stats.median.abs().max(1.0),
             "{median} {}",
-            g.median
+            g.stats.median
         );
         let mean_length =
             d.lengths.iter().map(|&l| f64::from(l)).sum::<f64>() / d.lengths.len() as f64;
-        assert_eq!(mean_length, g.mean_length);
+        assert_eq!(mean_length, g.stats.mean_length);
     }
     // The best program is the one with the best fitness: evaluate it.
     let creature = Creature::from_toml(&text).expect("creature");
@@ -71,7 +71,7 @@ fn every_generation_records_its_whole_population() {
     let last = outcome.history.last().expect("a last generation");
     let program = Program::from_json(&last.best_program_json).expect("program");
     let e = evaluate(&creature, &program.opcodes, task.as_ref());
-    assert_eq!(e.fitness.to_bits(), last.best.to_bits());
+    assert_eq!(e.fitness.to_bits(), last.stats.best.to_bits());
 }
 
 #[test]
@@ -88,7 +88,7 @@ fn stats_and_measures_of_a_stored_run() {
     let bins = stats.bins.as_ref().expect("bins");
     let best = history
         .iter()
-        .map(|g| g.best)
+        .map(|g| g.stats.best)
         .fold(f64::NEG_INFINITY, f64::max);
     assert!(bins.edges.last().is_some_and(|&top| top >= best));
     for (g, row) in history.iter().zip(&stats.generations) {
@@ -104,7 +104,7 @@ fn stats_and_measures_of_a_stored_run() {
             row.p50.expect("p50"),
             row.p90.expect("p90"),
         );
-        assert!(g.worst <= p10 && p10 <= p50 && p50 <= p90 && p90 <= g.best);
+        assert!(g.stats.worst <= p10 && p10 <= p50 && p50 <= p90 && p90 <= g.stats.best);
     }
 
     let creature = stored_creature(&detail).expect("creature");
@@ -119,9 +119,9 @@ fn stats_and_measures_of_a_stored_run() {
     assert_eq!(measured.len(), 4);
     for (m, &i) in measured.iter().zip(&picked) {
         let g = &history[i];
-        assert_eq!(m.generation, g.generation);
+        assert_eq!(m.generation, g.stats.generation);
         // Replayed as the task scores it: the recorded fitness, bit for bit.
-        assert_eq!(m.fitness.map(f64::to_bits), Some(g.best.to_bits()));
+        assert_eq!(m.fitness.map(f64::to_bits), Some(g.stats.best.to_bits()));
         let program = Program::from_json(&g.best_program_json).expect("program");
         assert_eq!(m.length, program.opcodes.len());
         let alone = evaluate(&creature, &program.opcodes, task.as_ref());

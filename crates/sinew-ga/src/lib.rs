@@ -129,4 +129,4 @@ pub use population::Population;
 pub use sampler::{GeneSampler, OpcodeSampler};
 pub use scaling::{FitnessScaling, LinearScaling, NoScaling};
 pub use selection::{RankSelection, RouletteWheelSelection, Selection, TournamentSelection};
-pub use stats::GenerationStats;
+pub use stats::{GenerationStats, best_index};

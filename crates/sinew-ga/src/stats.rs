@@ -8,7 +8,12 @@ use crate::error::GaError;
 use crate::fitness::{pow2_normaliser, rank_order};
 use crate::genome::Genome;
 
-/// Summary of one evaluated generation.
+/// Summary of one evaluated generation: the one statistics type of sinew.
+/// The GA computes it, the run store records it
+/// (`sinew_store::GenerationRecord::stats`) and a run's history shows it
+/// (`sinew evolve --json`, `sinew runs show`, the web app, Python's
+/// `Evolution.history`), field for field and with these meanings. Its JSON
+/// form is these fields by these names.
 ///
 /// Fitness statistics cover the finite fitness values only; non-finite values
 /// are counted in `non_finite`. With at least one finite value none of the
@@ -39,9 +44,6 @@ pub struct GenerationStats {
     pub diversity: usize,
     /// Cumulative fitness evaluations, as supplied by the caller.
     pub evaluations: u64,
-    /// Index of the best individual (the lowest index among equal bests,
-    /// matching elitism); 0 when no fitness is finite.
-    pub best_index: usize,
     /// Number of non-finite fitness values (NaN or infinite) left out of the statistics.
     pub non_finite: usize,
     /// Wall-clock seconds the generation took, filled in by the caller; `compute` sets 0.
@@ -82,7 +84,6 @@ impl GenerationStats {
             let mean = total as f64 / individuals.len() as f64;
             mean
         };
-        let best_index = rank_order(fitness).first().copied().unwrap_or(0);
         Ok(Self {
             generation,
             best,
@@ -93,11 +94,17 @@ impl GenerationStats {
             mean_length,
             diversity,
             evaluations,
-            best_index,
             non_finite,
             wall_seconds: 0.0,
         })
     }
+}
+
+/// The index of the best individual of `fitness`: the lowest index among
+/// equal bests, as elitism keeps them; 0 when no fitness is finite.
+#[must_use]
+pub fn best_index(fitness: &[f64]) -> usize {
+    rank_order(fitness).first().copied().unwrap_or(0)
 }
 
 /// (best, mean, median, worst, population std dev) of sorted finite values.
@@ -148,7 +155,7 @@ mod tests {
         assert_eq!(s.mean_length, 2.0);
         assert_eq!(s.diversity, 3);
         assert_eq!(s.evaluations, 40);
-        assert_eq!(s.best_index, 3);
+        assert_eq!(best_index(&fitness), 3);
         assert_eq!(s.non_finite, 0);
         assert_eq!(s.wall_seconds, 0.0);
     }
@@ -168,7 +175,7 @@ mod tests {
         assert_eq!(s.mean, 3.25);
         // Deviations 3.75, -2.25, -0.25, -1.25: squares sum 20.75, / 4 = 5.1875.
         assert!((s.std_dev - 5.1875f64.sqrt()).abs() < 1e-14);
-        assert_eq!(s.best_index, 0);
+        assert_eq!(best_index(&[7.0, 1.0, 3.0, 2.0]), 0);
         assert_eq!(s.diversity, 1);
     }
 
@@ -179,7 +186,7 @@ mod tests {
         assert_eq!((s.best, s.worst, s.mean, s.median), (3.0, 1.0, 2.0, 2.0));
         assert_eq!(s.std_dev, 1.0);
         assert_eq!(s.non_finite, 2);
-        assert_eq!(s.best_index, 3);
+        assert_eq!(best_index(&[f64::NAN, 1.0, f64::INFINITY, 3.0]), 3);
     }
 
     #[test]
@@ -188,7 +195,7 @@ mod tests {
         let s = GenerationStats::compute(0, &pop, &[f64::NAN, f64::NEG_INFINITY], 2).unwrap();
         assert!(s.best.is_nan() && s.mean.is_nan() && s.std_dev.is_nan());
         assert_eq!(s.non_finite, 2);
-        assert_eq!(s.best_index, 0);
+        assert_eq!(best_index(&[f64::NAN, f64::NEG_INFINITY]), 0);
 
         let s = GenerationStats::compute(0, &pop, &[f64::MAX, -f64::MAX], 2).unwrap();
         assert_eq!(s.mean, 0.0);

@@ -8,7 +8,7 @@ use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sinew_evolve::{Driver, HistoryEntry};
+use sinew_evolve::Driver;
 use sinew_store::{RunId, Store};
 
 use crate::creature::PyCreature;
@@ -139,8 +139,7 @@ impl PyEvolution {
             .store()
             .generation(driver.run_id(), told.stats.generation)
             .map_err(store_error)?;
-        let entry = HistoryEntry::from(&record);
-        let json = serde_json::to_value(entry)
+        let json = serde_json::to_value(&record.stats)
             .map_err(|e| PyRuntimeError::new_err(format!("could not encode: {e}")))?;
         json_to_py(py, &json)
     }
@@ -267,12 +266,12 @@ impl PyEvolution {
 
     /// Every recorded generation's statistics (list of dicts: generation,
     /// best, mean, median, worst, std_dev, mean_length, diversity,
-    /// evaluations, wall_seconds, best_fitness), as `sinew evolve --json`
+    /// evaluations, non_finite, wall_seconds), as `sinew evolve --json`
     /// prints them.
     #[getter]
     fn history<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let outcome = self.lock()?.outcome().map_err(evolve_error)?;
-        let entries: Vec<HistoryEntry> = outcome.history.iter().map(HistoryEntry::from).collect();
+        let entries: Vec<_> = outcome.history.iter().map(|g| &g.stats).collect();
         let json = serde_json::to_value(entries)
             .map_err(|e| PyRuntimeError::new_err(format!("could not encode: {e}")))?;
         json_to_py(py, &json)

@@ -25,6 +25,6 @@ pub use error::StoreError;
 pub use schema::{APPLICATION_ID, SCHEMA_VERSION};
 pub use store::{BUSY_TIMEOUT, DEFAULT_STORE_PATH, HISTORY_CSV_HEADER, Store};
 pub use types::{
-    Checkpoint, Distribution, GenerationRecord, NewRun, ParseRunIdError, ParseRunStatusError,
-    RunDetail, RunId, RunStatus, RunSummary,
+    Checkpoint, Distribution, GenerationRecord, GenerationStats, NewRun, ParseRunIdError,
+    ParseRunStatusError, RunDetail, RunId, RunStatus, RunSummary,
 };

@@ -9,7 +9,8 @@ use rusqlite::{Connection, OpenFlags, OptionalExtension, Row, TransactionBehavio
 use crate::error::StoreError;
 use crate::schema::{self, FileKind, Identity, MIGRATIONS, READABLE_FROM, SCHEMA_VERSION};
 use crate::types::{
-    Checkpoint, Distribution, GenerationRecord, NewRun, RunDetail, RunId, RunStatus, RunSummary,
+    Checkpoint, Distribution, GenerationRecord, GenerationStats, NewRun, RunDetail, RunId,
+    RunStatus, RunSummary,
 };
 
 /// The store file used when no `--store PATH` is given: `sinew.db` in the current directory.
@@ -34,13 +35,14 @@ const SUMMARY_COLUMNS: &str = "run_id, status, creature_name, task, seed, genera
                                best_fitness, created_at, updated_at";
 
 /// The columns of `generations` that make a [`GenerationRecord`], in [`raw_record`]'s order.
+/// (The column `best_fitness` is always `best`: it is written for older readers, never read.)
 const RECORD_COLUMNS: &str = "generation, best, mean, median, worst, std_dev, mean_length, \
-                              diversity, evaluations, wall_seconds, best_fitness, best_program_json, \
+                              diversity, evaluations, wall_seconds, best_program_json, \
                               fitness_json, unstable, lengths_json";
 
 /// [`RECORD_COLUMNS`] for a store of schema version 1, which has no distribution columns.
 const RECORD_COLUMNS_V1: &str = "generation, best, mean, median, worst, std_dev, mean_length, \
-                                 diversity, evaluations, wall_seconds, best_fitness, \
+                                 diversity, evaluations, wall_seconds, \
                                  best_program_json, NULL, NULL, NULL";
 
 /// An open run store: one SQLite file holding runs, their histories and their checkpoints.
@@ -250,7 +252,7 @@ impl Store {
     }
 
     /// Records one generation of a run in a single transaction: its statistics and best program,
-    /// the run's new `generations_done`, `best_fitness` (from `record.best_fitness`) and
+    /// the run's new `generations_done`, `best_fitness` (from `record.stats.best`) and
     /// `updated_at`, and `checkpoint` in place of the run's previous checkpoint.
     ///
     /// Either all of it is committed or none of it. Recording a generation that is already
@@ -281,10 +283,13 @@ impl Store {
         }
         tx.execute(
             "DELETE FROM generations WHERE run_id = ?1 AND generation > ?2",
-            params![run_id.0, record.generation],
+            params![run_id.0, record.stats.generation],
         )
         .map_err(&err)?;
         let distribution = record.distribution.as_ref();
+        let stats = &record.stats;
+        // Checked by `validate`: the diversity is at most the population.
+        let diversity = i64::try_from(stats.diversity).unwrap_or(i64::MAX);
         tx.execute(
             "INSERT OR REPLACE INTO generations
                  (run_id, generation, best, mean, median, worst, std_dev, mean_length,
@@ -293,17 +298,18 @@ impl Store {
              VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)",
             params![
                 run_id.0,
-                record.generation,
-                record.best,
-                record.mean,
-                record.median,
-                record.worst,
-                record.std_dev,
-                record.mean_length,
-                record.diversity,
+                stats.generation,
+                stats.best,
+                stats.mean,
+                stats.median,
+                stats.worst,
+                stats.std_dev,
+                stats.mean_length,
+                diversity,
                 evaluations,
-                record.wall_seconds,
-                record.best_fitness,
+                stats.wall_seconds,
+                // The column `best_fitness` is `best`, kept for older readers of the schema.
+                stats.best,
                 record.best_program_json,
                 distribution.map(|d| json_array(&d.fitness, |v| format!("{v:?}"))),
                 distribution.map(|d| d.unstable),
@@ -324,7 +330,7 @@ impl Store {
                      updated_at = {NOW}
                  WHERE run_id = ?1"
             ),
-            params![run_id.0, record.best_fitness],
+            params![run_id.0, record.stats.best],
         )
         .map_err(&err)?;
         bump_change_counter(&tx).map_err(&err)?;
@@ -559,16 +565,16 @@ impl Store {
             let _ = writeln!(
                 csv,
                 "{},{},{},{},{},{},{},{},{},{}",
-                g.generation,
-                g.best,
-                g.mean,
-                g.median,
-                g.worst,
-                g.std_dev,
-                g.mean_length,
-                g.diversity,
-                g.evaluations,
-                g.wall_seconds
+                g.stats.generation,
+                g.stats.best,
+                g.stats.mean,
+                g.stats.median,
+                g.stats.worst,
+                g.stats.std_dev,
+                g.stats.mean_length,
+                g.stats.diversity,
+                g.stats.evaluations,
+                g.stats.wall_seconds
             );
         }
         Ok(csv)
@@ -602,18 +608,18 @@ impl Store {
         let invalid = |reason: String| StoreError::InvalidRecord {
             path: self.path.clone(),
             run_id,
-            generation: record.generation,
+            generation: record.stats.generation,
             reason,
         };
+        let stats = &record.stats;
         let fields = [
-            ("best", record.best),
-            ("mean", record.mean),
-            ("median", record.median),
-            ("worst", record.worst),
-            ("std_dev", record.std_dev),
-            ("mean_length", record.mean_length),
-            ("wall_seconds", record.wall_seconds),
-            ("best_fitness", record.best_fitness),
+            ("best", stats.best),
+            ("mean", stats.mean),
+            ("median", stats.median),
+            ("worst", stats.worst),
+            ("std_dev", stats.std_dev),
+            ("mean_length", stats.mean_length),
+            ("wall_seconds", stats.wall_seconds),
         ];
         for (name, value) in fields {
             if !value.is_finite() {
@@ -623,20 +629,31 @@ impl Store {
                 )));
             }
         }
+        let unstable = record.distribution.as_ref().map_or(0, |d| d.unstable);
+        if u32::try_from(stats.non_finite).ok() != Some(unstable) {
+            return Err(invalid(format!(
+                "`non_finite` is {} but the distribution counts {unstable} unstable programs; \
+                 the store keeps one count, so give both from the same population",
+                stats.non_finite
+            )));
+        }
         if let Some(d) = &record.distribution {
             check_distribution(d).map_err(invalid)?;
         }
-        if checkpoint.generation != record.generation {
+        if checkpoint.generation != stats.generation {
             return Err(invalid(format!(
                 "the checkpoint is for generation {}; record a generation together with the \
                  checkpoint taken right after it",
                 checkpoint.generation
             )));
         }
-        i64::try_from(record.evaluations).map_err(|_| {
+        if i64::try_from(stats.diversity).is_err() {
+            return Err(invalid(format!("`diversity` is {}", stats.diversity)));
+        }
+        i64::try_from(stats.evaluations).map_err(|_| {
             invalid(format!(
                 "`evaluations` is {}, more than the largest storable count {}",
-                record.evaluations,
+                stats.evaluations,
                 i64::MAX
             ))
         })
@@ -689,7 +706,8 @@ impl Store {
     }
 
     fn record(&self, raw: RawRecord) -> Result<GenerationRecord, StoreError> {
-        Ok(GenerationRecord {
+        let distribution = self.distribution(&raw)?;
+        let stats = GenerationStats {
             generation: self.to_u32(raw.generation, "a generation number")?,
             best: raw.best,
             mean: raw.mean,
@@ -697,13 +715,18 @@ impl Store {
             worst: raw.worst,
             std_dev: raw.std_dev,
             mean_length: raw.mean_length,
-            diversity: self.to_u32(raw.diversity, "a generation's diversity")?,
+            diversity: usize::try_from(raw.diversity).map_err(|_| {
+                self.corrupt(format!("a generation's diversity is {}", raw.diversity))
+            })?,
             evaluations: u64::try_from(raw.evaluations).map_err(|_| {
                 self.corrupt(format!("a generation's evaluations is {}", raw.evaluations))
             })?,
+            non_finite: distribution.as_ref().map_or(0, |d| d.unstable as usize),
             wall_seconds: raw.wall_seconds,
-            best_fitness: raw.best_fitness,
-            distribution: self.distribution(&raw)?,
+        };
+        Ok(GenerationRecord {
+            stats,
+            distribution,
             best_program_json: raw.best_program_json,
         })
     }
@@ -895,7 +918,6 @@ struct RawRecord {
     diversity: i64,
     evaluations: i64,
     wall_seconds: f64,
-    best_fitness: f64,
     best_program_json: String,
     fitness_json: Option<String>,
     unstable: Option<i64>,
@@ -914,10 +936,9 @@ fn raw_record(row: &Row<'_>) -> rusqlite::Result<RawRecord> {
         diversity: row.get(7)?,
         evaluations: row.get(8)?,
         wall_seconds: row.get(9)?,
-        best_fitness: row.get(10)?,
-        best_program_json: row.get(11)?,
-        fitness_json: row.get(12)?,
-        unstable: row.get(13)?,
-        lengths_json: row.get(14)?,
+        best_program_json: row.get(10)?,
+        fitness_json: row.get(11)?,
+        unstable: row.get(12)?,
+        lengths_json: row.get(13)?,
     })
 }

@@ -4,6 +4,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
+pub use sinew_ga::GenerationStats;
 use thiserror::Error;
 
 /// The id of one run in a store: a positive integer assigned by the store, shown by `sinew runs list`.
@@ -168,28 +169,11 @@ pub struct RunDetail {
 /// read back bit for bit, those of the [`Distribution`] included.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GenerationRecord {
-    /// The generation's number (the first generation's number is the caller's choice, usually 0).
-    pub generation: u32,
-    /// The best fitness in this generation's population.
-    pub best: f64,
-    /// The mean fitness of the population.
-    pub mean: f64,
-    /// The median fitness of the population.
-    pub median: f64,
-    /// The worst fitness in the population.
-    pub worst: f64,
-    /// The standard deviation of the population's fitness.
-    pub std_dev: f64,
-    /// The mean program length of the population, in instructions.
-    pub mean_length: f64,
-    /// How many distinct programs the population holds.
-    pub diversity: u32,
-    /// How many fitness evaluations the run has made (at most `i64::MAX`).
-    pub evaluations: u64,
-    /// Wall-clock time spent on this generation, in seconds.
-    pub wall_seconds: f64,
-    /// The best fitness found so far in the run (becomes the run's `best_fitness`).
-    pub best_fitness: f64,
+    /// The generation's statistics, as the GA computed them ([`GenerationStats`]).
+    /// `stats.best` becomes the run's `best_fitness`; `stats.non_finite` is kept
+    /// as the [`Distribution`]'s `unstable` count (0 for a generation recorded
+    /// without one).
+    pub stats: GenerationStats,
     /// The best program of this generation, as a JSON document (opaque to the store).
     pub best_program_json: String,
     /// The whole population's fitness and program lengths, for histograms and percentiles;

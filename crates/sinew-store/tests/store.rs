@@ -9,8 +9,8 @@ use std::time::{Duration, Instant};
 
 use rusqlite::Connection;
 use sinew_store::{
-    APPLICATION_ID, Checkpoint, Distribution, GenerationRecord, HISTORY_CSV_HEADER, NewRun, RunId,
-    RunStatus, SCHEMA_VERSION, Store, StoreError,
+    APPLICATION_ID, Checkpoint, Distribution, GenerationRecord, GenerationStats,
+    HISTORY_CSV_HEADER, NewRun, RunId, RunStatus, SCHEMA_VERSION, Store, StoreError,
 };
 use tempfile::TempDir;
 
@@ -35,17 +35,19 @@ fn new_run(name: &str, seed: u64) -> NewRun {
 fn record(g: u32) -> GenerationRecord {
     let x = f64::from(g);
     GenerationRecord {
-        generation: g,
-        best: 10.0 + x * 0.1,
-        mean: 5.0 + x / 3.0,
-        median: 4.5 + x,
-        worst: -1.25,
-        std_dev: 0.1 + x * 1e-3,
-        mean_length: 12.5,
-        diversity: 90 - g,
-        evaluations: 100 * (u64::from(g) + 1),
-        wall_seconds: 0.25,
-        best_fitness: 10.0 + x * 0.1,
+        stats: GenerationStats {
+            generation: g,
+            best: 10.0 + x * 0.1,
+            mean: 5.0 + x / 3.0,
+            median: 4.5 + x,
+            worst: -1.25,
+            std_dev: 0.1 + x * 1e-3,
+            mean_length: 12.5,
+            diversity: usize::try_from(90 - g).unwrap(),
+            evaluations: 100 * (u64::from(g) + 1),
+            non_finite: 1,
+            wall_seconds: 0.25,
+        },
         best_program_json: format!(r#"{{"ops":[{g}]}}"#),
         distribution: Some(Distribution {
             fitness: vec![-1.25, 0.5, 4.5 + x * 0.1, 10.0 + x * 0.1],
@@ -94,7 +96,7 @@ fn create_and_reopen_round_trip() -> TestResult {
     assert_eq!(detail.summary.task, want.task);
     assert_eq!(detail.summary.seed, 42);
     assert_eq!(detail.summary.generations_done, 3);
-    assert_eq!(detail.summary.best_fitness, Some(record(2).best_fitness));
+    assert_eq!(detail.summary.best_fitness, Some(record(2).stats.best));
     assert_eq!(detail.settings_json, want.settings_json);
     assert_eq!(detail.creature_text, want.creature_text);
     assert_eq!(detail.creature_hash, want.creature_hash);
@@ -360,8 +362,8 @@ fn re_recording_a_generation_replaces_it_and_drops_later_ones() -> TestResult {
     record_n(&mut store, run, 5)?;
 
     let mut again = record(2);
-    again.best = 99.5;
-    again.best_fitness = 99.5;
+    again.stats.best = 99.5;
+    again.stats.best = 99.5;
     again.best_program_json = r#"{"ops":["again"]}"#.to_owned();
     let ckpt = Checkpoint {
         generation: 2,
@@ -396,7 +398,7 @@ fn runs_are_listed_newest_first() -> TestResult {
     assert!(a < b && b < c);
     assert_eq!(list[2].creature_name, "ant");
     assert_eq!(list[2].generations_done, 2);
-    assert_eq!(list[2].best_fitness, Some(record(1).best_fitness));
+    assert_eq!(list[2].best_fitness, Some(record(1).stats.best));
     assert_eq!(list[0].generations_done, 0);
     assert_eq!(list[0].best_fitness, None);
     assert_eq!(list[0].task, "walk");
@@ -435,25 +437,25 @@ fn floats_round_trip_bit_for_bit() -> TestResult {
     let mut store = Store::open(db(&dir))?;
     let run = store.create_run(&new_run("worm", 1))?;
     let mut r = record(0);
-    r.best = 0.1 + 0.2;
-    r.mean = f64::MIN_POSITIVE;
-    r.median = f64::MAX;
-    r.worst = -f64::MAX;
-    r.wall_seconds = -0.0;
-    r.std_dev = 5e-324;
-    r.mean_length = 1.0 / 3.0;
-    r.evaluations = i64::MAX as u64;
-    r.diversity = u32::MAX;
+    r.stats.best = 0.1 + 0.2;
+    r.stats.mean = f64::MIN_POSITIVE;
+    r.stats.median = f64::MAX;
+    r.stats.worst = -f64::MAX;
+    r.stats.wall_seconds = -0.0;
+    r.stats.std_dev = 5e-324;
+    r.stats.mean_length = 1.0 / 3.0;
+    r.stats.evaluations = i64::MAX as u64;
+    r.stats.diversity = i64::MAX as usize;
     store.record_generation(run, &r, &checkpoint(0))?;
     let back = store.generation(run, 0)?;
     for (a, b) in [
-        (r.best, back.best),
-        (r.mean, back.mean),
-        (r.median, back.median),
-        (r.worst, back.worst),
-        (r.std_dev, back.std_dev),
-        (r.mean_length, back.mean_length),
-        (r.wall_seconds, back.wall_seconds),
+        (r.stats.best, back.stats.best),
+        (r.stats.mean, back.stats.mean),
+        (r.stats.median, back.stats.median),
+        (r.stats.worst, back.stats.worst),
+        (r.stats.std_dev, back.stats.std_dev),
+        (r.stats.mean_length, back.stats.mean_length),
+        (r.stats.wall_seconds, back.stats.wall_seconds),
     ] {
         assert_eq!(a.to_bits(), b.to_bits());
     }
@@ -483,6 +485,7 @@ fn a_distribution_round_trips_bit_for_bit_and_none_stays_none() -> TestResult {
         unstable: 2,
         lengths: vec![0, 1, 1, 7, 8, 9, 10, 11, 12, 13, u32::MAX],
     });
+    r.stats.non_finite = 2;
     store.record_generation(run, &r, &checkpoint(0))?;
     let back = store.generation(run, 0)?;
     let d = back
@@ -497,6 +500,8 @@ fn a_distribution_round_trips_bit_for_bit_and_none_stays_none() -> TestResult {
 
     let mut empty = record(1);
     empty.distribution = None;
+    // Without a distribution the store keeps no count of unstable programs.
+    empty.stats.non_finite = 0;
     store.record_generation(run, &empty, &checkpoint(1))?;
     assert_eq!(store.generation(run, 1)?.distribution, None);
     assert_eq!(store.history(run)?, vec![r, empty]);
@@ -535,6 +540,7 @@ fn a_bad_distribution_is_refused_before_anything_is_written() -> TestResult {
     ];
     for (fitness, unstable, lengths, says) in cases {
         let mut r = record(0);
+        r.stats.non_finite = unstable as usize;
         r.distribution = Some(Distribution {
             fitness,
             unstable,
@@ -550,6 +556,28 @@ fn a_bad_distribution_is_refused_before_anything_is_written() -> TestResult {
     }
     assert!(store.history(run)?.is_empty());
     assert_eq!(store.latest_change()?, change);
+    Ok(())
+}
+
+#[test]
+fn the_unstable_count_is_one_count() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    let mut r = record(0);
+    r.stats.non_finite = 3;
+    let err = store.record_generation(run, &r, &checkpoint(0)).err();
+    let message = err.as_ref().map(ToString::to_string).unwrap_or_default();
+    assert!(
+        message.contains("`non_finite` is 3 but the distribution counts 1"),
+        "{message}"
+    );
+    let mut bare = record(0);
+    bare.distribution = None;
+    assert!(store.record_generation(run, &bare, &checkpoint(0)).is_err());
+    bare.stats.non_finite = 0;
+    store.record_generation(run, &bare, &checkpoint(0))?;
+    assert_eq!(store.generation(run, 0)?, bare);
     Ok(())
 }
 
@@ -669,7 +697,7 @@ fn a_version_1_store_is_read_as_it_is_and_upgraded_by_a_write_open() -> TestResu
         assert_eq!(reader.schema_version(), 1);
         let history = reader.history(run)?;
         assert_eq!(history.len(), 2);
-        assert_eq!(history[1].best, 10.1);
+        assert_eq!(history[1].stats.best, 10.1);
         assert_eq!(history[1].best_program_json, r#"{"ops":[1]}"#);
         assert!(history.iter().all(|g| g.distribution.is_none()));
         assert_eq!(reader.generation(run, 0)?.distribution, None);
@@ -682,7 +710,11 @@ fn a_version_1_store_is_read_as_it_is_and_upgraded_by_a_write_open() -> TestResu
     let old = store.history(run)?;
     assert_eq!(old.len(), 2);
     assert_eq!(
-        (old[0].generation, old[0].best, old[0].diversity),
+        (
+            old[0].stats.generation,
+            old[0].stats.best,
+            old[0].stats.diversity
+        ),
         (0, 10.0, 90)
     );
     assert!(old.iter().all(|g| g.distribution.is_none()));
@@ -716,14 +748,14 @@ fn non_finite_statistics_and_mismatched_checkpoints_are_refused() -> TestResult 
     let mut bad = Vec::new();
     for value in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         let mut r = record(0);
-        r.mean = value;
+        r.stats.mean = value;
         bad.push(r);
         let mut r = record(0);
-        r.best_fitness = value;
+        r.stats.best = value;
         bad.push(r);
     }
     let mut r = record(0);
-    r.evaluations = u64::MAX;
+    r.stats.evaluations = u64::MAX;
     bad.push(r);
     for r in &bad {
         let err = store.record_generation(run, r, &checkpoint(0)).err();
@@ -743,7 +775,7 @@ fn non_finite_statistics_and_mismatched_checkpoints_are_refused() -> TestResult 
     assert!(message.contains("sinew.db"), "{message}");
 
     let mut nan = record(0);
-    nan.worst = f64::NAN;
+    nan.stats.worst = f64::NAN;
     let message = store
         .record_generation(run, &nan, &checkpoint(0))
         .err()
@@ -876,15 +908,15 @@ fn history_csv_lists_every_generation() -> TestResult {
     let run = store.create_run(&new_run("worm", 1))?;
     assert_eq!(store.history_csv(run)?, format!("{HISTORY_CSV_HEADER}\n"));
     let mut first = record(0);
-    first.best = 0.1 + 0.2;
-    first.mean = 2.0;
-    first.median = -0.5;
-    first.worst = -3.0;
-    first.std_dev = 1e-7;
-    first.mean_length = 12.25;
-    first.diversity = 17;
-    first.evaluations = 1000;
-    first.wall_seconds = 1.5;
+    first.stats.best = 0.1 + 0.2;
+    first.stats.mean = 2.0;
+    first.stats.median = -0.5;
+    first.stats.worst = -3.0;
+    first.stats.std_dev = 1e-7;
+    first.stats.mean_length = 12.25;
+    first.stats.diversity = 17;
+    first.stats.evaluations = 1000;
+    first.stats.wall_seconds = 1.5;
     store.record_generation(run, &first, &checkpoint(0))?;
     store.record_generation(run, &record(1), &checkpoint(1))?;
     let csv = store.history_csv(run)?;
@@ -893,15 +925,15 @@ fn history_csv_lists_every_generation() -> TestResult {
         "generation,best,mean,median,worst,std_dev,mean_length,diversity,evaluations,wall_seconds\n\
          0,0.30000000000000004,2,-0.5,-3,0.0000001,12.25,17,1000,1.5\n\
          1,{},{},{},{},{},{},{},{},{}\n",
-        r1.best,
-        r1.mean,
-        r1.median,
-        r1.worst,
-        r1.std_dev,
-        r1.mean_length,
-        r1.diversity,
-        r1.evaluations,
-        r1.wall_seconds
+        r1.stats.best,
+        r1.stats.mean,
+        r1.stats.median,
+        r1.stats.worst,
+        r1.stats.std_dev,
+        r1.stats.mean_length,
+        r1.stats.diversity,
+        r1.stats.evaluations,
+        r1.stats.wall_seconds
     );
     assert_eq!(csv, expected);
     Ok(())
@@ -1138,6 +1170,7 @@ fn equal_fitness_values_are_sorted_too() -> TestResult {
         unstable: 0,
         lengths: vec![3, 3, 4, 9, 9],
     });
+    r.stats.non_finite = 0;
     store.record_generation(run, &r, &checkpoint(0))?;
     assert_eq!(store.generation(run, 0)?, r);
     Ok(())

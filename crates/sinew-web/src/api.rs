@@ -8,7 +8,7 @@ use axum::routing::get;
 use axum::{Json, Router};
 use serde::{Deserialize, Serialize};
 use sinew_core::{Creature, OpcodeTable, Program, Task};
-use sinew_evolve::{EvolveSettings, HistoryEntry, best_generation};
+use sinew_evolve::{EvolveSettings, best_generation};
 use sinew_store::{GenerationRecord, RunDetail, RunId, RunSummary, Store};
 
 use crate::creature::CreatureJson;
@@ -195,7 +195,7 @@ async fn run_detail(State(state): State<AppState>, id: OneId) -> Result<Response
                 creature_hash: detail.creature_hash.clone(),
                 seconds: task.as_ref().map(|t| t.seconds()),
                 fitness_description: task.as_ref().map(|t| t.fitness_description()),
-                best_generation: best_generation(&history).map(|g| g.generation),
+                best_generation: best_generation(&history).map(|g| g.stats.generation),
                 settings: serde_json::from_str(&detail.settings_json)
                     .unwrap_or(serde_json::Value::Null),
             })
@@ -212,8 +212,8 @@ async fn history(State(state): State<AppState>, id: OneId) -> Result<Response, A
         .with_store(move |store| {
             Ok(store
                 .history(run_id)?
-                .iter()
-                .map(HistoryEntry::from)
+                .into_iter()
+                .map(|g| g.stats)
                 .collect::<Vec<_>>())
         })
         .await?;
@@ -248,7 +248,7 @@ async fn program(State(state): State<AppState>, ids: TwoIds) -> Result<Response,
         "{}-run{}-gen{}.json",
         file_stem(&detail.summary.creature_name),
         run_id,
-        record.generation
+        record.stats.generation
     );
     if let Ok(value) = HeaderValue::from_str(&format!("inline; filename=\"{name}\"")) {
         response
@@ -331,8 +331,8 @@ async fn replay_frames(
             .collect();
         Ok(ReplayJson {
             run_id: run_id.0,
-            generation: record.generation,
-            recorded_fitness: record.best,
+            generation: record.stats.generation,
+            recorded_fitness: record.stats.best,
             task: task.name(),
             fitness_description: task.fitness_description(),
             program,
@@ -383,7 +383,7 @@ async fn replay_gif(
         "{}-run{}-gen{}.gif",
         file_stem(&detail.summary.creature_name),
         run_id,
-        record.generation
+        record.stats.generation
     );
     let bytes = blocking(move || {
         let creature = creature_of(&detail)?;
@@ -590,7 +590,7 @@ fn program_of(detail: &RunDetail, record: &GenerationRecord) -> Result<Program, 
     Program::from_json(&record.best_program_json).map_err(|e| {
         ApiError::internal(format!(
             "the best program recorded for generation {} of run {} cannot be read: {e}",
-            record.generation, detail.summary.run_id
+            record.stats.generation, detail.summary.run_id
         ))
     })
 }

@@ -108,7 +108,7 @@ async fn measures(
         let picked = pick_generations(&history, query.every, steps, true).map_err(stats_error)?;
         let every = match (query.every, picked.as_slice()) {
             (Some(e), _) => e,
-            (None, [a, b, ..]) => history[*b].generation - history[*a].generation,
+            (None, [a, b, ..]) => history[*b].stats.generation - history[*a].stats.generation,
             (None, _) => 1,
         };
         let measured = measure_generations(&creature, task.as_ref(), &history, &picked)

@@ -93,9 +93,10 @@ fn run_detail_and_history() {
     assert_eq!(rows.len(), 3);
     for (g, row) in rows.iter().enumerate() {
         assert_eq!(row["generation"], g);
-        for key in ["best", "mean", "median", "worst", "std_dev", "best_fitness"] {
+        for key in ["best", "mean", "median", "worst", "std_dev", "mean_length"] {
             assert!(row[key].is_f64(), "{key} in {row}");
         }
+        assert!(row["non_finite"].is_u64(), "{row}");
         assert!(row.get("best_program_json").is_none(), "{row}");
     }
     assert_eq!(rows[1]["worst"], -0.05);

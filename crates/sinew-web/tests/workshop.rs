@@ -277,10 +277,10 @@ fn generations(store: &Path, run: i64) -> Vec<(u32, String, u64, u64)> {
         .iter()
         .map(|g| {
             (
-                g.generation,
+                g.stats.generation,
                 g.best_program_json.clone(),
-                g.best.to_bits(),
-                g.mean.to_bits(),
+                g.stats.best.to_bits(),
+                g.stats.mean.to_bits(),
             )
         })
         .collect()

@@ -9,8 +9,7 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use sinew_evolve::{
-    EvolveError, EvolveSettings, GenerationReport, HistoryEntry, Observer, Outcome,
-    PopulationEvaluator,
+    EvolveError, EvolveSettings, GenerationReport, Observer, Outcome, PopulationEvaluator,
 };
 use sinew_store::{RunId, RunStatus};
 
@@ -353,7 +352,7 @@ struct ResultJson<'a> {
     best_program: &'a sinew_core::Program,
     /// The motion measures of the best program, played as the task plays it.
     best_motion: sinew_core::Motion,
-    history: Vec<HistoryEntry>,
+    history: Vec<&'a sinew_store::GenerationStats>,
 }
 
 impl<'a> ResultJson<'a> {
@@ -381,7 +380,7 @@ impl<'a> ResultJson<'a> {
             best_fitness: o.best_fitness,
             best_program: &o.best_program,
             best_motion,
-            history: o.history.iter().map(HistoryEntry::from).collect(),
+            history: o.history.iter().map(|g| &g.stats).collect(),
         }
     }
 }

@@ -106,7 +106,14 @@ pub fn run(args: &PlotArgs<'_>) -> CliResult {
                 name,
                 history
                     .iter()
-                    .map(|g| (g.generation, g.best, g.mean, g.worst))
+                    .map(|g| {
+                        (
+                            g.stats.generation,
+                            g.stats.best,
+                            g.stats.mean,
+                            g.stats.worst,
+                        )
+                    })
                     .collect(),
             );
             let bytes = if png {
@@ -266,7 +273,7 @@ fn histogram(
                     (Some(a), Some(b)) => {
                         format!(
                             "generations {} to {} are recorded",
-                            a.generation, b.generation
+                            a.stats.generation, b.stats.generation
                         )
                     }
                     _ => "no generation is recorded yet".to_owned(),

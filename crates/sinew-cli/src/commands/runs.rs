@@ -187,14 +187,14 @@ fn show(run_id: &RunId, path: &Path, json: bool) -> CliResult {
     for g in &history {
         out.push_str(&format!(
             "{:>5} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>8.1} {:>6} {:>8}\n",
-            g.generation,
-            g.best,
-            g.mean,
-            g.median,
-            g.worst,
-            g.mean_length,
-            g.diversity,
-            g.evaluations
+            g.stats.generation,
+            g.stats.best,
+            g.stats.mean,
+            g.stats.median,
+            g.stats.worst,
+            g.stats.mean_length,
+            g.stats.diversity,
+            g.stats.evaluations
         ));
     }
     if let Some((scoring, evaluation)) = &best {
