@@ -701,17 +701,9 @@ that does not is drawn again). See docs/creature-format.md#random-creatures.")]
 /// `sinew export ...`
 #[derive(Debug, clap::Args)]
 pub struct ExportArgs {
-    /// The creature file (TOML). Not needed with --run.
-    #[arg(required_unless_present = "run", conflicts_with = "run")]
-    pub creature: Option<PathBuf>,
-    /// The program file (JSON). Not needed with --run.
-    #[arg(
-        long,
-        short = 'p',
-        required_unless_present = "run",
-        conflicts_with = "run"
-    )]
-    pub program: Option<PathBuf>,
+    /// What to play: a creature and a program, or a stored run's best.
+    #[command(flatten)]
+    pub source: SourceArgs,
     /// The file to write: .glb (binary glTF), .gltf (text glTF, buffer embedded) or .json (sinew-animation).
     #[arg(long, short = 'o', value_name = "OUT.glb|gltf|json")]
     pub output: PathBuf,
@@ -736,10 +728,29 @@ pub struct ExportArgs {
     /// glTF: also a node per particle (translation only, a small cube).
     #[arg(long)]
     pub particles: bool,
-    /// Export the best program of a stored run (its creature, its task's upright gate).
+}
+
+/// What `render` and `export` play: CREATURE and --program, or --run ID
+/// (a stored run's best program, with its creature and its task's upright
+/// gate), on the creature's own ground or --terrain.
+#[derive(Debug, clap::Args)]
+pub struct SourceArgs {
+    /// The creature file (TOML). Not needed with --run (the run's stored creature is used).
+    #[arg(required_unless_present = "run", conflicts_with = "run")]
+    pub creature: Option<PathBuf>,
+    /// The program file (JSON). Not needed with --run.
+    #[arg(
+        long,
+        short = 'p',
+        required_unless_present = "run",
+        conflicts_with = "run"
+    )]
+    pub program: Option<PathBuf>,
+    /// Play the best program of a stored run (instead of CREATURE and
+    /// --program): its creature, its task's upright gate.
     #[arg(long, value_name = "RUN_ID")]
     pub run: Option<String>,
-    /// With --run: the generation whose best program to export, numbered
+    /// With --run: the generation whose best program to play, numbered
     /// from 0 (the random first one). [default: the run's best generation]
     #[arg(long, requires = "run")]
     pub generation: Option<u32>,
@@ -755,17 +766,9 @@ pub struct ExportArgs {
 /// `sinew render ...`
 #[derive(Debug, clap::Args)]
 pub struct RenderArgs {
-    /// The creature file (TOML). Not needed with --run (the run's stored creature is used).
-    #[arg(required_unless_present = "run", conflicts_with = "run")]
-    pub creature: Option<PathBuf>,
-    /// The program file (JSON). Not needed with --run.
-    #[arg(
-        long,
-        short = 'p',
-        required_unless_present = "run",
-        conflicts_with = "run"
-    )]
-    pub program: Option<PathBuf>,
+    /// What to play: a creature and a program, or a stored run's best.
+    #[command(flatten)]
+    pub source: SourceArgs,
     /// The picture to write: .gif (animation), .png or .svg (strobe).
     #[arg(long, short = 'o', value_name = "OUT.gif|png|svg")]
     pub output: PathBuf,
@@ -782,18 +785,4 @@ pub struct RenderArgs {
     /// Poses drawn in a PNG or SVG strobe, 1 to 100.
     #[arg(long, default_value_t = 10)]
     pub poses: u32,
-    /// Render the best program of a stored run (instead of CREATURE and --program).
-    #[arg(long, value_name = "RUN_ID")]
-    pub run: Option<String>,
-    /// With --run: the generation whose best program to render, numbered
-    /// from 0 (the random first one). [default: the run's best generation]
-    #[arg(long, requires = "run")]
-    pub generation: Option<u32>,
-    /// Play on this ground instead of the creature's own (or the run's): a
-    /// terrain file of [[terrain]] tables (docs/terrain.md), or `flat`.
-    #[arg(long, value_name = "FILE.toml|flat")]
-    pub terrain: Option<String>,
-    /// The run store (SQLite), read with --run.
-    #[arg(long, default_value = "sinew.db", value_name = "PATH")]
-    pub store: PathBuf,
 }

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use sinew_export::{ExportError, ExportOptions, GltfOptions};
 
-use super::render::{Source, load_source};
+use super::render::load_source;
 use crate::cli::ExportArgs;
 use crate::error::{CliError, CliResult};
 use crate::input::{check_output, check_seconds};
@@ -27,14 +27,7 @@ pub fn run(args: &ExportArgs) -> CliResult {
         check_seconds(s)?;
     }
     let (creature, program, stored, what) = load_source(
-        &Source {
-            creature: args.creature.as_deref(),
-            program: args.program.as_deref(),
-            run: args.run.as_deref(),
-            generation: args.generation,
-            store: &args.store,
-            terrain: args.terrain.as_deref(),
-        },
+        &args.source,
         "sinew export CREATURE.toml --program PROG.json -o walk.glb",
     )?;
     let run_seconds = stored

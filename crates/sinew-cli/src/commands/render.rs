@@ -7,7 +7,7 @@ use sinew_evolve::EvolveSettings;
 use sinew_render::{DEFAULT_SECONDS, RenderError, RenderOptions, Scene};
 
 use super::runs::{open_store, parse_run_id, store_error};
-use crate::cli::RenderArgs;
+use crate::cli::{RenderArgs, SourceArgs};
 use crate::error::{CliError, CliResult};
 use crate::input::{check_output, check_seconds, load_creature, load_program_for, on_terrain};
 
@@ -35,14 +35,7 @@ pub fn run(args: &RenderArgs) -> CliResult {
     options.validate().map_err(render_error)?;
 
     let (creature, program, settings, what) = load_source(
-        &Source {
-            creature: args.creature.as_deref(),
-            program: args.program.as_deref(),
-            run: args.run.as_deref(),
-            generation: args.generation,
-            store: &args.store,
-            terrain: args.terrain.as_deref(),
-        },
+        &args.source,
         "sinew render CREATURE.toml --program PROG.json -o out.gif",
     )?;
     if let Some(settings) = settings {
@@ -88,36 +81,31 @@ pub fn run(args: &RenderArgs) -> CliResult {
     Ok(())
 }
 
-/// Where `render` and `export` take their program from: files, or a stored run.
-pub struct Source<'a> {
-    pub creature: Option<&'a Path>,
-    pub program: Option<&'a Path>,
-    pub run: Option<&'a str>,
-    pub generation: Option<u32>,
-    pub store: &'a Path,
-    /// `--terrain`: play on this ground instead.
-    pub terrain: Option<&'a str>,
-}
-
 /// The creature and program of `source`, with the run's settings and words saying which
 /// program it is when it comes from a run. `example` is the command line shown when neither
 /// files nor a run were given.
 pub fn load_source(
-    source: &Source<'_>,
+    source: &SourceArgs,
     example: &str,
 ) -> CliResult<(Creature, Program, Option<EvolveSettings>, String)> {
-    if let Some(run_id) = source.run {
-        let (c, program, settings, what) = from_store(run_id, source.generation, source.store)?;
-        return Ok((on_terrain(c, source.terrain)?, program, settings, what));
+    if let Some(run_id) = source.run.as_deref() {
+        let (c, program, settings, what) = from_store(run_id, source.generation, &source.store)?;
+        return Ok((
+            on_terrain(c, source.terrain.as_deref())?,
+            program,
+            settings,
+            what,
+        ));
     }
-    let (Some(creature), Some(program)) = (source.creature, source.program) else {
+    let (Some(creature), Some(program)) = (source.creature.as_deref(), source.program.as_deref())
+    else {
         return Err(CliError::input(
             "give a creature and --program, or --run RUN_ID",
             Some(format!("for example: {example}")),
         ));
     };
     let (c, _) = load_creature(creature)?;
-    let c = on_terrain(c, source.terrain)?;
+    let c = on_terrain(c, source.terrain.as_deref())?;
     let program = load_program_for(program, &c)?;
     Ok((c, program, None, String::new()))
 }
@@ -154,13 +142,13 @@ fn from_store(
     let program = Program::from_json(&record.best_program_json).map_err(|e| {
         CliError::failure(format!(
             "the best program of generation {} of run {run_id} is not valid: {e}",
-            record.generation
+            record.stats.generation
         ))
     })?;
     let settings = serde_json::from_str::<EvolveSettings>(&detail.settings_json).ok();
     let what = format!(
         ", run {run_id} generation {} best {:.4} m",
-        record.generation, record.best
+        record.stats.generation, record.stats.best
     );
     Ok((creature, program, settings, what))
 }
