@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 use crate::bounds::LengthBounds;
 use crate::clones::ClonePolicy;
 use crate::crossover::CrossoverKind;
-use crate::error::GaConfigError;
-use crate::mutation::{MutationRates, check_rate};
+use crate::error::{GaConfigError, check_rate};
+use crate::mutation::MutationRates;
 use crate::scaling::{LinearScaling, NoScaling};
 use crate::selection::{RankSelection, RouletteWheelSelection, Selection, TournamentSelection};
 

@@ -96,6 +96,16 @@ pub enum GaConfigError {
     },
 }
 
+/// A probability must be a number in `0..=1`: the rule of every rate of
+/// the configuration (mutation rates, crossover, the conditional ratio).
+pub(crate) fn check_rate(field: &'static str, rate: f64) -> Result<(), GaConfigError> {
+    if (0.0..=1.0).contains(&rate) {
+        Ok(())
+    } else {
+        Err(GaConfigError::out_of_range(field, "in 0..=1", rate))
+    }
+}
+
 impl GaConfigError {
     pub(crate) fn out_of_range(
         field: &'static str,

@@ -2,8 +2,7 @@
 
 use sinew_rng::SinewRng;
 
-use crate::error::GaConfigError;
-use crate::mutation::check_rate;
+use crate::error::{GaConfigError, check_rate};
 
 /// A source of random genes, used for the initial population, the constructive
 /// and replacing mutators, and padding short children.

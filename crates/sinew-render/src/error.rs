@@ -2,7 +2,7 @@
 
 use thiserror::Error;
 
-use crate::options::{MAX_FPS, MAX_FRAMES, MAX_SECONDS, MAX_SIDE, MIN_SIDE};
+use crate::limits::{MAX_FPS, MAX_FRAMES, MAX_POSES, MAX_SECONDS, MAX_SIDE, MIN_SIDE};
 
 /// Everything that can go wrong making a picture.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -36,7 +36,9 @@ pub enum RenderError {
         seconds: f64,
     },
     /// The strobe pose count is out of range.
-    #[error("strobe pose count {poses} is out of range: it must be 1 to 100 (for example 10)")]
+    #[error(
+        "strobe pose count {poses} is out of range: it must be 1 to {MAX_POSES} (for example 10)"
+    )]
     InvalidPoses {
         /// Requested number of poses.
         poses: u32,

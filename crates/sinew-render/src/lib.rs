@@ -25,6 +25,7 @@ mod draw;
 mod error;
 mod font;
 mod gif;
+mod limits;
 mod options;
 mod palette;
 mod raster;
@@ -37,10 +38,11 @@ mod svg;
 pub use chart::{CHART_HEIGHT, CHART_WIDTH, ChartData, chart_png, chart_svg, chart_svg_sized};
 pub use error::RenderError;
 pub use gif::{render_gif, scene_gif};
-pub use options::{
+pub use limits::{
     DEFAULT_FPS, DEFAULT_HEIGHT, DEFAULT_POSES, DEFAULT_SECONDS, DEFAULT_WIDTH, MAX_FPS,
-    MAX_FRAMES, MAX_POSES, MAX_SECONDS, MAX_SIDE, MIN_SIDE, RenderOptions,
+    MAX_FRAMES, MAX_POSES, MAX_SECONDS, MAX_SIDE, MIN_SIDE,
 };
+pub use options::RenderOptions;
 pub use scene::{Pose, Scene, frame_count, steps_per_frame};
 pub use stats_chart::{
     Band, HistogramChart, Line, LineChart, PanelsChart, StatsChart, band_fill, stats_chart_png,

@@ -17,7 +17,8 @@
 use sinew_core::{Creature, MuscleState, Playback, Program, RunReport, Vec2, steps_for_seconds};
 
 use crate::error::RenderError;
-use crate::options::{MAX_FRAMES, check_fps, check_seconds};
+use crate::limits::MAX_FRAMES;
+use crate::options::{check_fps, check_seconds};
 
 /// The state of the creature at one sampled moment.
 #[derive(Clone, Debug, PartialEq)]

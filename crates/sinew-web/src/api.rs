@@ -13,6 +13,7 @@ use sinew_store::{GenerationRecord, RunDetail, RunId, RunSummary, Store};
 
 use crate::creature::CreatureJson;
 use crate::error::ApiError;
+use crate::path::parse_run_id;
 use crate::replay::{DEFAULT_FPS, Replay, replay};
 use crate::state::{AppState, StoreState, blocking};
 
@@ -44,12 +45,6 @@ pub(crate) fn query_error(e: &QueryRejection, example: &str) -> ApiError {
         "malformed query parameters: {}; for example `{example}`",
         e.body_text()
     ))
-}
-
-/// Parses a run id from a path segment; 400 if it is not a positive whole number.
-pub(crate) fn parse_run_id(text: &str) -> Result<RunId, ApiError> {
-    text.parse::<RunId>()
-        .map_err(|e| ApiError::bad_request(e.to_string()))
 }
 
 /// Which generation a path names.
@@ -412,7 +407,7 @@ async fn replay_gif(
         bytes,
     )
         .into_response();
-    crate::assets::no_store(&mut response);
+    crate::respond::no_store(&mut response);
     if let Ok(value) = HeaderValue::from_str(&format!("inline; filename=\"{name}\"")) {
         response
             .headers_mut()
@@ -508,7 +503,7 @@ async fn export(
         bytes,
     )
         .into_response();
-    crate::assets::no_store(&mut response);
+    crate::respond::no_store(&mut response);
     let name = file_stem(
         file.rsplit_once('.')
             .map_or(file.as_str(), |(stem, _)| stem),
@@ -624,7 +619,7 @@ fn file_stem(name: &str) -> String {
 /// A JSON response that is never cached (the store changes under it).
 pub(crate) fn json<T: Serialize>(value: &T) -> Response {
     let mut response = Json(value).into_response();
-    crate::assets::no_store(&mut response);
+    crate::respond::no_store(&mut response);
     response
 }
 

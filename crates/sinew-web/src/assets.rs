@@ -12,9 +12,10 @@ use axum::routing::get;
 use axum::{Json, Router};
 use serde::Serialize;
 
-use crate::api::parse_run_id;
 use crate::config::is_loopback_host_header;
 use crate::error::ApiError;
+use crate::path::parse_run_id;
+use crate::respond::no_store;
 use crate::state::AppState;
 
 /// One embedded file.
@@ -296,13 +297,6 @@ fn escape_html(text: &str) -> String {
         }
     }
     out
-}
-
-/// Marks a response as never to be cached.
-pub(crate) fn no_store(response: &mut Response) {
-    response
-        .headers_mut()
-        .insert(header::CACHE_CONTROL, HeaderValue::from_static("no-store"));
 }
 
 #[derive(Serialize)]

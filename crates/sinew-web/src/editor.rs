@@ -19,10 +19,11 @@ use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value as Json};
 use sinew_core::{Creature, CreatureError, Limit, Program, Scoring, TaskKind};
 
-use crate::api::{creature_of, json, parse_run_id};
+use crate::api::{creature_of, json};
 use crate::creature::CreatureJson;
 use crate::document::{self, PartMap, PartRef};
 use crate::error::ApiError;
+use crate::path::parse_run_id;
 use crate::replay::{DEFAULT_FPS, replay};
 use crate::state::{AppState, blocking};
 use crate::write::{JsonBody, require_edit};

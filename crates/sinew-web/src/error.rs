@@ -135,7 +135,7 @@ impl IntoResponse for ApiError {
             }),
         )
             .into_response();
-        crate::assets::no_store(&mut response);
+        crate::respond::no_store(&mut response);
         response
     }
 }

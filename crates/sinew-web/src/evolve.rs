@@ -16,10 +16,11 @@ use sinew_core::{Creature, Limit, TaskKind};
 use sinew_evolve::{ApplyError, EvolveSettings, Grounds, SettingsOptions, TerrainSpec};
 use sinew_store::RunStatus;
 
-use crate::api::{json, parse_run_id};
+use crate::api::json;
 use crate::editor::{EXAMPLES, check_file_name};
 use crate::error::ApiError;
 use crate::jobs::Work;
+use crate::path::parse_run_id;
 use crate::state::{AppState, blocking};
 use crate::write::{JsonBody, require_edit};
 

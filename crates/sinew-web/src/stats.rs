@@ -13,8 +13,9 @@ use sinew_evolve::{
     measure_generations, pick_generations, steps_per_replay, stored_creature, stored_task,
 };
 
-use crate::api::{json, parse_run_id, path_error, query_error};
+use crate::api::{json, path_error, query_error};
 use crate::error::ApiError;
+use crate::path::parse_run_id;
 use crate::state::{AppState, blocking};
 
 /// The statistics routes.

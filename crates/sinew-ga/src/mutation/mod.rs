@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use sinew_rng::SinewRng;
 
 use crate::bounds::LengthBounds;
-use crate::error::GaConfigError;
+use crate::error::{GaConfigError, check_rate};
 use crate::genome::Genome;
 use crate::sampler::GeneSampler;
 
@@ -149,15 +149,6 @@ impl MutationRates {
             }
         }
         applied
-    }
-}
-
-/// A probability must be a number in `0..=1`.
-pub(crate) fn check_rate(field: &'static str, rate: f64) -> Result<(), GaConfigError> {
-    if (0.0..=1.0).contains(&rate) {
-        Ok(())
-    } else {
-        Err(GaConfigError::out_of_range(field, "in 0..=1", rate))
     }
 }
 
