@@ -252,7 +252,7 @@ impl Store {
     }
 
     /// Records one generation of a run in a single transaction: its statistics and best program,
-    /// the run's new `generations_done`, `best_fitness` (from `record.stats.best`) and
+    /// the run's new `generations_done`, `best_fitness` (the highest `stats.best` recorded) and
     /// `updated_at`, and `checkpoint` in place of the run's previous checkpoint.
     ///
     /// Either all of it is committed or none of it. Recording a generation that is already
@@ -326,11 +326,11 @@ impl Store {
             &format!(
                 "UPDATE runs SET
                      generations_done = (SELECT count(*) FROM generations WHERE run_id = ?1),
-                     best_fitness = ?2,
+                     best_fitness = (SELECT max(best) FROM generations WHERE run_id = ?1),
                      updated_at = {NOW}
                  WHERE run_id = ?1"
             ),
-            params![run_id.0, record.stats.best],
+            params![run_id.0],
         )
         .map_err(&err)?;
         bump_change_counter(&tx).map_err(&err)?;

@@ -136,7 +136,8 @@ pub struct RunSummary {
     pub seed: u64,
     /// How many generations are recorded (0 before the first one is recorded).
     pub generations_done: u32,
-    /// The `best_fitness` of the latest recorded generation; `None` before the first one.
+    /// The highest best fitness of any recorded generation (with elitism,
+    /// the latest one's); `None` before the first one.
     pub best_fitness: Option<f64>,
     /// When the run was created: ISO-8601 UTC with milliseconds, e.g. `2025-01-31T12:00:00.000Z`
     /// (taken from SQLite's clock).

@@ -560,6 +560,26 @@ fn a_bad_distribution_is_refused_before_anything_is_written() -> TestResult {
 }
 
 #[test]
+fn a_runs_best_fitness_is_the_best_of_any_generation() -> TestResult {
+    let dir = TempDir::new()?;
+    let mut store = Store::open(db(&dir))?;
+    let run = store.create_run(&new_run("worm", 1))?;
+    // Without elitism a generation's best may fall below an earlier one's.
+    let mut falls = record(1);
+    falls.stats.best = record(0).stats.best - 5.0;
+    store.record_generation(run, &record(0), &checkpoint(0))?;
+    store.record_generation(run, &falls, &checkpoint(1))?;
+    let best = store.run(run)?.summary.best_fitness;
+    assert_eq!(best, Some(record(0).stats.best));
+    // A generation recorded again (a resume after a crash) drops the later ones.
+    let mut lower = record(0);
+    lower.stats.best = falls.stats.best - 1.0;
+    store.record_generation(run, &lower, &checkpoint(0))?;
+    assert_eq!(store.run(run)?.summary.best_fitness, Some(lower.stats.best));
+    Ok(())
+}
+
+#[test]
 fn the_unstable_count_is_one_count() -> TestResult {
     let dir = TempDir::new()?;
     let mut store = Store::open(db(&dir))?;
