@@ -205,3 +205,150 @@ pub fn random_program(
     let opcodes = (0..length).map(|_| sampler.sample(&mut rng)).collect();
     Ok(Program::new(opcodes, looped))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inchworm() -> Creature {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../examples/creatures/inchworm.toml"
+        );
+        crate::read::load_creature(std::path::Path::new(path))
+            .unwrap()
+            .0
+    }
+
+    fn scoring(max_tilt: Option<&str>, effort: Option<f64>) -> SettingsOptions {
+        SettingsOptions {
+            max_tilt: max_tilt.map(str::to_owned),
+            effort,
+            // Not a scoring option: play ignores it.
+            population: Some(1),
+            ..SettingsOptions::default()
+        }
+    }
+
+    #[test]
+    fn a_played_run_is_scored_as_its_task_with_the_scoring_options() {
+        let c = inchworm();
+        let p = random_program(&c, 40, 3, 1.0 / 3.0, true, Names::Flags).unwrap();
+        let plain = play(
+            &c,
+            &p,
+            2.0,
+            Some("walk"),
+            &scoring(None, None),
+            Names::Flags,
+        )
+        .unwrap();
+        let (task, settings) = plain.task.as_ref().expect("a task");
+        assert_eq!(task.name(), "walk");
+        assert_eq!(plain.fitness, Some(task.fitness(&plain.report)));
+        assert_eq!(settings.task, TaskKind::Walk);
+        // A scoring option changes the settings the task is built from.
+        let costly = play(
+            &c,
+            &p,
+            2.0,
+            Some("walk"),
+            &scoring(Some("off"), Some(5.0)),
+            Names::Flags,
+        )
+        .unwrap();
+        let costly_settings = &costly.task.as_ref().expect("a task").1;
+        assert_eq!(costly_settings.scoring().effort, 5.0);
+        assert_ne!(costly_settings.scoring(), settings.scoring());
+        assert_eq!(
+            costly.report.state_hash, plain.report.state_hash,
+            "same playback"
+        );
+        // Without a task: a report and nothing scored.
+        let bare = play(&c, &p, 2.0, None, &SettingsOptions::default(), Names::Flags).unwrap();
+        assert!(bare.task.is_none() && bare.fitness.is_none());
+        let json = serde_json::to_value(bare.json()).unwrap();
+        assert!(json.get("task").is_none() && json.get("fitness").is_none());
+        let json = serde_json::to_value(plain.json()).unwrap();
+        assert_eq!(json["task"], "walk");
+        assert_eq!(json["steps"], plain.report.steps);
+    }
+
+    #[test]
+    fn scoring_options_need_a_task_and_are_named_as_given() {
+        for (names, flag, example) in [
+            (Names::Flags, "--max-tilt", "--task walk --max-tilt 60"),
+            (Names::Keywords, "max_tilt", "task=\"walk\" max_tilt=60"),
+        ] {
+            let err = scored_task(None, &scoring(Some("30"), None), 2.0, names).unwrap_err();
+            let text = err.to_string();
+            assert!(text.contains(flag) && text.contains(example), "{text}");
+            // A non-scoring option alone is no reason to refuse.
+            let fine = scored_task(None, &scoring(None, None), 2.0, names).unwrap();
+            assert!(fine.is_none());
+        }
+        let err =
+            scored_task(Some("fly"), &SettingsOptions::default(), 2.0, Names::Flags).unwrap_err();
+        assert!(err.to_string().contains("fly"), "{err}");
+        let err = scored_task(
+            Some("walk"),
+            &scoring(Some("sideways"), None),
+            2.0,
+            Names::Keywords,
+        )
+        .unwrap_err();
+        assert!(err.to_string().starts_with("max_tilt"), "{err}");
+    }
+
+    #[test]
+    fn random_programs_are_seeded_and_bounded() {
+        let c = inchworm();
+        let a = random_program(&c, 50, 9, 0.3, true, Names::Flags).unwrap();
+        assert_eq!(
+            a,
+            random_program(&c, 50, 9, 0.3, true, Names::Flags).unwrap()
+        );
+        assert_ne!(
+            a,
+            random_program(&c, 50, 10, 0.3, true, Names::Flags).unwrap()
+        );
+        assert_eq!((a.opcodes.len(), a.looped), (50, true));
+        assert!(
+            !random_program(&c, 5, 9, 0.3, false, Names::Flags)
+                .unwrap()
+                .looped
+        );
+        let longest = random_program(&c, MAX_RANDOM_LENGTH, 1, 0.3, true, Names::Flags).unwrap();
+        assert_eq!(longest.opcodes.len(), MAX_RANDOM_LENGTH);
+        let err =
+            random_program(&c, MAX_RANDOM_LENGTH + 1, 1, 0.3, true, Names::Keywords).unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("length must be at most 1000000"),
+            "{err}"
+        );
+        let err = random_program(&c, 5, 1, 1.5, true, Names::Flags).unwrap_err();
+        assert!(err.to_string().starts_with("--nothing-ratio"), "{err}");
+        assert!(err.to_string().contains("--nothing-ratio 0.3333"), "{err}");
+    }
+
+    #[test]
+    fn a_played_run_says_what_it_holds() {
+        let c = inchworm();
+        let p = Program::new(vec![0, 1], true);
+        let played = play(
+            &c,
+            &p,
+            0.5,
+            Some("jump"),
+            &SettingsOptions::default(),
+            Names::Flags,
+        )
+        .unwrap();
+        let shown = format!("{played:?}");
+        assert!(
+            shown.contains("jump") && shown.contains("fitness"),
+            "{shown}"
+        );
+    }
+}

@@ -395,6 +395,56 @@ mod tests {
     }
 
     #[test]
+    fn programs_that_play_as_nothing_are_warned_of() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../examples/creatures/inchworm.toml"
+        );
+        let (c, _) = load_creature(Path::new(path)).unwrap();
+        let n = c.opcode_count();
+        assert_eq!(
+            program_warning("p.json", &Program::new(vec![0, 1, n], true), &c),
+            None
+        );
+        let empty = program_warning("p.json", &Program::new(Vec::new(), true), &c).unwrap();
+        assert!(
+            empty.starts_with("p.json: the program has no op-codes"),
+            "{empty}"
+        );
+        let far = Program::new(vec![0, 100 * n, 1, 200 * n], true);
+        let warned = program_warning("p.json", &far, &c).unwrap();
+        assert!(
+            warned.starts_with("p.json: 2 of its 4 op-codes (the first:"),
+            "{warned}"
+        );
+        assert!(
+            warned.contains(&format!("{} at position 1", 100 * n)),
+            "{warned}"
+        );
+    }
+
+    #[test]
+    fn unreadable_files_say_what_to_check() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = read_bytes(&dir.path().join("nope.toml"), "creature").unwrap_err();
+        let p = &missing.problems[0];
+        assert!(
+            p.message.starts_with("could not read creature file"),
+            "{}",
+            p.message
+        );
+        assert_eq!(
+            p.help.as_deref(),
+            Some("check the path; example creatures are in examples/")
+        );
+        let folder = read_bytes(dir.path(), "program").unwrap_err();
+        assert_eq!(
+            folder.problems[0].help.as_deref(),
+            Some("give the path of a program file, not a folder")
+        );
+    }
+
+    #[test]
     fn outputs_are_checked_without_a_trace() {
         let dir = tempfile::tempdir().unwrap();
         let fresh = dir.path().join("best.json");
