@@ -361,6 +361,52 @@ mod tests {
     }
 
     #[test]
+    fn the_quoted_place_is_the_byte_of_the_line_and_column() {
+        let text = "ab\ncdé\nfg";
+        assert_eq!(offset_of(text, 1, 1), Some(0));
+        assert_eq!(offset_of(text, 1, 2), Some(1));
+        assert_eq!(offset_of(text, 2, 1), Some(3));
+        assert_eq!(offset_of(text, 3, 2), Some(9));
+        // Inside a two-byte character: back to its start.
+        assert_eq!(offset_of(text, 2, 4), Some(5));
+        assert_eq!(offset_of(text, 9, 1), None);
+        assert_eq!(offset_of(text, 3, 99), Some(text.len()));
+        let err = program_from_bytes("p.json", b"{\"opcodes\": [1,\n x]}".to_vec()).unwrap_err();
+        let quote = err.problems[0].quote.clone().expect("a quote");
+        assert_eq!(&quote.text[quote.offset..=quote.offset], "x");
+    }
+
+    #[test]
+    fn flat_is_the_flat_floor_and_a_missing_terrain_says_so() {
+        let flat = load_terrain("flat").unwrap();
+        assert_eq!(flat, TerrainSpec::flat());
+        let err = load_terrain("no/such/ground.toml").unwrap_err();
+        assert!(
+            err.to_string().contains("could not read terrain file"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_problem_with_a_label_quotes_it() {
+        let text = b"[[particle]]\nname = \"a\"\nx = 0\ny = 0\n[[bone]]\na = \"a\"\nb = \"zz\"\n";
+        let err = creature_from_bytes("c.toml", text).unwrap_err();
+        let labelled = err
+            .problems
+            .iter()
+            .filter_map(|p| p.quote.as_ref())
+            .find(|q| q.label.is_some());
+        let quote = labelled.expect("a labelled quote");
+        assert!(quote.label.as_deref().is_some_and(|l| !l.is_empty()));
+        assert!(
+            err.problems
+                .iter()
+                .filter_map(|p| p.quote.as_ref())
+                .all(|q| q.label.as_deref() != Some(""))
+        );
+    }
+
+    #[test]
     fn binary_files_are_not_quoted() {
         let err = creature_from_bytes("bin.toml", &[0xff, 0xfe, 0x00]).unwrap_err();
         assert!(err.problems.iter().all(|p| p.quote.is_none()));
