@@ -275,6 +275,33 @@ mod tests {
     }
 
     #[test]
+    fn every_scoring_option_reaches_the_task() {
+        let all = SettingsOptions {
+            max_tilt: Some("off".to_owned()),
+            max_froude: Some("off".to_owned()),
+            count_flight: Some(true),
+            effort: Some(0.5),
+            target_speed: Some(0.25),
+            steady: Some("off".to_owned()),
+            ..SettingsOptions::default()
+        };
+        let (_, settings) = scored_task(Some("walk"), &all, 2.0, Names::Flags)
+            .unwrap()
+            .expect("a task");
+        let s = settings.scoring();
+        assert_eq!(s.max_tilt, sinew_core::Limit::Off);
+        assert_eq!(s.max_froude, sinew_core::Limit::Off);
+        assert!(s.count_flight);
+        assert_eq!((s.effort, s.target_speed), (0.5, Some(0.25)));
+        assert_eq!(settings.steady, Some(false));
+        let (_, plain) = scored_task(Some("walk"), &SettingsOptions::default(), 2.0, Names::Flags)
+            .unwrap()
+            .expect("a task");
+        assert_ne!(plain.scoring().max_tilt, sinew_core::Limit::Off);
+        assert_ne!(plain.steady, Some(false));
+    }
+
+    #[test]
     fn scoring_options_need_a_task_and_are_named_as_given() {
         for (names, flag, example) in [
             (Names::Flags, "--max-tilt", "--task walk --max-tilt 60"),
