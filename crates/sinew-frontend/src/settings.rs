@@ -161,6 +161,30 @@ mod tests {
     }
 
     #[test]
+    fn terrains_given_replace_the_ground_and_none_given_keep_it() {
+        let on_flat = SettingsInput {
+            terrains: vec!["flat".to_owned(), "flat".to_owned()],
+            ..SettingsInput::default()
+        }
+        .resolve(Names::Flags)
+        .unwrap();
+        assert_eq!(on_flat.terrains.len(), 2);
+        assert_eq!(on_flat.terrains[0], sinew_evolve::TerrainSpec::flat());
+        let own = SettingsInput::default().resolve(Names::Flags).unwrap();
+        assert!(own.terrains.is_empty(), "the creature's own ground");
+        let err = SettingsInput {
+            terrains: vec!["no/such.toml".to_owned()],
+            ..SettingsInput::default()
+        }
+        .resolve(Names::Flags)
+        .unwrap_err();
+        assert!(
+            err.to_string().contains("could not read terrain file"),
+            "{err}"
+        );
+    }
+
+    #[test]
     fn a_config_file_is_under_the_options_and_its_problems_have_a_place() {
         let dir = tempfile::tempdir().unwrap();
         let config = dir.path().join("run.toml");
