@@ -247,6 +247,30 @@ fn the_best_program_plays_back_to_the_reported_fitness_and_exports() {
     ));
     assert_eq!(show["settings"]["ga"]["population_size"], 16);
     assert_eq!(show["history"].as_array().map(Vec::len), Some(60));
+    // One statistics type: `runs show` gives each generation's statistics
+    // flat, as `evolve --json` does, beside its program and distribution.
+    let stored = &show["history"][59];
+    let shown = &result["history"][59];
+    for key in [
+        "generation",
+        "best",
+        "mean",
+        "median",
+        "worst",
+        "std_dev",
+        "diversity",
+    ] {
+        assert_eq!(stored[key], shown[key], "{key}");
+    }
+    assert_eq!(stored["non_finite"], shown["non_finite"]);
+    assert!(stored["best_program_json"].is_string() && stored["distribution"].is_object());
+    assert_eq!(
+        row["best_fitness"].as_f64(),
+        result["history"]
+            .as_array()
+            .and_then(|h| h.iter().filter_map(|g| g["best"].as_f64()).reduce(f64::max)),
+        "a run's best fitness is the best of any generation"
+    );
 
     let exported = dir.path().join("exported.json");
     run_ok(

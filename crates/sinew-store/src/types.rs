@@ -168,12 +168,16 @@ pub struct RunDetail {
 /// [`Store::record_generation`](crate::Store::record_generation) (SQLite cannot store NaN, and
 /// infinities have no CSV or JSON form). Finite values, including `-0.0`,
 /// read back bit for bit, those of the [`Distribution`] included.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+///
+/// Its JSON form (`sinew runs show --json`) is flat: the statistics' fields,
+/// then `best_program_json` and `distribution`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct GenerationRecord {
     /// The generation's statistics, as the GA computed them ([`GenerationStats`]).
     /// `stats.best` becomes the run's `best_fitness`; `stats.non_finite` is kept
     /// as the [`Distribution`]'s `unstable` count (0 for a generation recorded
     /// without one).
+    #[serde(flatten)]
     pub stats: GenerationStats,
     /// The best program of this generation, as a JSON document (opaque to the store).
     pub best_program_json: String,
