@@ -21,7 +21,9 @@ from typing import NamedTuple
 import numpy as np
 
 from sinew._sinew import (
+    SCORING_SETTINGS,
     SETTINGS,
+    TASK_SETTINGS,
     Creature,
     CreatureError,
     Evolution,
@@ -39,7 +41,9 @@ from sinew._sinew import (
 from sinew._sinew import trace as _trace
 
 __all__ = [
+    "SCORING_SETTINGS",
     "SETTINGS",
+    "TASK_SETTINGS",
     "Creature",
     "CreatureError",
     "Evolution",

@@ -14,10 +14,12 @@ __all__ = [
     "EvolutionError",
     "Program",
     "ProgramError",
+    "SCORING_SETTINGS",
     "SETTINGS",
     "Simulator",
     "SinewError",
     "StoreError",
+    "TASK_SETTINGS",
     "TaskEvaluator",
     "__version__",
     "evaluate",
@@ -26,6 +28,8 @@ __all__ = [
 ]
 __version__: str
 SETTINGS: list[str]
+TASK_SETTINGS: list[str]
+SCORING_SETTINGS: list[str]
 
 # Type aliases of the stub only (stubtest's allowlist names them).
 Task: TypeAlias = Literal["walk", "jump", "climb"]
@@ -105,8 +109,6 @@ def run(
     effort: float | None = None,
     target_speed: float | None = None,
     steady: bool | None = None,
-    terrains: Sequence[str | PathLike[str]] | None = None,
-    terrain_score: str | None = None,
 ) -> dict[str, Any]: ...
 def trace(
     creature: Creature, program: Program, seconds: float = 5.0, every: int = 1
@@ -126,7 +128,7 @@ def evaluate(
     target_speed: float | None = None,
     steady: bool | None = None,
     terrains: Sequence[str | PathLike[str]] | None = None,
-    terrain_score: str | None = None,
+    terrain_score: Literal["mean", "min"] | None = None,
     contraction_time: float | None = None,
     force_caps: Literal["creature", "off"] | None = None,
     config: str | PathLike[str] | None = None,
@@ -148,7 +150,7 @@ class TaskEvaluator:
         target_speed: float | None = None,
         steady: bool | None = None,
         terrains: Sequence[str | PathLike[str]] | None = None,
-        terrain_score: str | None = None,
+        terrain_score: Literal["mean", "min"] | None = None,
         contraction_time: float | None = None,
         force_caps: Literal["creature", "off"] | None = None,
         config: str | PathLike[str] | None = None,
@@ -181,7 +183,7 @@ class Evolution:
         target_speed: float | None = None,
         steady: bool | None = None,
         terrains: Sequence[str | PathLike[str]] | None = None,
-        terrain_score: str | None = None,
+        terrain_score: Literal["mean", "min"] | None = None,
         seed: int | None = None,
         threads: int | None = None,
         crossover: float | None = None,

@@ -48,6 +48,11 @@ test("evolving from the browser: start, watch, stop, resume, replay", { timeout:
       const defaults = await (await page.request.get(`${base}/api/evolve/defaults?task=walk`)).json();
       assert.equal(await page.locator('#fields input[name="population"]').getAttribute("placeholder"), String(defaults.population));
       assert.equal(await page.locator('#fields select[name="selection"] option[value=""]').innerText(), `default (${defaults.selection})`);
+      // One field per option of the server's list (the task has its own menu).
+      for (const { name } of defaults.options) {
+        assert.equal(await page.locator(name === "task" ? "#task" : `#fields [name="${name}"]`).count(), 1, name);
+      }
+      assert.equal(await page.locator("#fields [name]").count(), defaults.options.length - 1);
       // A bad value is refused by the server, in its words, and nothing starts.
       await page.fill('#fields input[name="generations"]', "0");
       await page.click("#start");

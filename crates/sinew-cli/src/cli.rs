@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use sinew_evolve::SettingsOptions;
 
 /// sinew animates any creature by evolution: a body of particles, bones,
@@ -27,6 +27,41 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+}
+
+impl Cli {
+    /// The command line: clap's, with what its derive cannot say from the
+    /// one list of options ([`SettingsOptions::LIST`]): `evolve --resume`
+    /// conflicts with the creature, the config, the terrains and every
+    /// option but those it takes ([`sinew_evolve::OptionSpec::resume_takes`]).
+    #[must_use]
+    pub fn command_line() -> clap::Command {
+        let conflicts: Vec<&'static str> = ["creature", "config", "terrain"]
+            .into_iter()
+            .chain(
+                SettingsOptions::LIST
+                    .iter()
+                    .filter(|o| !o.resume_takes())
+                    .map(|o| o.name),
+            )
+            .collect();
+        <Self as CommandFactory>::command().mut_subcommand("evolve", |evolve| {
+            evolve.mut_arg("resume", |resume| resume.conflicts_with_all(conflicts))
+        })
+    }
+
+    /// Parses `argv` (program name first) with [`Cli::command_line`].
+    ///
+    /// # Errors
+    /// clap's error for a usage error, `--help` or `--version`.
+    pub fn parse_argv<I, T>(argv: I) -> Result<Self, clap::Error>
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<std::ffi::OsString> + Clone,
+    {
+        let mut matches = Self::command_line().try_get_matches_from(argv)?;
+        Self::from_arg_matches_mut(&mut matches)
+    }
 }
 
 /// The subcommands.
@@ -319,12 +354,10 @@ pub struct EvolveArgs {
     /// Continue a stored run from its last checkpoint, with its stored
     /// settings. With --generations N, extend it (finished or not) to N
     /// generations in all, exactly as if it had been started with N.
-    #[arg(long, value_name = "RUN_ID", help_heading = OUTPUT, conflicts_with_all = [
-        "creature", "task", "population", "target_fitness", "seconds", "seed",
-        "crossover", "clones", "mutation", "selection", "elitism", "config", "max_tilt", "max_froude",
-        "count_flight", "effort", "target_speed", "steady", "preset", "contraction_time", "force_caps",
-        "islands", "crossover_kind",
-    ])]
+    ///
+    /// Every other option of the run is refused beside it (they would make
+    /// another run): see [`Cli::command_line`].
+    #[arg(long, value_name = "RUN_ID", help_heading = OUTPUT)]
     pub resume: Option<String>,
     /// The run store (SQLite), created if missing.
     #[arg(long, default_value = "sinew.db", value_name = "PATH", help_heading = OUTPUT)]
@@ -785,4 +818,55 @@ pub struct RenderArgs {
     /// Poses drawn in a PNG or SVG strobe, 1 to 100.
     #[arg(long, default_value_t = 10)]
     pub poses: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_option_is_a_flag_of_evolve() {
+        let cli = Cli::command_line();
+        let evolve = cli.find_subcommand("evolve").expect("evolve");
+        for o in SettingsOptions::LIST {
+            let arg = evolve
+                .get_arguments()
+                .find(|a| a.get_id() == o.name)
+                .unwrap_or_else(|| panic!("`sinew evolve` has no {}", o.flag()));
+            assert_eq!(arg.get_long(), Some(&o.flag()[2..]), "{}", o.name);
+            for alias in o.aliases {
+                assert!(
+                    arg.get_all_aliases().is_some_and(|a| a.contains(alias)),
+                    "{} lacks its alias --{alias}",
+                    o.flag()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn resume_refuses_what_would_make_another_run() {
+        let parse = |extra: &[&str]| {
+            let mut argv = vec!["sinew", "evolve", "--resume", "3"];
+            argv.extend_from_slice(extra);
+            Cli::parse_argv(argv)
+        };
+        assert!(parse(&[]).is_ok());
+        assert!(parse(&["--generations", "80", "--threads", "2"]).is_ok());
+        for refused in [
+            &["--seed", "2"][..],
+            &["--terrain", "flat"],
+            &["--terrain-score", "min"],
+            &["--count-flight"],
+            &["--config", "x.toml"],
+            &["c.toml"],
+        ] {
+            let err = parse(refused).expect_err(refused[0]);
+            assert_eq!(
+                err.kind(),
+                clap::error::ErrorKind::ArgumentConflict,
+                "{refused:?}"
+            );
+        }
+    }
 }

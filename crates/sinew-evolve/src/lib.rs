@@ -24,6 +24,7 @@ mod bench;
 mod error;
 mod evaluate;
 mod grounds;
+mod option_list;
 mod options;
 mod run;
 mod settings;
@@ -33,6 +34,7 @@ pub use bench::{BENCH_SECONDS, BenchReport, bench};
 pub use error::EvolveError;
 pub use evaluate::{evaluate_population, thread_pool};
 pub use grounds::Grounds;
+pub use option_list::{OptionScope, OptionSpec, OptionValue};
 pub use options::{ApplyError, OptionError, SettingsOptions};
 pub use run::{
     Driver, GenerationReport, LocalEvaluator, Observer, Outcome, PopulationEvaluator, Told,

@@ -424,7 +424,11 @@ impl SettingsOptions {
         }
         if let Some(kind) = &self.crossover_kind {
             s.ga.crossover_kind = Some(kind.parse().map_err(|e: String| {
-                OptionError::new("crossover_kind", e, "one-point (the default) or aligned")
+                OptionError::new(
+                    "crossover_kind",
+                    e,
+                    "aligned (the default) or one-point (the paper's)",
+                )
             })?);
         }
         if let Some(rule) = &self.terrain_score {

@@ -180,6 +180,17 @@ pub enum ForceCaps {
     Off,
 }
 
+impl ForceCaps {
+    /// The option's word: `creature` or `off`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Creature => "creature",
+            Self::Off => "off",
+        }
+    }
+}
+
 impl core::str::FromStr for ForceCaps {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {

@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 use sinew_core::{Creature, Playback, Program, RunReport, Task, TaskKind, steps_for_seconds};
-use sinew_evolve::{EvolveSettings, SettingsOptions};
+use sinew_evolve::{EvolveSettings, OptionScope, SettingsOptions};
 use sinew_ga::{GeneSampler, OpcodeSampler};
 use sinew_rng::SinewRng;
 
@@ -137,15 +137,12 @@ pub fn scored_task(
             )))
         }
         None if scoring.sets_scoring() => {
-            let listed = [
-                "max_tilt",
-                "max_froude",
-                "count_flight",
-                "effort",
-                "target_speed",
-            ]
-            .map(|o| names.option(o))
-            .join(", ");
+            let listed = SettingsOptions::LIST
+                .iter()
+                .filter(|o| o.scope == OptionScope::Scoring)
+                .map(|o| names.option(o.name))
+                .collect::<Vec<_>>()
+                .join(", ");
             Err(Problems::input(
                 format!(
                     "the scoring {} ({listed}) score a run as a task does, so they need {}",

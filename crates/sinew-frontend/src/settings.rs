@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use sinew_evolve::{ApplyError, EvolveSettings, SettingsError, SettingsOptions};
+use sinew_evolve::{ApplyError, EvolveSettings, OptionScope, SettingsError, SettingsOptions};
 
 use crate::problem::{Names, Problems};
 use crate::read::{load_terrain, read_bytes};
@@ -25,6 +25,21 @@ pub struct SettingsInput {
 }
 
 impl SettingsInput {
+    /// The names of everything a call that takes options of `scope` takes:
+    /// those options ([`SettingsOptions::LIST`]), then, from
+    /// [`OptionScope::Task`] up, `terrains` and `config`, which this input
+    /// reads itself. Python's keyword lists are these.
+    #[must_use]
+    pub fn names(scope: OptionScope) -> Vec<&'static str> {
+        let own = ["terrains", "config"];
+        SettingsOptions::LIST
+            .iter()
+            .filter(|o| o.within(scope))
+            .map(|o| o.name)
+            .chain(own.into_iter().filter(|_| scope != OptionScope::Scoring))
+            .collect()
+    }
+
     /// The settings: the config file, the terrains, then each option on top, validated.
     ///
     /// # Errors
@@ -120,6 +135,19 @@ mod tests {
             options,
             ..SettingsInput::default()
         }
+    }
+
+    #[test]
+    fn the_names_of_each_scope() {
+        let scoring = SettingsInput::names(OptionScope::Scoring);
+        assert!(scoring.contains(&"max_tilt") && !scoring.contains(&"terrains"));
+        let task = SettingsInput::names(OptionScope::Task);
+        assert!(task.contains(&"terrains") && task.contains(&"config"));
+        assert!(task.contains(&"max_tilt") && !task.contains(&"seed"));
+        let all = SettingsInput::names(OptionScope::Machine);
+        assert_eq!(all.len(), SettingsOptions::LIST.len() + 2);
+        assert!(all.contains(&"threads"));
+        assert!(!SettingsInput::names(OptionScope::Search).contains(&"threads"));
     }
 
     #[test]

@@ -15,7 +15,7 @@ use crate::creature::PyCreature;
 use crate::errors::{evolve_error, store_error};
 use crate::play::{PyTaskEvaluator, json_to_py};
 use crate::program::PyProgram;
-use crate::settings::{SETTING_NAMES, evolve_settings, settings_args};
+use crate::settings::{evolve_settings, settings_args};
 
 /// An evolution run, one generation at a time: `ask()` gives the programs
 /// of the current generation, `tell(fitness)` takes one fitness per program
@@ -78,7 +78,7 @@ impl PyEvolution {
         store: Option<PathBuf>,
         settings: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let args = settings_args(settings, &SETTING_NAMES, "Evolution")?;
+        let args = settings_args(settings, sinew_evolve::OptionScope::Machine, "Evolution")?;
         let settings = evolve_settings(&args)?;
         let text = creature.text.clone();
         let path = store.clone();

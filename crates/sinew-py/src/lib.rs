@@ -18,6 +18,8 @@ mod settings;
 mod simulator;
 
 use pyo3::prelude::*;
+use sinew_evolve::OptionScope;
+use sinew_frontend::SettingsInput;
 
 /// The compiled module; `python/sinew/__init__.py` re-exports it.
 #[pymodule]
@@ -32,6 +34,11 @@ fn _sinew(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(play::trace, m)?)?;
     m.add_function(wrap_pyfunction!(play::evaluate, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("SETTINGS", settings::SETTING_NAMES.to_vec())?;
+    m.add("SETTINGS", SettingsInput::names(OptionScope::Machine))?;
+    m.add("TASK_SETTINGS", SettingsInput::names(OptionScope::Task))?;
+    m.add(
+        "SCORING_SETTINGS",
+        SettingsInput::names(OptionScope::Scoring),
+    )?;
     Ok(())
 }

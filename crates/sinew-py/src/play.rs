@@ -15,7 +15,7 @@ use sinew_frontend::Names;
 use crate::creature::PyCreature;
 use crate::errors::{About, evolve_error, problems_error};
 use crate::program::PyProgram;
-use crate::settings::{TASK_NAMES, evolve_settings, settings_args};
+use crate::settings::{evolve_settings, settings_args};
 
 /// Converts the JSON the command line prints into Python objects (dicts,
 /// lists, floats), exactly: serde_json writes the shortest text that reads
@@ -42,17 +42,7 @@ pub fn run<'py>(
     task: Option<String>,
     scoring: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let args = settings_args(
-        scoring,
-        &[
-            "max_tilt",
-            "max_froude",
-            "count_flight",
-            "effort",
-            "target_speed",
-        ],
-        "run",
-    )?;
+    let args = settings_args(scoring, sinew_evolve::OptionScope::Scoring, "run")?;
     let c = Arc::clone(&creature.creature);
     let p = program.program.clone();
     let scoring = args.options;
@@ -219,7 +209,7 @@ impl PyTaskEvaluator {
     #[new]
     #[pyo3(signature = (creature, **settings))]
     fn new(creature: &PyCreature, settings: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let args = settings_args(settings, &TASK_NAMES, "TaskEvaluator")?;
+        let args = settings_args(settings, sinew_evolve::OptionScope::Task, "TaskEvaluator")?;
         let settings = evolve_settings(&args)?;
         Self::from_parts(
             &creature.creature,
@@ -291,7 +281,7 @@ pub fn evaluate<'py>(
     threads: usize,
     settings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let args = settings_args(settings, &TASK_NAMES, "evaluate")?;
+    let args = settings_args(settings, sinew_evolve::OptionScope::Task, "evaluate")?;
     let settings = evolve_settings(&args)?;
     let evaluator =
         PyTaskEvaluator::from_parts(&creature.creature, creature.text.clone(), settings)?;

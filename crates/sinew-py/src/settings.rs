@@ -6,61 +6,13 @@
 
 use std::path::PathBuf;
 
-use pyo3::exceptions::PyTypeError;
+use pyo3::exceptions::{PyRuntimeError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use sinew_evolve::EvolveSettings;
+use sinew_evolve::{EvolveSettings, OptionScope, SettingsOptions};
 use sinew_frontend::{Names, SettingsInput};
 
 use crate::errors::{About, problems_error};
-
-/// Every keyword, in `sinew evolve --help` order.
-pub const SETTING_NAMES: [&str; 26] = [
-    "preset",
-    "task",
-    "population",
-    "generations",
-    "target_fitness",
-    "seconds",
-    "max_tilt",
-    "max_froude",
-    "count_flight",
-    "effort",
-    "target_speed",
-    "steady",
-    "seed",
-    "threads",
-    "crossover",
-    "clones",
-    "mutation",
-    "selection",
-    "elitism",
-    "islands",
-    "crossover_kind",
-    "terrains",
-    "terrain_score",
-    "contraction_time",
-    "force_caps",
-    "config",
-];
-
-/// The keywords that describe the task alone (what `evaluate` takes).
-pub const TASK_NAMES: [&str; 14] = [
-    "preset",
-    "task",
-    "seconds",
-    "max_tilt",
-    "max_froude",
-    "count_flight",
-    "effort",
-    "target_speed",
-    "steady",
-    "terrains",
-    "terrain_score",
-    "contraction_time",
-    "force_caps",
-    "config",
-];
 
 fn opt<'py, T: FromPyObjectOwned<'py>>(
     value: Option<Bound<'py, PyAny>>,
@@ -100,27 +52,25 @@ fn limit(value: Option<Bound<'_, PyAny>>, name: &str) -> PyResult<Option<String>
     }
 }
 
-/// Reads the keywords `allowed` from `kwargs` into the front end's settings input.
+/// Reads the keywords of `scope` ([`SettingsInput::names`]) from `kwargs`
+/// into the front end's settings input.
 ///
 /// # Errors
 /// `TypeError` for an unknown keyword (with the list of known ones) or a value of the wrong type.
 pub fn settings_args(
     kwargs: Option<&Bound<'_, PyDict>>,
-    allowed: &[&str],
+    scope: OptionScope,
     function: &str,
 ) -> PyResult<SettingsInput> {
+    let allowed = SettingsInput::names(scope);
     let mut input = SettingsInput::default();
     let Some(kwargs) = kwargs else {
         return Ok(input);
     };
     for (key, value) in kwargs.iter() {
         let key: String = key.extract()?;
-        // `target` is the older name of `target_fitness`.
-        let key = if key == "target" {
-            "target_fitness".to_owned()
-        } else {
-            key
-        };
+        // An older name (`target`) reads as the option's own.
+        let key = SettingsOptions::spec(&key).map_or(key, |o| o.name.to_owned());
         if !allowed.contains(&key.as_str()) {
             return Err(PyTypeError::new_err(format!(
                 "{function}() got an unexpected keyword argument '{key}'; it takes {}",
@@ -186,7 +136,11 @@ pub fn settings_args(
                 input.options.force_caps = opt(v, "force_caps", "\"creature\" or \"off\"")?
             }
             "config" => input.config = opt::<PathBuf>(v, "config", "a path to a TOML file")?,
-            _ => unreachable!("checked against the allowed names"),
+            other => {
+                return Err(PyRuntimeError::new_err(format!(
+                    "sinew bug: the keyword {other} is listed but not read; please report it"
+                )));
+            }
         }
     }
     Ok(input)

@@ -1,35 +1,20 @@
 // The evolve page: a form for a new run (the options of `sinew evolve`, defaults shown) and
 // this server's queue of runs, with live progress, stop and resume.
 //
-// Ids for tests: #evolve-form, #creature, #task, inputs named as the options (population,
-// generations, seconds, seed, ...), #start, #form-error, #jobs (rows [data-job=ID] with
+// Ids for tests: #evolve-form, #creature, #task, inputs and menus named as the options
+// (population, generations, seconds, seed, selection, ...), #start, #form-error, #jobs (rows [data-job=ID] with
 // .job-state, .job-run a, button.stop / button.resume).
 
 import { api, postJson, el, fill, num, banner, poll } from "./common.js";
 
-/** The option fields: name, label, unit and help. Their defaults come from the server. */
-const FIELDS = [
-  ["population", "Population", "programs", "programs per generation (>= 2)"],
-  ["generations", "Generations", "", "counting the random first one (>= 1)"],
-  ["seconds", "Seconds", "s", "simulated time of one evaluation"],
-  ["seed", "Seed", "", "the same seed gives the same run"],
-  ["max_tilt", "Upright gate", "° or off", "the run ends when the body tilts past this"],
-  ["max_froude", "Froude limit", "or off", "walk: no distance earned faster than this"],
-  ["effort", "Effort weight", "", "fitness lost per metre of muscle work per body weight"],
-  ["target_speed", "Speed target", "m/s", "progress beyond it earns nothing (blank: none)"],
-  ["target_fitness", "Target fitness", "", "stop early once the best fitness reaches this (blank: none)"],
-  ["crossover", "Crossover", "0..1", "crossover probability per pair"],
-  ["mutation", "Mutation", "0..1", "probability of each of the four mutators per child (sets all four)"],
-  ["elitism", "Elitism", "programs", "best programs copied unchanged"],
-];
-/** The option menus: name, label, choices, help. */
-const MENUS = [
-  ["preset", "Preset", ["default", "paper"], "paper: the paper's model (docs/paper.md), under every field set here"],
-  ["selection", "Selection", ["tournament", "roulette", "rank"], "how parents are chosen"],
-  ["terrain_score", "Several terrains", ["mean", "min"], "a program's fitness: the mean over the terrains, or its worst"],
-];
-const NUMERIC = new Set(["population", "generations", "seconds", "seed", "effort", "target_speed", "target_fitness", "crossover", "mutation", "elitism"]);
-const INTEGER = new Set(["population", "generations", "seed", "elitism"]);
+/**
+ * The options the form asks for: the server's one list of options (`SettingsOptions::LIST`, sent
+ * with the defaults), but the task, which has its own menu above. Each is `{name, label, unit,
+ * summary, value: {type: "integer" | "number" | "limit" | "switch" | "choice", choices}}`.
+ */
+let specs = [];
+const inputOf = (name) => document.querySelector(`#fields [name="${name}"]`);
+const numeric = (spec) => spec.value.type === "integer" || spec.value.type === "number";
 
 const params = new URLSearchParams(location.search);
 let server = { allow_edit: false };
@@ -38,22 +23,27 @@ let defaults = null;
 async function loadDefaults() {
   const task = document.getElementById("task").value;
   defaults = await api(`/api/evolve/defaults?task=${encodeURIComponent(task)}`);
-  for (const [name] of FIELDS) {
-    const input = document.querySelector(`#fields input[name="${name}"]`);
-    const value = name === "mutation" ? "0.05 to 0.1" : defaults[name];
-    input.placeholder = value === null || value === undefined ? "none" : String(value);
+  for (const spec of specs) {
+    const value = defaults[spec.name];
+    const shown = value === null || value === undefined ? "none" : String(value);
+    const input = inputOf(spec.name);
+    if (spec.value.type === "choice") {
+      input.querySelector('option[value=""]').textContent = `default (${shown})`;
+    } else if (spec.value.type === "switch") {
+      // A switch the task has no default for is not the task's (count flight on a jump).
+      input.disabled = value === null;
+      if (input.disabled) input.checked = false;
+    } else if (spec.name === "mutation" && value === null) {
+      input.placeholder = defaults.mutation_range.join(" to ");
+    } else {
+      input.placeholder = shown;
+    }
   }
-  for (const [name] of MENUS) {
-    const first = document.querySelector(`#fields select[name="${name}"] option[value=""]`);
-    first.textContent = `default (${defaults[name]})`;
-  }
-  const flight = document.querySelector('#fields input[name="count_flight"]');
-  flight.disabled = defaults.task !== "walk";
-  if (flight.disabled) flight.checked = false;
   updateCommand();
 }
 
-function buildForm(files) {
+function buildForm(files, optionList) {
+  specs = optionList.filter((o) => o.name !== "task");
   const select = document.getElementById("creature");
   const groups = [
     ["Examples", files.examples.map((n) => [`example:${n}`, n])],
@@ -68,21 +58,17 @@ function buildForm(files) {
   const want = params.get("file") ? `file:${params.get("file")}` : params.get("example") ? `example:${params.get("example")}` : "example:quadruped";
   if ([...select.options].some((o) => o.value === want)) select.value = want;
   const fields = document.getElementById("fields");
-  for (const [name, label, unit, help] of FIELDS) {
-    fields.append(
-      el("label", { title: help }, `${label}${unit ? ` (${unit})` : ""}`,
-        el("input", { name, type: "text", inputmode: NUMERIC.has(name) ? "decimal" : "text", autocomplete: "off" }),
-        el("small", { class: "muted" }, help)),
-    );
+  for (const spec of specs) {
+    const { name, label, unit, summary } = spec;
+    if (spec.value.type === "switch") {
+      fields.append(el("label", { class: "check", title: summary }, el("input", { type: "checkbox", name }), `${label}${unit ? ` (${unit})` : ""}`));
+      continue;
+    }
+    const input = spec.value.type === "choice"
+      ? el("select", { name }, el("option", { value: "" }, "default"), ...spec.value.choices.map((c) => el("option", { value: c }, c)))
+      : el("input", { name, type: "text", inputmode: numeric(spec) ? "decimal" : "text", autocomplete: "off" });
+    fields.append(el("label", { title: summary }, `${label}${unit ? ` (${unit})` : ""}`, input, el("small", { class: "muted" }, summary)));
   }
-  for (const [name, label, choices, help] of MENUS) {
-    const select = el("select", { name }, el("option", { value: "" }, "default"), ...choices.map((c) => el("option", { value: c }, c)));
-    fields.append(el("label", { title: help }, label, select, el("small", { class: "muted" }, help)));
-  }
-  fields.append(
-    el("label", { class: "check", title: "walk: count the distance covered in flight (for hoppers and runners)" },
-      el("input", { type: "checkbox", name: "count_flight" }), "count flight (walk)"),
-  );
   fields.addEventListener("input", updateCommand);
   fields.addEventListener("change", updateCommand);
   select.addEventListener("change", updateCommand);
@@ -96,24 +82,25 @@ function terrainsChosen() {
 /** The options the form sets (blank fields keep their defaults). Throws on a non-number. */
 function options() {
   const out = { task: document.getElementById("task").value };
-  for (const [name, label] of FIELDS) {
-    const raw = document.querySelector(`#fields input[name="${name}"]`).value.trim();
+  for (const spec of specs) {
+    const input = inputOf(spec.name);
+    if (spec.value.type === "switch") {
+      if (input.checked) out[spec.name] = true;
+      continue;
+    }
+    const raw = input.value.trim();
     if (raw === "") continue;
-    if (NUMERIC.has(name)) {
+    if (numeric(spec)) {
       const value = Number(raw);
-      if (!Number.isFinite(value) || (INTEGER.has(name) && !Number.isInteger(value))) {
-        throw new Error(`${label}: \`${raw}\` is not ${INTEGER.has(name) ? "a whole number" : "a number"}`);
+      const whole = spec.value.type === "integer";
+      if (!Number.isFinite(value) || (whole && !Number.isInteger(value))) {
+        throw new Error(`${spec.label}: \`${raw}\` is not ${whole ? "a whole number" : "a number"}`);
       }
-      out[name] = value;
+      out[spec.name] = value;
     } else {
-      out[name] = raw;
+      out[spec.name] = raw;
     }
   }
-  for (const [name] of MENUS) {
-    const value = document.querySelector(`#fields select[name="${name}"]`).value;
-    if (value !== "") out[name] = value;
-  }
-  if (document.querySelector('#fields input[name="count_flight"]').checked) out.count_flight = true;
   return out;
 }
 
@@ -205,7 +192,8 @@ async function main() {
   try {
     server = await api("/api/server");
     const files = await api("/api/editor/files");
-    buildForm(files);
+    const { options: optionList } = await api("/api/evolve/defaults");
+    buildForm(files, optionList);
     if (params.get("task")) document.getElementById("task").value = params.get("task");
     await loadDefaults();
     const terrains = document.getElementById("terrains");

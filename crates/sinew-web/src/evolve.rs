@@ -12,8 +12,10 @@ use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
 use serde::{Deserialize, Serialize};
-use sinew_core::{Creature, Limit, TaskKind};
-use sinew_evolve::{ApplyError, EvolveSettings, Grounds, SettingsOptions, TerrainSpec};
+use sinew_core::{Creature, TaskKind};
+use sinew_evolve::{
+    ApplyError, EvolveSettings, Grounds, OptionScope, OptionSpec, SettingsOptions, TerrainSpec,
+};
 use sinew_store::RunStatus;
 
 use crate::api::json;
@@ -64,37 +66,24 @@ struct DefaultsQuery {
     task: Option<String>,
 }
 
-/// The settings a run of a task gets with no options, as the form's fields.
+/// The options a run of a task gets when none is given, and the form that asks for them.
 #[derive(Serialize)]
 struct DefaultsJson {
-    /// The preset of a run that names none.
-    preset: &'static str,
-    task: &'static str,
-    population: usize,
-    generations: Option<u32>,
-    seconds: f64,
-    max_tilt: String,
-    max_froude: String,
-    count_flight: bool,
-    effort: f64,
-    target_speed: Option<f64>,
-    seed: u64,
-    crossover: f64,
-    selection: &'static str,
-    elitism: usize,
-    terrain_score: &'static str,
+    /// Every option's value when not given ([`SettingsOptions::of`]), a key
+    /// per option; `null` where there is none (no speed target).
+    #[serde(flatten)]
+    defaults: SettingsOptions,
+    /// The four mutation rates' lowest and highest (the `mutation` option sets all four).
+    mutation_range: [f64; 2],
+    /// The options a run started here may set, in order: every option of
+    /// [`SettingsOptions::LIST`] but the worker threads, which are the server's.
+    options: Vec<&'static OptionSpec>,
     /// The terrains a run may be evaluated on: `flat` and the example terrain files.
     terrains: Vec<&'static str>,
 }
 
-fn limit_text(limit: Limit) -> String {
-    match limit {
-        Limit::Off => "off".to_owned(),
-        Limit::At(v) => v.to_string(),
-    }
-}
-
-/// `GET /api/evolve/defaults?task=walk`: what each option is when not given.
+/// `GET /api/evolve/defaults?task=walk`: what each option is when not given,
+/// and the list of options the evolve form shows.
 async fn defaults(
     query: Result<Query<DefaultsQuery>, axum::extract::rejection::QueryRejection>,
 ) -> Result<Response, ApiError> {
@@ -110,23 +99,18 @@ async fn defaults(
             .parse::<TaskKind>()
             .map_err(|e| ApiError::bad_request(e.to_string()))?;
     }
-    let scoring = s.scoring();
+    let m = &s.ga.mutation;
+    let rates = [m.insert, m.remove, m.replace, m.swap];
     Ok(json(&DefaultsJson {
-        preset: s.resolved().preset.unwrap_or_default().name(),
-        task: s.task.name(),
-        population: s.ga.population_size,
-        generations: s.ga.termination.generations,
-        seconds: s.resolved_seconds(),
-        max_tilt: limit_text(scoring.max_tilt),
-        max_froude: limit_text(scoring.max_froude),
-        count_flight: scoring.count_flight,
-        effort: scoring.effort,
-        target_speed: scoring.target_speed,
-        seed: s.seed,
-        crossover: s.ga.crossover_rate,
-        selection: s.ga.selection.name(),
-        elitism: s.ga.elitism,
-        terrain_score: s.terrain_score.name(),
+        defaults: SettingsOptions::of(&s),
+        mutation_range: [
+            rates.iter().copied().fold(f64::INFINITY, f64::min),
+            rates.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        ],
+        options: SettingsOptions::LIST
+            .iter()
+            .filter(|o| o.scope != OptionScope::Machine)
+            .collect(),
         terrains: std::iter::once("flat")
             .chain(TERRAINS.iter().map(|(n, _)| *n))
             .collect(),

@@ -375,6 +375,37 @@ fn bad_evolve_requests_are_refused_before_anything_runs() {
     assert_eq!(get(addr, "/api/jobs").json()["jobs"], json!([]));
     let defaults = get(addr, "/api/evolve/defaults?task=jump").json();
     assert_eq!(defaults["task"], "jump");
+    // The form's options are the one list, but the server's threads.
+    let names: Vec<&str> = defaults["options"]
+        .as_array()
+        .expect("options")
+        .iter()
+        .map(|o| o["name"].as_str().expect("a name"))
+        .collect();
+    let listed: Vec<&str> = sinew_evolve::SettingsOptions::LIST
+        .iter()
+        .map(|o| o.name)
+        .filter(|&n| n != "threads")
+        .collect();
+    assert_eq!(names, listed);
+    // Each default is the option's value that gives the default run back.
+    let mut from_defaults = sinew_evolve::EvolveSettings::default();
+    let options: sinew_evolve::SettingsOptions = serde_json::from_value(json!({
+        "task": defaults["task"], "population": defaults["population"],
+        "seconds": defaults["seconds"], "max_tilt": defaults["max_tilt"],
+    }))
+    .expect("options");
+    options.apply(&mut from_defaults).expect("valid");
+    let jump = sinew_evolve::EvolveSettings {
+        task: sinew_core::TaskKind::Jump,
+        ..sinew_evolve::EvolveSettings::default()
+    };
+    assert_eq!(from_defaults.resolved(), jump.resolved());
+    assert_eq!(
+        defaults["count_flight"],
+        json!(null),
+        "a jump has no flight rule"
+    );
     assert!(
         defaults["terrains"]
             .as_array()

@@ -17,14 +17,12 @@ mod trace;
 
 use std::ffi::OsString;
 
-use clap::Parser;
-
 use crate::cli::{Cli, Command, CreatureCommand, ProgramCommand};
 use crate::error::{CliError, CliResult};
 
 /// Parses `argv` (program name first) and runs the chosen command.
 pub fn run(argv: Vec<OsString>) -> CliResult {
-    let cli = match Cli::try_parse_from(argv) {
+    let cli = match Cli::parse_argv(argv) {
         Ok(cli) => cli,
         Err(e) => {
             // --help and --version print and succeed; usage errors exit 2.
