@@ -148,6 +148,15 @@ test("the creature editor in a real browser", { timeout: 240000 }, async (t) => 
       // The new spring is selected: its keys, units and defaults are in the property panel.
       assert.equal(await page.locator("#props input[name=damping]").getAttribute("placeholder"), "0");
       assert.match(await page.locator('#props .prop[data-key="stiffness"]').innerText(), /N\/m/);
+      // Every key of the panel, its unit and its default come from the format's schema in Rust.
+      const schema = await (await page.request.get(`${base}/api/editor/schema`)).json();
+      const spring = schema.tables.find((t) => t.path === "spring");
+      for (const key of spring.keys) {
+        assert.equal(await page.locator(`#props .prop[data-key="${key.key}"]`).count(), 1, key.key);
+      }
+      assert.equal(await page.locator("#props .prop[data-key]").count(), spring.keys.length);
+      const time = spring.keys.find((k) => k.key === "contraction_time").default.world.otherwise;
+      assert.equal(await page.locator("#props input[name=contraction_time]").getAttribute("placeholder"), String(time));
       await page.screenshot({ path: join(out, "editor-drawn.png") });
     });
 

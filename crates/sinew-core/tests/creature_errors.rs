@@ -1817,3 +1817,83 @@ fn ledges_too_narrow_for_their_length_are_refused() {
     );
     assert_help(&p, "larger `width`");
 }
+
+#[test]
+fn the_format_page_documents_every_key_of_the_schema_with_its_default() {
+    use sinew_core::creature::{KeyDefault, KeyType, SCHEMA, TableForm};
+    let doc = format_doc();
+    let section = |heading: &str| -> &str {
+        let start = doc
+            .find(&format!("\n## {heading}\n"))
+            .unwrap_or_else(|| panic!("no section {heading}"));
+        let end = doc[start + 4..]
+            .find("\n## ")
+            .map_or(doc.len(), |i| start + 4 + i);
+        &doc[start..end]
+    };
+    let mut problems = Vec::new();
+    for table in SCHEMA.tables {
+        let heading = match table.form {
+            TableForm::Top => "Top level".to_owned(),
+            TableForm::Single => format!("`[{}]`", table.path),
+            TableForm::List => format!("`[[{}]]`", table.path),
+        };
+        let text = section(&heading);
+        for key in table.keys {
+            if matches!(key.kind, KeyType::Table | KeyType::Tables) {
+                continue;
+            }
+            let Some(row) = text
+                .lines()
+                .find(|l| l.starts_with(&format!("| `{}`", key.key)))
+            else {
+                // A terrain feature's `kind` and `at` are in the kinds' table.
+                if table.path != "world.terrain" {
+                    problems.push(format!("{heading}: no row for `{}`", key.key));
+                }
+                continue;
+            };
+            let default = match key.default {
+                KeyDefault::Number(v) if key.kind == KeyType::Integer => format!("`{v:.0}`"),
+                KeyDefault::Number(v) => format!("`{v:?}`"),
+                KeyDefault::Point([x, y]) => format!("`[{x:?}, {y:?}]`"),
+                KeyDefault::Bool(b) => format!("`{b}`"),
+                _ => continue,
+            };
+            if !row.contains(&default) {
+                problems.push(format!(
+                    "{heading} `{}`: the default {default} is not in its row",
+                    key.key
+                ));
+            }
+        }
+    }
+    let terrain = section("`[[world.terrain]]`");
+    for kind in SCHEMA.terrain_kinds {
+        let row = terrain
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{}` |", kind.kind)))
+            .unwrap_or_else(|| panic!("no row for the terrain kind {}", kind.kind));
+        for key in kind.keys {
+            if !row.contains(&format!("`{}`", key.key)) {
+                problems.push(format!(
+                    "terrain {}: `{}` is not in its row",
+                    kind.kind, key.key
+                ));
+            }
+            if let KeyDefault::Number(v) = key.default {
+                if !row.contains(&format!("default {v}")) {
+                    problems.push(format!(
+                        "terrain {} `{}`: not `default {v}`",
+                        kind.kind, key.key
+                    ));
+                }
+            }
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "docs/creature-format.md and the schema disagree:\n{}",
+        problems.join("\n")
+    );
+}

@@ -379,50 +379,11 @@ impl SettingsOptions {
 
 #[cfg(test)]
 mod tests {
-    use serde::de::{self, Deserialize, Deserializer, Visitor};
-
     use super::*;
 
-    /// serde's own list of `SettingsOptions`' fields: a deserializer that
-    /// records the fields `deserialize_struct` is given and stops there.
+    /// serde's own list of `SettingsOptions`' fields, aliases included.
     fn serde_fields() -> &'static [&'static str] {
-        struct Fields(Option<&'static [&'static str]>);
-        #[derive(Debug)]
-        struct Stop;
-        impl std::fmt::Display for Stop {
-            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("stop")
-            }
-        }
-        impl std::error::Error for Stop {}
-        impl de::Error for Stop {
-            fn custom<T: std::fmt::Display>(_: T) -> Self {
-                Self
-            }
-        }
-        impl<'de> Deserializer<'de> for &mut Fields {
-            type Error = Stop;
-            fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Stop> {
-                Err(Stop)
-            }
-            fn deserialize_struct<V: Visitor<'de>>(
-                self,
-                _: &'static str,
-                fields: &'static [&'static str],
-                _: V,
-            ) -> Result<V::Value, Stop> {
-                self.0 = Some(fields);
-                Err(Stop)
-            }
-            serde::forward_to_deserialize_any! {
-                bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string
-                bytes byte_buf option unit unit_struct newtype_struct seq tuple
-                tuple_struct map enum identifier ignored_any
-            }
-        }
-        let mut fields = Fields(None);
-        assert!(SettingsOptions::deserialize(&mut fields).is_err());
-        fields.0.expect("SettingsOptions deserializes as a struct")
+        serde_aux::serde_introspection::serde_introspect::<SettingsOptions>()
     }
 
     #[test]

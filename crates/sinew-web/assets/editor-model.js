@@ -1,151 +1,82 @@
 // The creature editor's document: the creature file as JSON (keys exactly as in
-// docs/creature-format.md), the keys each part has with units, defaults and help, and the
-// edits that keep references by name consistent (rename, delete, add).
+// docs/creature-format.md), the keys each part has with units, defaults and help (from the
+// server's schema), and the edits that keep references by name consistent (rename, delete, add).
+
+/**
+ * The format's tables and keys come from Rust (`sinew_core::creature::SCHEMA`, served at
+ * /api/editor/schema): `loadSchema` fills the tables below before the editor starts.
+ */
 
 /** The arrays of tables of the document, in the order the parts list shows them. */
-export const SECTIONS = ["particle", "bone", "joint", "spring", "torsion_spring", "claw", "world.segment"];
+export let SECTIONS = [];
 
-/** Human names of the sections. */
-export const SECTION_NAMES = {
-  particle: ["particle", "Particles"],
-  bone: ["bone", "Bones"],
-  joint: ["joint", "Joints"],
-  spring: ["spring", "Springs"],
-  torsion_spring: ["torsion spring", "Torsion springs"],
-  claw: ["claw", "Claws"],
-  "world.segment": ["segment", "Segments"],
-  "world.terrain": ["terrain feature", "Terrain"],
-  world: ["world", "World"],
-  simulation: ["simulation", "Simulation"],
-  senses: ["senses", "Senses"],
-  "": ["creature", "Creature"],
-};
+/** Human names of the sections: `{section: [singular, heading]}`. */
+export let SECTION_NAMES = {};
 
 /**
  * The keys of every table. `type`: text | number | int | vec2 | names2 | names3 | name | bool |
  * kind | names. `required` keys have no default; `def` is the default shown as placeholder
  * (a string, or a function of the document and the entry).
  */
-export const FIELDS = {
-  "": [{ key: "name", type: "text", required: true, help: "the creature's name, used in listings and run stores" }],
-  particle: [
-    { key: "name", type: "text", required: true, help: "unique among particles; parts refer to it by this name" },
-    { key: "position", type: "vec2", unit: "m", required: true, help: "starting position [x, y]; y is up" },
-    { key: "mass", type: "number", unit: "kg", def: "1", help: "greater than 0" },
-  ],
-  bone: [{ key: "between", type: "names2", required: true, help: "a rigid rod; its length is the starting distance" }],
-  joint: [
-    { key: "particles", type: "names3", required: true, help: "[a, b, c]: b is the joint" },
-    { key: "min_angle", type: "number", unit: "°", required: true, help: "smallest bend, −180 to 180, at most max_angle" },
-    { key: "max_angle", type: "number", unit: "°", required: true, help: "largest bend, −180 to 180, at least min_angle" },
-  ],
-  spring: [
-    { key: "name", type: "text", def: (d, e) => (e.between || []).join("-"), help: "unique among springs; default the two particle names joined by -" },
-    { key: "between", type: "names2", required: true, help: "a linear muscle between two particles" },
-    { key: "stiffness", type: "number", unit: "N/m", required: true, help: "spring constant, greater than 0" },
-    { key: "damping", type: "number", unit: "N·s/m", def: "0", help: "0 or more" },
-    { key: "contracted", type: "number", unit: "× rest", def: "0.5", help: "contracted length as a fraction of the rest length, above 0, at most 1" },
-    { key: "stretched", type: "number", unit: "× rest", def: "2", help: "stretched length as a multiple of the rest length, 1 to 100" },
-    { key: "contraction_time", type: "number", unit: "s", def: (d) => worldValue(d, "contraction_time", "0.15"), help: "relaxed to contracted time, 0 to 60; default [world] contraction_time" },
-    { key: "max_force", type: "number", unit: "N", def: (d) => (worldHas(d, "muscle_strength") ? "muscle_strength × weight" : "none"), help: "force cap, greater than 0; default [world] muscle_strength × weight, or uncapped" },
-  ],
-  torsion_spring: [
-    { key: "name", type: "text", def: (d, e) => (e.particles || [])[1] || "", help: "unique among torsion springs; default the middle particle's name" },
-    { key: "particles", type: "names3", required: true, help: "[a, b, c]: the torque acts at b" },
-    { key: "stiffness", type: "number", unit: "N·m/rad", required: true, help: "angular spring constant, greater than 0" },
-    { key: "damping", type: "number", unit: "N·m·s/rad", def: "0", help: "0 or more" },
-    { key: "contracted_angle", type: "number", unit: "°", def: (d, e) => restDefault(d, e, -45), help: "natural bend when contracted, −180 to 180; default rest − 45°" },
-    { key: "stretched_angle", type: "number", unit: "°", def: (d, e) => restDefault(d, e, 45), help: "natural bend when stretched, −180 to 180; default rest + 45°" },
-    { key: "contraction_time", type: "number", unit: "s", def: (d) => worldValue(d, "contraction_time", "0.15"), help: "0 to 60; default [world] contraction_time" },
-    { key: "max_torque", type: "number", unit: "N·m", def: (d) => (worldHas(d, "muscle_strength") ? "muscle_strength × weight × arm" : "none"), help: "torque cap, greater than 0" },
-  ],
-  claw: [
-    { key: "name", type: "text", def: (d, e) => e.particle || "", help: "unique among claws; default the particle's name" },
-    { key: "particle", type: "name", required: true, help: "the particle that grips; at most one claw per particle" },
-  ],
-  "world.segment": [
-    { key: "from", type: "vec2", unit: "m", required: true, help: "one end [x, y]" },
-    { key: "to", type: "vec2", unit: "m", required: true, help: "the other end; a particle on the line counts as on the left of from → to" },
-    { key: "friction", type: "number", unit: "0–1", def: (d) => worldValue(d, "friction", "0.8"), help: "default [world] friction" },
-  ],
-  world: [
-    { key: "gravity", type: "vec2", unit: "m/s²", def: ["0", "-9.81"], help: "[x, y]; [0, 0] turns gravity off" },
-    { key: "ground", type: "number", unit: "m", def: "0", help: "height of the floor" },
-    { key: "friction", type: "number", unit: "0–1", def: "0.8", help: "floor friction, and of segments that set none" },
-    { key: "air_damping", type: "number", unit: "1/s", def: "0", help: "air resistance, 0 or more" },
-    { key: "grip_distance", type: "number", unit: "m", def: "0.01", help: "how close a gripping claw must be to anchor" },
-    { key: "contraction_time", type: "number", unit: "s", def: "0.15", help: "every muscle's full contraction time, 0 to 60; 0 is the paper's instant switch" },
-    { key: "muscle_strength", type: "number", unit: "body weights", def: "none", help: "every muscle's force cap as a multiple of the body's weight; default uncapped" },
-  ],
-  simulation: [
-    { key: "physics_hz", type: "int", unit: "1/s", def: "500", help: "physics steps per second, 1 to 100000" },
-    { key: "opcode_hz", type: "int", unit: "1/s", def: "200", help: "op-codes per second, 1 to 100000" },
-    { key: "iterations", type: "int", unit: "passes", def: "4", help: "constraint passes per step, 1 to 1000" },
-  ],
-  senses: [
-    { key: "touch", type: "names", def: "the feet", help: "particles whose touch is sensed; default the feet (near the ground at the start) and every claw's particle" },
-    { key: "joints", type: "bool", def: "true", help: "sense each joint's bend (above the middle of its range or not)" },
-    { key: "torsion_springs", type: "bool", def: "true", help: "sense each torsion spring's bend (above its rest angle or not)" },
-  ],
-};
+export let FIELDS = {};
 
 /** Terrain kinds, their keys (after `kind` and `at`), and the values a new feature starts with. */
-export const TERRAIN = {
-  stairs: {
-    keys: [
-      { key: "step_height", type: "number", unit: "m", required: true, help: "non-zero, at most 10 either way; negative goes down" },
-      { key: "step_depth", type: "number", unit: "m", required: true, help: "greater than 0" },
-      { key: "count", type: "int", unit: "steps", required: true, help: "1 to 1000" },
-    ],
-    start: { step_height: 0.05, step_depth: 0.3, count: 5 },
-  },
-  step: { keys: [{ key: "height", type: "number", unit: "m", required: true, help: "non-zero, at most 10 either way" }], start: { height: 0.1 } },
-  slope: {
-    keys: [
-      { key: "length", type: "number", unit: "m", required: true, help: "horizontal length, greater than 0" },
-      { key: "angle", type: "number", unit: "°", required: true, help: "−60 to 60; positive climbs to the right" },
-    ],
-    start: { length: 1, angle: 10 },
-  },
-  rough: {
-    keys: [
-      { key: "length", type: "number", unit: "m", required: true, help: "greater than 0" },
-      { key: "amplitude", type: "number", unit: "m", required: true, help: "0 to 1: heights drawn from ± amplitude" },
-      { key: "spacing", type: "number", unit: "m", def: "0.1", help: "distance between bumps, greater than 0" },
-      { key: "seed", type: "int", unit: "", def: "1", help: "whole number, 0 or more; the same seed gives the same ground" },
-    ],
-    start: { length: 2, amplitude: 0.02 },
-  },
-  ledges: {
-    keys: [
-      { key: "length", type: "number", unit: "m", required: true, help: "greater than 0" },
-      { key: "width", type: "number", unit: "m", def: "0.3", help: "widest ledge, greater than 0: each is drawn from half of it to all of it" },
-      { key: "step_height", type: "number", unit: "m", def: "0.05", help: "largest edge, greater than 0, at most 10: each is a third of it to all of it, up or down" },
-      { key: "height", type: "number", unit: "m", def: "3 × step_height", help: "highest ledge above the floor, at least twice step_height, at most 10" },
-      { key: "seed", type: "int", unit: "", def: "1", help: "whole number, 0 or more; the same seed gives the same ground" },
-    ],
-    start: { length: 2, step_height: 0.03 },
-  },
-  gap: {
-    keys: [
-      { key: "width", type: "number", unit: "m", required: true, help: "greater than 0" },
-      { key: "depth", type: "number", unit: "m", def: "1", help: "greater than 0" },
-    ],
-    start: { width: 0.3 },
-  },
-  wall: {
-    keys: [
-      { key: "height", type: "number", unit: "m", required: true, help: "greater than 0" },
-      { key: "thickness", type: "number", unit: "m", def: "0.05", help: "greater than 0" },
-    ],
-    start: { height: 0.1 },
-  },
-};
+export let TERRAIN = {};
 /** The keys every terrain feature has. */
-export const TERRAIN_COMMON = [
-  { key: "kind", type: "kind", required: true, help: "the shape of the feature" },
-  { key: "at", type: "number", unit: "m", required: true, help: "where along x the feature starts" },
-];
+export let TERRAIN_COMMON = [];
+
+/** Defaults made from a part's particles, by the schema's rule name. */
+const NAME_RULES = {
+  joined_between: (d, e) => (e.between || []).join("-"),
+  middle_particle: (d, e) => (e.particles || [])[1] || "",
+  particle: (d, e) => e.particle || "",
+};
+
+/** A schema default as the editor's `required` / `def`. Throws on a kind it does not know. */
+function fieldDefault(d) {
+  if (d === "required") return { required: true };
+  if (d === "nothing") return { def: "none" };
+  const [[kind, value]] = Object.entries(d);
+  switch (kind) {
+    case "number":
+      return { def: String(value) };
+    case "bool":
+      return { def: String(value) };
+    case "point":
+      return { def: value.map(String) };
+    case "world":
+      return { def: (doc) => worldValue(doc, value.key, String(value.otherwise)) };
+    case "rest_offset":
+      return { def: (doc, e) => restDefault(doc, e, value) };
+    case "if_world":
+      return { def: (doc) => (worldHas(doc, value.key) ? value.text : "none") };
+    case "described":
+      return { def: value };
+    case "name_rule":
+      if (!NAME_RULES[value]) throw new Error(`the editor has no name rule \`${value}\``);
+      return { def: NAME_RULES[value] };
+    default:
+      throw new Error(`the editor does not know the default kind \`${kind}\``);
+  }
+}
+
+function fieldOf(k) {
+  return { key: k.key, type: k.type, unit: k.unit, help: k.help, ...fieldDefault(k.default) };
+}
+
+/** Fills the tables above from the schema /api/editor/schema serves. */
+export function loadSchema(schema) {
+  const lists = schema.tables.filter((t) => t.form === "list" && t.path !== "world.terrain");
+  SECTIONS = lists.map((t) => t.path);
+  SECTION_NAMES = Object.fromEntries(schema.tables.map((t) => [t.path, [t.singular, t.plural]]));
+  FIELDS = Object.fromEntries(
+    schema.tables.map((t) => [t.path, t.keys.filter((k) => k.type !== "table" && k.type !== "tables").map(fieldOf)]),
+  );
+  TERRAIN_COMMON = schema.terrain_common.map(fieldOf);
+  TERRAIN = Object.fromEntries(
+    schema.terrain_kinds.map((k) => [k.kind, { keys: k.keys.map(fieldOf), start: Object.fromEntries(k.start) }]),
+  );
+}
 
 function worldHas(doc, key) {
   return doc.world && doc.world[key] !== undefined;

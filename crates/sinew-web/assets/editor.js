@@ -35,6 +35,7 @@ import {
   entryOf,
   freshParticleName,
   list,
+  loadSchema,
   parseNumber,
   positionOf,
   renameParticle,
@@ -865,6 +866,12 @@ async function main() {
     if (ed.dirty) e.preventDefault();
   });
 
+  try {
+    loadSchema(await api("/api/editor/schema"));
+  } catch (e) {
+    hint(`The editor could not load the creature format: ${e.message || e}`, true);
+    return;
+  }
   try {
     ed.server = await api("/api/server");
   } catch (e) {

@@ -13,70 +13,28 @@ use std::ops::Range;
 
 use serde::Serialize;
 use serde_json::{Map, Number, Value as Json};
+use sinew_core::creature::SCHEMA;
 use toml_edit::{ArrayOfTables, DocumentMut, InlineTable, Item, Table, Value};
 
 /// The key an entry of an array of tables carries: its index in the file it was opened from.
 pub(crate) const ORIGIN: &str = "_origin";
 
-/// Keys that are whole numbers in the file format; every other number is written as a float.
-const INTEGER_KEYS: &[&str] = &["count", "seed", "physics_hz", "opcode_hz", "iterations"];
-
-/// The file format's key order per section, for keys a document adds (existing keys keep their
-/// place). Keys not listed follow in the document's order.
-fn key_order(section: &str) -> &'static [&'static str] {
-    match section {
-        "" => &[
-            "name",
-            "world",
-            "simulation",
-            "particle",
-            "bone",
-            "joint",
-            "spring",
-            "torsion_spring",
-            "claw",
-            "senses",
-        ],
-        "particle" => &["name", "position", "mass"],
-        "bone" => &["between"],
-        "joint" => &["particles", "min_angle", "max_angle"],
-        "spring" => &[
-            "name",
-            "between",
-            "stiffness",
-            "damping",
-            "contracted",
-            "stretched",
-            "contraction_time",
-            "max_force",
-        ],
-        "torsion_spring" => &[
-            "name",
-            "particles",
-            "stiffness",
-            "damping",
-            "contracted_angle",
-            "stretched_angle",
-            "contraction_time",
-            "max_torque",
-        ],
-        "claw" => &["name", "particle"],
-        "world" => &[
-            "gravity",
-            "ground",
-            "friction",
-            "air_damping",
-            "grip_distance",
-            "contraction_time",
-            "muscle_strength",
-            "segment",
-            "terrain",
-        ],
-        "world.segment" => &["from", "to", "friction"],
-        "world.terrain" => &["kind", "at"],
-        "simulation" => &["physics_hz", "opcode_hz", "iterations"],
-        "senses" => &["touch", "joints", "torsion_springs"],
-        _ => &[],
+/// The file format's key order for the keys a document adds to a table at
+/// `section` (existing keys keep their place), from the format's schema
+/// ([`SCHEMA`]): a terrain feature's are `kind`, `at`, then its kind's own.
+fn key_order(section: &str, object: &Map<String, Json>) -> Vec<&'static str> {
+    let kind = object
+        .get("kind")
+        .and_then(Json::as_str)
+        .and_then(|k| SCHEMA.terrain_kind(k));
+    match kind {
+        Some(kind) if section == "world.terrain" => SCHEMA
+            .terrain_common
+            .iter()
+            .chain(kind.keys)
+            .map(|k| k.key)
+            .collect(),
+        _ => SCHEMA.key_order(section),
     }
 }
 
@@ -178,7 +136,7 @@ fn join(section: &str, key: &str) -> String {
 
 /// The document's keys in the order new keys are added: the format's order, then the rest.
 fn ordered<'a>(object: &'a Map<String, Json>, section: &str) -> Vec<(&'a str, &'a Json)> {
-    let order = key_order(section);
+    let order = key_order(section, object);
     let mut keys: Vec<(&str, &Json)> = object
         .iter()
         .filter(|(k, v)| k.as_str() != ORIGIN && !v.is_null())
@@ -262,7 +220,7 @@ fn merge_key(
                 let only_tables = t.iter().all(|(_, i)| !i.is_value());
                 t.set_implicit(only_tables);
                 table.insert(key, Item::Table(t));
-            } else if !(empty_list && key_order("").contains(&key)) {
+            } else if !(empty_list && SCHEMA.key_order("").contains(&key)) {
                 table.insert(key, Item::Value(to_value(json, section)?));
             }
         }
@@ -327,7 +285,7 @@ fn to_value(json: &Json, section: &str) -> Result<Value, DocumentError> {
         }
         Json::Bool(b) => Value::from(*b),
         Json::Number(n) => match (n.as_i64(), n.as_f64()) {
-            (Some(i), _) if INTEGER_KEYS.contains(&key) => Value::from(i),
+            (Some(i), _) if SCHEMA.is_integer_key(key) => Value::from(i),
             (_, Some(f)) => Value::from(f),
             _ => {
                 return Err(DocumentError::Value {

@@ -76,6 +76,7 @@ pub(crate) fn routes() -> Router<AppState> {
     Router::new()
         .route("/api/server", get(server))
         .route("/api/editor/files", get(files))
+        .route("/api/editor/schema", get(schema))
         .route("/api/editor/open", get(open))
         .route("/api/editor/check", post(check))
         .route("/api/editor/drop", post(drop_preview))
@@ -102,6 +103,13 @@ async fn server(State(state): State<AppState>) -> Response {
 struct FilesJson {
     examples: Vec<&'static str>,
     files: Vec<String>,
+}
+
+/// `GET /api/editor/schema`: the creature file format as data (every table
+/// and key in order, with type, unit, default and help; the terrain kinds),
+/// from which the editor builds its property panels.
+async fn schema() -> Response {
+    json(&sinew_core::creature::SCHEMA)
 }
 
 /// `GET /api/editor/files`: the example names and the `.toml` files of the creatures folder.

@@ -182,6 +182,37 @@ fn saving_stays_in_the_folder_and_keeps_what_was_saved() {
 }
 
 #[test]
+fn the_editor_is_served_the_formats_schema() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let addr = server(dir.path(), false);
+    let schema = get(addr, "/api/editor/schema").json();
+    let served = serde_json::to_value(sinew_core::creature::SCHEMA).expect("JSON");
+    assert_eq!(schema, served);
+    let paths: Vec<&str> = schema["tables"]
+        .as_array()
+        .expect("tables")
+        .iter()
+        .map(|t| t["path"].as_str().expect("a path"))
+        .collect();
+    assert!(paths.contains(&"torsion_spring") && paths.contains(&"world.segment"));
+    let spring = &schema["tables"][paths.iter().position(|p| *p == "spring").expect("spring")];
+    assert_eq!(spring["form"], "list");
+    assert_eq!(spring["keys"][2]["key"], "stiffness");
+    assert_eq!(spring["keys"][2]["default"], "required");
+    assert_eq!(spring["keys"][3]["default"], json!({"number": 0.0}));
+    let kinds: Vec<&str> = schema["terrain_kinds"]
+        .as_array()
+        .expect("kinds")
+        .iter()
+        .map(|k| k["kind"].as_str().expect("a kind"))
+        .collect();
+    assert_eq!(
+        kinds,
+        ["stairs", "step", "slope", "rough", "ledges", "gap", "wall"]
+    );
+}
+
+#[test]
 fn the_editor_round_trips_files_and_points_at_parts() {
     let dir = tempfile::tempdir().expect("tempdir");
     let addr = server(dir.path(), false);

@@ -7,6 +7,7 @@ mod file;
 mod model;
 mod parse;
 mod random;
+mod schema;
 mod terrain;
 
 pub use error::{CreatureError, Problem, ProblemKind, line_column};
@@ -22,5 +23,9 @@ pub use random::{
     MIN_SIZE, RandomCreature, RandomCreatureError, RandomOptions, STAND_DRIFT, STAND_FRACTION,
     STAND_SECONDS, SegmentClaws, SegmentMuscles, Standing, random_creature,
     random_creature_from_seed, standing,
+};
+pub use schema::{
+    Key, KeyDefault, KeyType, SCHEMA, Schema, TABLES, TERRAIN_COMMON, TERRAIN_FILE_LIST,
+    TERRAIN_KINDS, Table, TableForm, TerrainKind,
 };
 pub use terrain::{GroundProfile, MAX_TERRAIN_VERTICES, Terrain, TerrainFeature};

@@ -2,6 +2,7 @@
 
 use core::f64::consts::PI;
 
+use super::schema::{DEFAULT_AIR_DAMPING, DEFAULT_GROUND};
 use super::terrain::{GroundProfile, TerrainFeature};
 use crate::vec2::{Vec2, signed_angle};
 
@@ -77,9 +78,9 @@ impl Default for World {
     fn default() -> Self {
         Self {
             gravity: DEFAULT_GRAVITY,
-            ground: 0.0,
+            ground: DEFAULT_GROUND,
             friction: DEFAULT_FRICTION,
-            air_damping: 0.0,
+            air_damping: DEFAULT_AIR_DAMPING,
             grip_distance: DEFAULT_GRIP_DISTANCE,
             segments: Vec::new(),
             terrain: Vec::new(),

@@ -13,6 +13,11 @@ use super::model::{
     DEFAULT_STRETCHED_RATIO, DEFAULT_TORSION_SWING_DEGREES, Joint, MAX_CONTRACTION_TIME, Particle,
     Segment, Senses, SimulationSettings, Spring, TorsionSpring, World, bend_angle, clamp_angle,
 };
+use super::schema::{
+    DEFAULT_AIR_DAMPING, DEFAULT_DAMPING, DEFAULT_GAP_DEPTH, DEFAULT_LEDGE_HEIGHT_STEPS,
+    DEFAULT_LEDGE_STEP_HEIGHT, DEFAULT_LEDGE_WIDTH, DEFAULT_MASS, DEFAULT_ROUGH_SPACING,
+    DEFAULT_TERRAIN_SEED, DEFAULT_WALL_THICKNESS, SCHEMA,
+};
 use super::terrain::{GroundProfile, MAX_TERRAIN_VERTICES, Terrain, TerrainFeature};
 use crate::vec2::Vec2;
 
@@ -190,21 +195,6 @@ impl Creature {
     }
 }
 
-/// Tables that the format writes as arrays of tables (`[[particle]]`), by dotted path.
-const ARRAY_TABLES: [&str; 9] = [
-    "particle",
-    "bone",
-    "joint",
-    "spring",
-    "torsion_spring",
-    "claw",
-    "world.segment",
-    "world.terrain",
-    "terrain",
-];
-/// Tables that the format writes once (`[world]`), by dotted path.
-const SINGLE_TABLES: [&str; 3] = ["world", "simulation", "senses"];
-
 /// Translates a TOML/serde error into a [`Problem`] that names the key, with a "did you mean" for unknown keys.
 fn toml_problem(e: &toml::de::Error, source: &str) -> CreatureError {
     let message = e.message().trim().to_owned();
@@ -320,9 +310,9 @@ fn inside_list(source: &str, offset: usize) -> bool {
 fn place(path: &str) -> String {
     if path.is_empty() {
         "at the top level".to_owned()
-    } else if ARRAY_TABLES.contains(&path) {
+    } else if SCHEMA.is_table_list(path) {
         format!("in a [[{path}]] table")
-    } else if SINGLE_TABLES.contains(&path) {
+    } else if SCHEMA.is_single_table(path) {
         format!("in [{path}]")
     } else {
         format!("in `{path}`")
@@ -336,7 +326,7 @@ fn header_problem(text: &str) -> Option<Problem> {
         Some(name) => (true, name.trim()),
         None => (false, inner.trim()),
     };
-    if double && SINGLE_TABLES.contains(&name) {
+    if double && SCHEMA.is_single_table(name) {
         Some(
             Problem::new(
                 ProblemKind::WrongType,
@@ -344,7 +334,7 @@ fn header_problem(text: &str) -> Option<Problem> {
             )
             .help(format!("write the header as [{name}], and only once")),
         )
-    } else if !double && ARRAY_TABLES.contains(&name) {
+    } else if !double && SCHEMA.is_table_list(name) {
         Some(
             Problem::new(
                 ProblemKind::WrongType,
@@ -365,7 +355,7 @@ fn describe_expected(expected: &str, path: &str) -> String {
         "f64" | "f32" => "a number".to_owned(),
         "i64" | "i32" | "u64" | "u32" => "a whole number".to_owned(),
         "a string" => "a string in double quotes".to_owned(),
-        "a sequence" if ARRAY_TABLES.contains(&path) => {
+        "a sequence" if SCHEMA.is_table_list(path) => {
             format!("a list of tables, each written under a [[{path}]] header")
         }
         "a sequence" => "a list in square brackets".to_owned(),
@@ -744,7 +734,7 @@ impl<'s> Validator<'s> {
         );
         world.air_damping = self.optional(
             file.air_damping.as_ref(),
-            0.0,
+            DEFAULT_AIR_DAMPING,
             "air_damping",
             "0 or more (per second)",
             |v| v >= 0.0,
@@ -838,22 +828,10 @@ impl<'s> Validator<'s> {
 
     /// One `[[world.terrain]]` or `[[terrain]]` table: its kind, the keys that kind takes, their ranges.
     fn terrain_feature(&mut self, f: &Spanned<TerrainFeatureFile>) -> Option<TerrainFeature> {
-        const KINDS: [(&str, &[&str]); 7] = [
-            ("stairs", &["at", "step_height", "step_depth", "count"]),
-            ("step", &["at", "height"]),
-            ("slope", &["at", "length", "angle"]),
-            ("rough", &["at", "length", "amplitude", "spacing", "seed"]),
-            (
-                "ledges",
-                &["at", "length", "width", "step_height", "height", "seed"],
-            ),
-            ("gap", &["at", "width", "depth"]),
-            ("wall", &["at", "height", "thickness"]),
-        ];
         let t = f.get_ref();
         let kind = t.kind.get_ref().trim();
-        let Some((_, allowed)) = KINDS.iter().find(|(k, _)| *k == kind) else {
-            let names: Vec<&str> = KINDS.iter().map(|(k, _)| *k).collect();
+        let Some(schema) = SCHEMA.terrain_kind(kind) else {
+            let names: Vec<&str> = SCHEMA.terrain_kinds.iter().map(|k| k.kind).collect();
             let help = match closest(kind, &names) {
                 Some(best) => format!("did you mean `{best}`?"),
                 None => format!("the kinds of terrain are: {}", names.join(", ")),
@@ -868,6 +846,11 @@ impl<'s> Validator<'s> {
             );
             return None;
         };
+        // `at`, then the kind's own keys (`kind` itself is read above).
+        let allowed: Vec<&str> = ["at"]
+            .into_iter()
+            .chain(schema.keys.iter().map(|k| k.key))
+            .collect();
         let given: [(&str, Option<Range<usize>>); 13] = [
             ("at", t.at.as_ref().map(Spanned::span)),
             ("step_height", t.step_height.as_ref().map(Spanned::span)),
@@ -1024,7 +1007,7 @@ impl<'s> Validator<'s> {
                 );
                 let spacing = self.optional(
                     t.spacing.as_ref(),
-                    0.1,
+                    DEFAULT_ROUGH_SPACING,
                     "terrain `spacing`",
                     "greater than 0 (metres)",
                     positive,
@@ -1054,7 +1037,7 @@ impl<'s> Validator<'s> {
                 let length = metres(self, t.length.as_ref(), "length");
                 let width = self.optional(
                     t.width.as_ref(),
-                    0.3,
+                    DEFAULT_LEDGE_WIDTH,
                     "terrain `width`",
                     "greater than 0 (metres)",
                     positive,
@@ -1062,7 +1045,7 @@ impl<'s> Validator<'s> {
                 let up_to_ten = |v: f64| v > 0.0 && v <= 10.0;
                 let step_height = self.optional(
                     t.step_height.as_ref(),
-                    0.05,
+                    DEFAULT_LEDGE_STEP_HEIGHT,
                     "terrain `step_height`",
                     "greater than 0, at most 10 (metres)",
                     up_to_ten,
@@ -1074,7 +1057,7 @@ impl<'s> Validator<'s> {
                         "greater than 0, at most 10 (metres)",
                         up_to_ten,
                     ),
-                    None => Some(3.0 * step_height),
+                    None => Some(DEFAULT_LEDGE_HEIGHT_STEPS * step_height),
                 };
                 let seed = self.terrain_seed(t.seed.as_ref());
                 let (length, height, seed) = (length?, height?, seed?);
@@ -1116,7 +1099,7 @@ impl<'s> Validator<'s> {
                 let width = metres(self, t.width.as_ref(), "width");
                 let depth = self.optional(
                     t.depth.as_ref(),
-                    1.0,
+                    DEFAULT_GAP_DEPTH,
                     "terrain `depth`",
                     "greater than 0 (metres)",
                     positive,
@@ -1131,7 +1114,7 @@ impl<'s> Validator<'s> {
                 let height = metres(self, t.height.as_ref(), "height");
                 let thickness = self.optional(
                     t.thickness.as_ref(),
-                    0.05,
+                    DEFAULT_WALL_THICKNESS,
                     "terrain `thickness`",
                     "greater than 0 (metres)",
                     positive,
@@ -1149,7 +1132,7 @@ impl<'s> Validator<'s> {
     /// A terrain's `seed`: a whole number 0 or more, 1 when not given.
     fn terrain_seed(&mut self, seed: Option<&Spanned<i64>>) -> Option<u64> {
         let Some(s) = seed else {
-            return Some(1);
+            return Some(DEFAULT_TERRAIN_SEED.unsigned_abs());
         };
         match u64::try_from(*s.get_ref()) {
             Ok(seed) => Some(seed),
@@ -1352,7 +1335,7 @@ impl<'s> Validator<'s> {
             out.push(Particle {
                 name,
                 position,
-                mass: mass.unwrap_or(1.0),
+                mass: mass.unwrap_or(DEFAULT_MASS),
             });
         }
         out
@@ -1517,9 +1500,13 @@ impl<'s> Validator<'s> {
         let k = self.ranged(k, "stiffness", &format!("greater than 0 ({unit_k})"), |v| {
             v > 0.0
         });
-        let c = self.optional(c, 0.0, "damping", &format!("0 or more ({unit_c})"), |v| {
-            v >= 0.0
-        });
+        let c = self.optional(
+            c,
+            DEFAULT_DAMPING,
+            "damping",
+            &format!("0 or more ({unit_c})"),
+            |v| v >= 0.0,
+        );
         (k, c)
     }
 
