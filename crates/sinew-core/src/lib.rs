@@ -2,6 +2,8 @@
 //!
 //! - [`Creature`]: a body of particles, bones, joints, springs, torsion springs
 //!   and claws, read from TOML with [`Creature::from_toml`] and validated.
+//! - [`terrain`]: ground described in a few lines (stairs, slopes, rough
+//!   ground, ledges, gaps, walls) and the solid profile it builds.
 //! - [`Simulation`]: Verlet integration with iterative constraint relaxation
 //!   after Jakobsen (2001), at a fixed step; muscles that move at a limited
 //!   rate and may be force-capped.
@@ -22,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod creature;
+mod evaluate;
 mod motion;
 mod opcode;
 pub mod physics;
@@ -29,9 +32,11 @@ mod playback;
 mod program;
 mod steady;
 mod task;
+pub mod terrain;
 mod vec2;
 
 pub use creature::{Creature, CreatureError, Problem, ProblemKind, line_column};
+pub use evaluate::{Evaluation, Evaluator, evaluate};
 pub use motion::{MAX_SAMPLES, Motion, SAMPLE_STEPS, STILL_DISTANCE};
 pub use opcode::{Action, ClawCommand, Condition, Decoded, MuscleState, OpcodeTable, Sense};
 pub use physics::{LANE_WIDTH, LaneBuffers, Simulation};
@@ -41,7 +46,7 @@ pub use steady::{
     CLOSURE_HALF, Closure, MIN_SPAN_SECONDS, POSTURE_FLOOR, REST_SECONDS, VELOCITY_TIME, span_steps,
 };
 pub use task::{
-    BadLimit, Climb, DEFAULT_EFFORT, DEFAULT_MAX_FROUDE, DEFAULT_MAX_TILT_DEG, Evaluation,
-    Evaluator, Jump, Limit, Scoring, Task, TaskKind, UNSTABLE_FITNESS, UnknownTask, Walk, evaluate,
+    BadLimit, Climb, DEFAULT_EFFORT, DEFAULT_MAX_FROUDE, DEFAULT_MAX_TILT_DEG, Jump, Limit,
+    Scoring, Task, TaskKind, UNSTABLE_FITNESS, UnknownTask, Walk,
 };
 pub use vec2::{Vec2, signed_angle, wrap_angle};

@@ -1766,7 +1766,7 @@ fn rough_ground_counts_one_corner_more_than_its_intervals() {
 
 #[test]
 fn ledges_are_read_with_their_keys_and_defaults() {
-    use sinew_core::creature::{Terrain, TerrainFeature};
+    use sinew_core::terrain::{Terrain, TerrainFeature};
     let terrain = Terrain::from_toml(
         "[[terrain]]\nkind = \"ledges\"\nat = 1.5\nlength = 4.0\nseed = 4\n\
          [[terrain]]\nkind = \"ledges\"\nat = 6.0\nlength = 2.0\nwidth = 0.2\nstep_height = 0.02\nheight = 0.1\n",

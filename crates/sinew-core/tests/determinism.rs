@@ -445,7 +445,7 @@ height = 0.5
 "#;
 
 fn on_course(c: &Creature) -> Creature {
-    let course = sinew_core::creature::Terrain::from_toml(COURSE, "course").expect("valid course");
+    let course = sinew_core::terrain::Terrain::from_toml(COURSE, "course").expect("valid course");
     c.with_terrain(&course)
         .expect("every example starts above the course")
 }
@@ -710,7 +710,7 @@ fn every_example_terrain_fits_under_every_example_creature() {
     for entry in std::fs::read_dir(dir).expect("examples/terrains exists") {
         let path = entry.expect("readable").path();
         let text = std::fs::read_to_string(&path).expect("readable");
-        let terrain = sinew_core::creature::Terrain::from_toml(&text, "example")
+        let terrain = sinew_core::terrain::Terrain::from_toml(&text, "example")
             .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert!(!terrain.features.is_empty(), "{}", path.display());
         for c in examples() {

@@ -27,8 +27,8 @@ mod grounds;
 mod option_list;
 mod options;
 mod run;
+mod run_stats;
 mod settings;
-mod stats;
 
 pub use bench::{BENCH_SECONDS, BenchReport, bench};
 pub use error::EvolveError;
@@ -40,12 +40,12 @@ pub use run::{
     Driver, GenerationReport, LocalEvaluator, Observer, Outcome, PopulationEvaluator, Told,
     best_generation, creature_hash, extend, extend_with, resume, resume_with, start, start_with,
 };
-pub use settings::{
-    EvolveSettings, ForceCaps, MAX_TERRAINS, Preset, ProgramLengths, SettingsError, TerrainScore,
-    TerrainSpec,
-};
-pub use stats::{
+pub use run_stats::{
     Bins, Counts, FENCE_IQR, GenerationMeasures, MAX_BINS, MAX_MEASURED, MAX_MEASURED_STEPS,
     MIN_BINS, PERCENTILES, PopulationStats, RunStats, StatsError, measure_generations, percentile,
     pick_generations, steps_per_replay, stored_creature, stored_task,
+};
+pub use settings::{
+    EvolveSettings, ForceCaps, MAX_TERRAINS, Preset, ProgramLengths, SettingsError, TerrainScore,
+    TerrainSpec,
 };

@@ -1,7 +1,8 @@
 //! Every setting of an evolution run, with defaults that work on every example creature.
 
 use serde::{Deserialize, Serialize};
-use sinew_core::creature::{MAX_CONTRACTION_TIME, Terrain};
+use sinew_core::creature::MAX_CONTRACTION_TIME;
+use sinew_core::terrain::Terrain;
 use sinew_core::{Creature, CreatureError, Limit, Scoring, TaskKind};
 use sinew_ga::{GaConfig, GaConfigError};
 

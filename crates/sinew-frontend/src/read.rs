@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use sinew_core::creature::Terrain;
+use sinew_core::terrain::Terrain;
 use sinew_core::{Creature, CreatureError, Program};
 use sinew_evolve::TerrainSpec;
 

@@ -1,7 +1,7 @@
 //! The readers of user input: creature, terrain, program, settings files and run stores. Any
 //! bytes give either a value or a typed error that says what and where; never a panic.
 
-use sinew_core::creature::{GroundProfile, MAX_TERRAIN_VERTICES, Terrain};
+use sinew_core::terrain::{GroundProfile, MAX_TERRAIN_VERTICES, Terrain};
 use sinew_core::{Creature, CreatureError, OpcodeTable, Program};
 use sinew_evolve::{EvolveSettings, SettingsOptions};
 use sinew_store::{Store, StoreError};

@@ -9,11 +9,11 @@ use crate::breed::initial_population;
 use crate::config::GaConfig;
 use crate::error::GaError;
 use crate::fitness::rank_order;
+use crate::generation_stats::GenerationStats;
 use crate::genome::Genome;
 use crate::islands::next_generation_of_islands;
 use crate::population::Population;
 use crate::sampler::GeneSampler;
-use crate::stats::GenerationStats;
 
 /// Everything needed to resume an [`Evolution`] bit for bit (with the same
 /// configuration and sampler).

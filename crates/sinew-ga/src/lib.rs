@@ -99,6 +99,7 @@ mod crossover;
 mod error;
 mod evolution;
 mod fitness;
+mod generation_stats;
 mod genome;
 mod islands;
 mod mutation;
@@ -106,7 +107,6 @@ mod population;
 mod sampler;
 mod scaling;
 mod selection;
-mod stats;
 
 pub use bounds::LengthBounds;
 pub use breed::{initial_population, next_generation, random_genome};
@@ -119,6 +119,7 @@ pub use crossover::{AlignedCrossover, Crossover, CrossoverKind, OnePointCrossove
 pub use error::{GaConfigError, GaError};
 pub use evolution::{Checkpoint, Evolution};
 pub use fitness::{compare_fitness, rank_order};
+pub use generation_stats::{GenerationStats, best_index};
 pub use genome::{Genome, OpcodeGenome};
 pub use islands::{island_range, migrates, next_generation_of_islands};
 pub use mutation::{
@@ -129,4 +130,3 @@ pub use population::Population;
 pub use sampler::{GeneSampler, OpcodeSampler};
 pub use scaling::{FitnessScaling, LinearScaling, NoScaling};
 pub use selection::{RankSelection, RouletteWheelSelection, Selection, TournamentSelection};
-pub use stats::{GenerationStats, best_index};

@@ -29,8 +29,8 @@ mod limits;
 mod options;
 mod palette;
 mod raster;
+mod run_charts;
 mod scene;
-mod stats_chart;
 mod strobe;
 mod style;
 mod svg;
@@ -43,11 +43,11 @@ pub use limits::{
     MAX_FRAMES, MAX_POSES, MAX_SECONDS, MAX_SIDE, MIN_SIDE,
 };
 pub use options::RenderOptions;
-pub use scene::{Pose, Scene, frame_count, steps_per_frame};
-pub use stats_chart::{
+pub use run_charts::{
     Band, HistogramChart, Line, LineChart, PanelsChart, StatsChart, band_fill, stats_chart_png,
     stats_chart_svg,
 };
+pub use scene::{Pose, Scene, frame_count, steps_per_frame};
 pub use strobe::{render_png, render_svg, scene_png, scene_svg};
 pub use style::{
     CHART_BAR, CHART_BELOW, CHART_BEST, CHART_LENGTH, CHART_MEAN, CHART_MEDIAN, CHART_WORST, Rgb,

@@ -35,9 +35,9 @@ mod jobs;
 mod path;
 mod replay;
 mod respond;
+mod run_stats_api;
 mod server;
 mod state;
-mod stats;
 mod write;
 
 use axum::Router;
@@ -58,7 +58,7 @@ pub fn router(state: AppState) -> Router {
     Router::new()
         .merge(assets::routes())
         .merge(api::routes())
-        .merge(stats::routes())
+        .merge(run_stats_api::routes())
         .merge(editor::routes())
         .merge(evolve::routes())
         .layer(axum::extract::DefaultBodyLimit::max(MAX_BODY_BYTES))

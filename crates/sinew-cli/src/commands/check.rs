@@ -88,7 +88,7 @@ pub fn run(path: &Path, json: bool) -> CliResult {
             .world()
             .terrain
             .iter()
-            .map(sinew_core::creature::TerrainFeature::describe)
+            .map(sinew_core::terrain::TerrainFeature::describe)
             .collect(),
         senses: creature.sense_count(),
         touch: creature.senses().map_or_else(Vec::new, |s| {

@@ -3,12 +3,11 @@
 //! The file format is documented key by key in `docs/creature-format.md`.
 
 mod error;
-mod file;
+pub(crate) mod file;
 mod model;
-mod parse;
+pub(crate) mod parse;
 mod random;
-mod schema;
-mod terrain;
+pub(crate) mod schema;
 
 pub use error::{CreatureError, Problem, ProblemKind, line_column};
 pub use model::{
@@ -28,4 +27,3 @@ pub use schema::{
     Key, KeyDefault, KeyType, SCHEMA, Schema, TABLES, TERRAIN_COMMON, TERRAIN_FILE_LIST,
     TERRAIN_KINDS, Table, TableForm, TerrainKind,
 };
-pub use terrain::{GroundProfile, MAX_TERRAIN_VERTICES, Terrain, TerrainFeature};

@@ -3,7 +3,7 @@
 use core::f64::consts::PI;
 
 use super::schema::{DEFAULT_AIR_DAMPING, DEFAULT_GROUND};
-use super::terrain::{GroundProfile, TerrainFeature};
+use crate::terrain::{GroundProfile, TerrainFeature};
 use crate::vec2::{Vec2, signed_angle};
 
 /// Gravity when `[world] gravity` is absent: Earth's, pointing down (m/s²).

@@ -889,7 +889,7 @@ mod tests {
         BoneFile, ClawFile, CreatureFile, JointFile, ParticleFile, SegmentFile, SensesFile,
         SimulationFile, SpringFile, TerrainFeatureFile, TerrainFile, TorsionSpringFile, WorldFile,
     };
-    use crate::creature::terrain::{Terrain, TerrainFeature};
+    use crate::terrain::{Terrain, TerrainFeature};
     use crate::{Creature, Vec2};
 
     fn keys(path: &str) -> Vec<&'static str> {

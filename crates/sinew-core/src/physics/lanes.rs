@@ -21,173 +21,36 @@
 //! [`Simulation`] keeps its interleaved layout and its API.
 //!
 //! # Bit-identical to the scalar step
-//! Each lane does exactly the IEEE-754 operations of the scalar code in
-//! `simulation.rs`, in the same order (no fused multiply-add: Rust never
-//! contracts `a * b + c`), so every lane's result is bit-identical to
-//! stepping that simulation alone. Where the scalar code branches, the lanes
-//! compute both outcomes and choose per lane with a bitwise [`select`],
-//! which keeps the kept value's exact bits (including `-0.0` and NaN
-//! payloads) instead of, say, adding a zero. The expensive rare branches, a
-//! joint outside its limits and torsion springs (both need `atan2`), run the
-//! scalar code itself lane by lane ([`joint_correction`],
-//! [`torsion_forces`]).
+//! The per-element physics (springs, Verlet, bones, the joint-limit test,
+//! segment contacts, friction, muscle rates) is written once in
+//! `kernels.rs`, generic over the scalar `f64` and the lane type
+//! [`LaneF64`] (`real.rs`), so each lane does exactly the IEEE-754
+//! operations of the scalar step in the same order (no fused multiply-add:
+//! Rust never contracts `a * b + c`), and every lane's result is
+//! bit-identical to stepping that simulation alone. This file is the lane
+//! driver: the structure-of-arrays layout, the loads and stores, and the
+//! masks that stand for the scalar step's branches. The expensive rare
+//! branches, a joint outside its limits and torsion springs (both need
+//! `atan2`), run the scalar kernels lane by lane ([`joint_correction`],
+//! [`torsion_forces`]), and so does the terrain's contact (a search along
+//! its profile, [`ground_contact`]).
 //!
-//! The vector type is a plain `[f64; LANE_WIDTH]` with element-wise
-//! operators that the compiler turns into SSE2 or NEON instructions, the
-//! same results everywhere. The one piece of target-specific code is the
+//! The lane type needs no target-specific code (`real.rs`). The one piece of target-specific code is the
 //! choice, at run time, of a copy of the step compiled for AVX2 on x86 CPUs
 //! that have it ([`LaneBuffers::step`]); its one `unsafe` call is guarded by
 //! the feature check.
 
-use core::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+use std::sync::Arc;
 
-use super::simulation::{
-    BoneConstraint, EPSILON_LENGTH, JointConstraint, MAX_COORDINATE, MAX_SPEED, Model, Simulation,
-    StepSummary, joint_correction, torsion_forces,
+use super::ground_contact::ground_contact;
+use super::kernels::{
+    bone_ends, floor_push, friction_slip, joint_correction, move_towards, spring_pull,
+    surface_push, torsion_forces, verlet,
 };
+use super::model::{BoneConstraint, JointConstraint, MAX_COORDINATE, MAX_SPEED, Model};
+use super::real::{LANE_WIDTH, LaneF64, LaneMask, Real, lane_mask, select};
+use super::simulation::{Simulation, StepSummary};
 use crate::vec2::{Vec2, wrap_angle};
-
-/// How many simulations [`Simulation::step_together`] steps as one vector:
-/// the lanes of [`LaneBuffers`], and the programs an
-/// [`Evaluator`](crate::Evaluator) plays side by side. 8.
-pub const LANE_WIDTH: usize = 8;
-
-/// One `f64` per lane, operated on element-wise.
-///
-/// Aligned to 32 bytes so its loads and stores are aligned for 256-bit (and 128-bit) vectors.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C, align(32))]
-struct LaneF64([f64; LANE_WIDTH]);
-
-/// A per-lane mask: each element all ones (true) or all zeros (false).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct LaneMask([u64; LANE_WIDTH]);
-
-/// All ones for `true`, all zeros for `false`.
-#[inline(always)]
-fn lane_mask(b: bool) -> u64 {
-    0u64.wrapping_sub(u64::from(b))
-}
-
-impl LaneF64 {
-    const ZERO: Self = Self([0.0; LANE_WIDTH]);
-
-    #[inline(always)]
-    fn splat(v: f64) -> Self {
-        Self([v; LANE_WIDTH])
-    }
-
-    /// Per-lane absolute value (the sign bit cleared, like `f64::abs`).
-    #[inline(always)]
-    fn abs(self) -> Self {
-        Self(core::array::from_fn(|i| self.0[i].abs()))
-    }
-
-    /// Per-lane square root (IEEE-754 correctly rounded, like `f64::sqrt`).
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        Self(core::array::from_fn(|i| self.0[i].sqrt()))
-    }
-}
-
-macro_rules! lane_op {
-    ($trait:ident, $method:ident, $op:tt) => {
-        impl $trait for LaneF64 {
-            type Output = Self;
-            #[inline(always)]
-            fn $method(self, o: Self) -> Self {
-                let (a, b) = (self.0, o.0);
-                Self(core::array::from_fn(|i| a[i] $op b[i]))
-            }
-        }
-    };
-}
-lane_op!(Add, add, +);
-lane_op!(Sub, sub, -);
-lane_op!(Mul, mul, *);
-lane_op!(Div, div, /);
-
-impl Neg for LaneF64 {
-    type Output = Self;
-    #[inline(always)]
-    fn neg(self) -> Self {
-        let a = self.0;
-        Self(core::array::from_fn(|i| -a[i]))
-    }
-}
-
-macro_rules! lane_cmp {
-    ($name:ident, $op:tt) => {
-        #[inline(always)]
-        fn $name(self, o: Self) -> LaneMask {
-            let (a, b) = (self.0, o.0);
-            LaneMask(core::array::from_fn(|i| lane_mask(a[i] $op b[i])))
-        }
-    };
-}
-
-impl LaneF64 {
-    lane_cmp!(lt, <);
-    lane_cmp!(le, <=);
-    lane_cmp!(gt, >);
-    lane_cmp!(ge, >=);
-    lane_cmp!(ne, !=);
-}
-
-impl LaneMask {
-    #[inline(always)]
-    fn from_bools(b: [bool; LANE_WIDTH]) -> Self {
-        Self(core::array::from_fn(|i| lane_mask(b[i])))
-    }
-
-    #[inline(always)]
-    fn any(self) -> bool {
-        self.0.iter().fold(0, |acc, m| acc | m) != 0
-    }
-
-    #[inline(always)]
-    fn lane(self, lane: usize) -> bool {
-        self.0[lane] != 0
-    }
-}
-
-impl BitAnd for LaneMask {
-    type Output = Self;
-    #[inline(always)]
-    fn bitand(self, o: Self) -> Self {
-        let (a, b) = (self.0, o.0);
-        Self(core::array::from_fn(|i| a[i] & b[i]))
-    }
-}
-
-impl BitOr for LaneMask {
-    type Output = Self;
-    #[inline(always)]
-    fn bitor(self, o: Self) -> Self {
-        let (a, b) = (self.0, o.0);
-        Self(core::array::from_fn(|i| a[i] | b[i]))
-    }
-}
-
-impl Not for LaneMask {
-    type Output = Self;
-    #[inline(always)]
-    fn not(self) -> Self {
-        let a = self.0;
-        Self(core::array::from_fn(|i| !a[i]))
-    }
-}
-
-/// Per lane, `if_true` where `mask` is set and `if_false` elsewhere, bit for bit.
-#[inline(always)]
-fn select(mask: LaneMask, if_true: LaneF64, if_false: LaneF64) -> LaneF64 {
-    let pick = |i: usize| {
-        f64::from_bits(
-            (if_true.0[i].to_bits() & mask.0[i]) | (if_false.0[i].to_bits() & !mask.0[i]),
-        )
-    };
-    LaneF64(core::array::from_fn(pick))
-}
 
 /// What [`LaneBuffers::summarize`] finds after a step, in every lane.
 #[derive(Clone, Copy, Debug, Default)]
@@ -471,7 +334,7 @@ impl LaneBuffers {
         let mut sane = LaneMask::from_bools([true; LANE_WIDTH]);
         for ((i, m), arm) in model.mass.iter().enumerate().zip(&model.arms) {
             let LaneParticle { x, y, .. } = self.particles[i];
-            // `mass_centre` and `rotation_sums` in `simulation.rs`, in particle order.
+            // `mass_centre` (model.rs) and `rotation_sums` (simulation.rs), in particle order.
             let m = LaneF64::splat(*m);
             sum_x = sum_x + x * m;
             sum_y = sum_y + y * m;
@@ -613,8 +476,7 @@ impl LaneBuffers {
 
     /// The springs' part of `Simulation::advance_muscles`, lane by lane:
     /// each natural length moved towards its target by at most the spring's
-    /// rate (`move_towards` in `simulation.rs`, both of its branches computed
-    /// and one kept per lane).
+    /// rate ([`move_towards`], the scalar step's kernel).
     #[inline(always)]
     fn advance_springs(&mut self, model: &Model) {
         for ((natural, target), spring) in self
@@ -623,13 +485,7 @@ impl LaneBuffers {
             .zip(&self.spring_target)
             .zip(&model.springs)
         {
-            let (value, target) = (*natural, *target);
-            let rate = LaneF64::splat(spring.rate);
-            let up = value + rate;
-            let down = value - rate;
-            let rising = select(up.lt(target), up, target);
-            let falling = select(down.gt(target), down, target);
-            *natural = select(value.lt(target), rising, falling);
+            *natural = move_towards(*natural, *target, LaneF64::splat(spring.rate));
         }
     }
 
@@ -649,28 +505,20 @@ impl LaneBuffers {
             self.force_x[i] = LaneF64::splat(g.x);
             self.force_y[i] = LaneF64::splat(g.y);
         }
-        let inv_dt = LaneF64::splat(model.inv_dt);
         for (s, spring) in model.springs.iter().enumerate() {
             let natural = &self.spring_natural[s];
             let (a, b) = (spring.a, spring.b);
-            let dx = self.particles[b].x - self.particles[a].x;
-            let dy = self.particles[b].y - self.particles[a].y;
-            let len = (dx * dx + dy * dy).sqrt();
-            let long_enough = !len.lt(LaneF64::splat(EPSILON_LENGTH));
-            let inv_len = LaneF64::splat(1.0) / len;
-            let (nx, ny) = (dx * inv_len, dy * inv_len);
-            let rel_x =
-                (self.particles[b].x - self.prev_x[b]) - (self.particles[a].x - self.prev_x[a]);
-            let rel_y =
-                (self.particles[b].y - self.prev_y[b]) - (self.particles[a].y - self.prev_y[a]);
-            let rel_v = (rel_x * nx + rel_y * ny) * inv_dt;
-            let raw = LaneF64::splat(spring.stiffness) * (*natural - len)
-                - LaneF64::splat(spring.damping) * rel_v;
-            // `simulation::cap`, lane by lane.
-            let cap = LaneF64::splat(spring.max_force);
-            let below = select(raw.lt(-cap), -cap, raw);
-            let magnitude = select(raw.gt(cap), cap, below);
-            let force = select(long_enough, magnitude, LaneF64::ZERO);
+            let at = |i: usize| [self.particles[i].x, self.particles[i].y];
+            let before = |i: usize| [self.prev_x[i], self.prev_y[i]];
+            let pull = spring_pull(
+                [at(a), at(b)],
+                [before(a), before(b)],
+                *natural,
+                spring,
+                model.inv_dt,
+            );
+            let (len, long_enough) = (pull.len, pull.acts);
+            let force = select(long_enough, pull.magnitude, LaneF64::ZERO);
             if resident {
                 // `MotionTracker::track_muscles`: the trapezoid rule over the
                 // last step, counted when positive, then the peak.
@@ -684,7 +532,7 @@ impl LaneBuffers {
             }
             self.spring_length[s] = len;
             self.spring_force[s] = force;
-            let (fx, fy) = (nx * magnitude, ny * magnitude);
+            let [fx, fy] = pull.on_b;
             self.force_x[b] = select(long_enough, self.force_x[b] + fx, self.force_x[b]);
             self.force_y[b] = select(long_enough, self.force_y[b] + fy, self.force_y[b]);
             self.force_x[a] = select(long_enough, self.force_x[a] - fx, self.force_x[a]);
@@ -732,13 +580,13 @@ impl LaneBuffers {
         let keep = LaneF64::splat(model.velocity_keep);
         for (i, inv_mass) in model.inv_mass.iter().enumerate() {
             let (x, y) = (self.particles[i].x, self.particles[i].y);
-            let vx = (x - self.prev_x[i]) * keep;
-            let vy = (y - self.prev_y[i]) * keep;
             let scale = LaneF64::splat(*inv_mass) * self.accel_scale;
+            let moved_x = verlet(x, self.prev_x[i], self.force_x[i], scale, keep);
+            let moved_y = verlet(y, self.prev_y[i], self.force_y[i], scale, keep);
             // An anchored particle stays where it is with no velocity; either way prev becomes the position.
             let free = self.particles[i].weight.ne(LaneF64::ZERO);
-            self.particles[i].x = select(free, x + vx + self.force_x[i] * scale, x);
-            self.particles[i].y = select(free, y + vy + self.force_y[i] * scale, y);
+            self.particles[i].x = select(free, moved_x, x);
+            self.particles[i].y = select(free, moved_y, y);
             self.prev_x[i] = x;
             self.prev_y[i] = y;
         }
@@ -753,19 +601,14 @@ impl LaneBuffers {
             if !applies.any() {
                 continue;
             }
-            let (nx, ny) = (self.normal_x[i], self.normal_y[i]);
-            let mx = self.particles[i].x - self.prev_x[i];
-            let my = self.particles[i].y - self.prev_y[i];
-            let along = mx * nx + my * ny;
-            let tx = mx - nx * along;
-            let ty = my - ny * along;
-            let slide = (tx * tx + ty * ty).sqrt();
-            let limit = self.friction[i] * push;
-            let sticks = slide.le(limit);
-            let fraction = limit / slide;
             let (x, y) = (self.particles[i].x, self.particles[i].y);
-            let moved_x = select(sticks, x - tx, x - tx * fraction);
-            let moved_y = select(sticks, y - ty, y - ty * fraction);
+            let limit = self.friction[i] * push;
+            let [moved_x, moved_y] = friction_slip(
+                [x, y],
+                [self.prev_x[i], self.prev_y[i]],
+                [self.normal_x[i], self.normal_y[i]],
+                limit,
+            );
             self.particles[i].x = select(applies, moved_x, x);
             self.particles[i].y = select(applies, moved_y, y);
         }
@@ -789,14 +632,11 @@ impl LaneBuffers {
                 LaneF64::splat(b.free_weight_sum),
             )
         };
-        let dx = xb - xa;
-        let dy = yb - ya;
-        let d2 = dx * dx + dy * dy;
-        let rest2 = LaneF64::splat(b.rest2);
-        let k = (d2 - rest2) / ((d2 + rest2) * wsum);
-        let (ka, kb) = (wa * k, wb * k);
-        let (mut nxa, mut nya) = (xa + dx * ka, ya + dy * ka);
-        let (mut nxb, mut nyb) = (xb - dx * kb, yb - dy * kb);
+        let [[mut nxa, mut nya], [mut nxb, mut nyb]] = bone_ends(
+            [[xa, ya], [xb, yb]],
+            [wa, wb, wsum],
+            LaneF64::splat(b.rest2),
+        );
         if GUARD_ANCHORED {
             // The scalar code returns early when both ends are anchored.
             let moves = wsum.ne(LaneF64::ZERO);
@@ -825,17 +665,7 @@ impl LaneBuffers {
         let (d2x, d2y) = (xc - xb, yc - yb);
         let dot = d1x * d2x + d1y * d2y;
         let cross = d1x * d2y - d1y * d2x;
-        // JointConstraint::contains, lane by lane.
-        let proj = dot * LaneF64::splat(j.cos_mid) + cross * LaneF64::splat(j.sin_mid);
-        let r2 = dot * dot + cross * cross;
-        let bound2 = LaneF64::splat(j.cos_half * j.cos_half) * r2;
-        let proj2 = proj * proj;
-        let inside = if j.cos_half >= 0.0 {
-            proj.ge(LaneF64::ZERO) & proj2.ge(bound2)
-        } else {
-            proj.ge(LaneF64::ZERO) | proj2.le(bound2)
-        };
-        let outside = !inside & live;
+        let outside = !j.contains(dot, cross) & live;
         if !outside.any() {
             return;
         }
@@ -876,7 +706,7 @@ impl LaneBuffers {
                 let mut touched = false;
                 for lane in (0..LANE_WIDTH).filter(|&l| free.lane(l)) {
                     let p = Vec2::new(x.0[lane], y.0[lane]);
-                    if let Some(hit) = terrain.contact(p) {
+                    if let Some(hit) = ground_contact(terrain, p) {
                         touched = true;
                         self.push[i].0[lane] += hit.depth;
                         self.normal_x[i].0[lane] = hit.normal.x;
@@ -891,10 +721,11 @@ impl LaneBuffers {
                     (p.x, p.y) = (x, y);
                 }
             }
+            let (under, depth) = floor_push(y, ground);
             let below = if TERRAIN {
                 LaneMask::from_bools([false; LANE_WIDTH])
             } else {
-                y.lt(ground) & free
+                under & free
             };
             let mut touched = below.any();
             if surfaces == 0 && !touched {
@@ -906,7 +737,7 @@ impl LaneBuffers {
             let mut friction = self.friction[i];
 
             if touched {
-                push = select(below, push + (ground - y), push);
+                push = select(below, push + depth, push);
                 nx = select(below, LaneF64::ZERO, nx);
                 ny = select(below, LaneF64::splat(1.0), ny);
                 friction = select(below, floor_friction, friction);
@@ -914,23 +745,14 @@ impl LaneBuffers {
             }
 
             for (s, surface) in c.surfaces.iter().enumerate() {
-                let rel_x = x - LaneF64::splat(surface.from.x);
-                let rel_y = y - LaneF64::splat(surface.from.y);
-                let t = (rel_x * LaneF64::splat(surface.dir.x)
-                    + rel_y * LaneF64::splat(surface.dir.y))
-                    * LaneF64::splat(surface.inv_len2);
-                let within = t.ge(LaneF64::ZERO) & t.le(LaneF64::splat(1.0));
-                let side = self.side[i * surfaces + s];
-                let depth = -(rel_x * LaneF64::splat(surface.normal.x)
-                    + rel_y * LaneF64::splat(surface.normal.y))
-                    * side;
-                let hit = within & depth.gt(LaneF64::ZERO) & free;
+                let push_out = surface_push([x, y], surface, self.side[i * surfaces + s]);
+                let hit = push_out.hits & free;
                 if !hit.any() {
                     continue;
                 }
                 touched = true;
-                let n_x = LaneF64::splat(surface.normal.x) * side;
-                let n_y = LaneF64::splat(surface.normal.y) * side;
+                let depth = push_out.depth;
+                let [n_x, n_y] = push_out.normal;
                 x = select(hit, x + n_x * depth, x);
                 y = select(hit, y + n_y * depth, y);
                 push = select(hit, push + depth, push);
@@ -951,63 +773,201 @@ impl LaneBuffers {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::{LANE_WIDTH, LaneBuffers, LaneF64, LaneMask, select};
-
-    /// A lane vector repeating `values` across all lanes.
-    fn lanes<T: Copy, const N: usize>(values: [T; N]) -> [T; LANE_WIDTH] {
-        core::array::from_fn(|i| values[i % N])
-    }
-
-    #[test]
-    fn select_keeps_the_exact_bits_of_the_value_it_keeps() {
-        let a = LaneF64(lanes([-0.0, f64::NAN, 1.0, f64::INFINITY]));
-        let b = LaneF64(lanes([0.0, 2.0, -0.0, 3.0]));
-        let mask = LaneMask::from_bools(lanes([true, false, false, true]));
-        let r = select(mask, a, b);
-        for lane in (0..LANE_WIDTH).step_by(4) {
-            assert_eq!(r.0[lane].to_bits(), (-0.0f64).to_bits());
-            assert_eq!(r.0[lane + 1].to_bits(), 2.0f64.to_bits());
-            assert_eq!(r.0[lane + 2].to_bits(), (-0.0f64).to_bits());
-            assert_eq!(r.0[lane + 3], f64::INFINITY);
+impl Simulation {
+    /// Advances several simulations of the same creature by one step each,
+    /// stepping them side by side as vector lanes.
+    ///
+    /// Up to [`LANE_WIDTH`] simulations at a time are copied into `buffers`
+    /// as structure-of-arrays (for each particle, its coordinates in every
+    /// lane), and each spring, integration, bone, joint check, contact and
+    /// friction update is then one vector operation across the lanes (see
+    /// [`LaneBuffers`]). Each lane
+    /// still performs exactly the operations of [`Simulation::step`] in
+    /// exactly the same order, so the result is bit-identical to stepping
+    /// each simulation alone (tests check this bit for bit).
+    ///
+    /// Simulations that are unstable or stopped are left alone. Lanes share one copy of
+    /// the constraints, so simulations of different creatures (or of equal
+    /// creatures built separately with different constraints) are simply
+    /// stepped alone. `buffers` grows to the largest creature it has seen and
+    /// is reused: after the first call nothing is allocated.
+    pub fn step_together<T>(
+        items: &mut [T],
+        sim: impl Fn(&mut T) -> &mut Simulation,
+        buffers: &mut LaneBuffers,
+    ) {
+        for chunk in items.chunks_mut(LANE_WIDTH) {
+            step_chunk(chunk, &sim, buffers);
         }
     }
 
-    #[test]
-    fn comparisons_are_false_for_nan_like_scalar_ones() {
-        let a = LaneF64(lanes([f64::NAN, 1.0, 2.0, f64::NAN]));
-        let b = LaneF64(lanes([0.0, 1.0, 1.0, f64::NAN]));
-        let mask = |m: [bool; 4]| LaneMask::from_bools(lanes(m));
-        assert_eq!(a.lt(b), mask([false, false, false, false]));
-        assert_eq!(a.le(b), mask([false, true, false, false]));
-        assert_eq!(a.gt(b), mask([false, false, true, false]));
-        assert_eq!(a.ge(b), mask([false, true, true, false]));
-        assert_eq!(a.ne(b), mask([true, false, true, true]));
-        assert!(!LaneMask::from_bools([false; LANE_WIDTH]).any());
-        let mut last = [false; LANE_WIDTH];
-        last[LANE_WIDTH - 1] = true;
-        assert!(LaneMask::from_bools(last).any());
-        assert!(LaneMask::from_bools(last).lane(LANE_WIDTH - 1));
-        assert!(!LaneMask::from_bools(last).lane(0));
+    /// `true` when this simulation can be stepped with its state left in
+    /// the vector lanes between steps ([`Simulation::step_resident`]):
+    /// nothing but the step itself moves its particles or changes their
+    /// weights, and the lanes compute everything its step ends with. That
+    /// holds for a body without claws (which anchor particles after the
+    /// step) in a world without segments (whose sides are updated after
+    /// it).
+    #[must_use]
+    pub(crate) fn can_stay_in_lanes(&self) -> bool {
+        self.model.claw_particle.is_empty()
+            && self.model.surfaces.is_empty()
+            && self.model.inv_mass.iter().all(|w| *w != 0.0)
     }
 
-    #[test]
-    fn lane_arithmetic_is_the_scalar_arithmetic_in_every_lane() {
-        let a = LaneF64(core::array::from_fn(|i| 0.1 * (i as f64 + 1.0)));
-        let b = LaneF64(core::array::from_fn(|i| 3.7 - i as f64));
-        let check = |r: LaneF64, f: &dyn Fn(f64, f64) -> f64| {
-            for i in 0..LANE_WIDTH {
-                assert_eq!(r.0[i].to_bits(), f(a.0[i], b.0[i]).to_bits(), "lane {i}");
-            }
+    /// Steps at most [`LANE_WIDTH`] simulations of one creature (the same
+    /// `Arc`'d model; see [`Simulation::can_stay_in_lanes`]) by one step
+    /// each, with their positions left in `buffers` between calls:
+    /// `loaded[lane]` says `buffers` already holds that lane's simulation's
+    /// state after its last step (the previous call's, with nothing moving
+    /// its particles since), so only the natural length each spring's state
+    /// commands is copied in (the lanes move the natural lengths towards
+    /// it); a lane not loaded is copied in whole (a simulation just started
+    /// there). Lanes may be at different steps.
+    /// Each simulation gets its step count and its stability flag; its
+    /// positions, springs' natural lengths and muscles' forces and lengths
+    /// stay in the lanes until [`Simulation::take_lane`] copies them out,
+    /// which this call does itself for a simulation that has just become
+    /// unstable. The lanes also sum each simulation's muscle work and peak
+    /// force, as the motion measures do ([`Simulation::lane_muscles`]). Returns each running lane's [`StepSummary`].
+    ///
+    /// Bit-identical to [`Simulation::step_together`]: the lanes do the same
+    /// arithmetic; only the copies in and out are skipped.
+    pub(crate) fn step_resident<T>(
+        chunk: &mut [T],
+        sim: impl Fn(&mut T) -> &mut Simulation,
+        buffers: &mut LaneBuffers,
+        loaded: [bool; LANE_WIDTH],
+    ) -> [Option<StepSummary>; LANE_WIDTH] {
+        let mut summaries = [None; LANE_WIDTH];
+        assert!(chunk.len() <= LANE_WIDTH, "at most {LANE_WIDTH} lanes");
+        let Some(first) = chunk.iter_mut().position(|item| sim(item).is_running()) else {
+            return summaries;
         };
-        check(a + b, &|x, y| x + y);
-        check(a - b, &|x, y| x - y);
-        check(a * b, &|x, y| x * y);
-        check(a / b, &|x, y| x / y);
-        check(-a, &|x, _| -x);
-        check(a.sqrt(), &|x, _| x.sqrt());
+        let shared = Arc::clone(&sim(&mut chunk[first]).model);
+        buffers.prepare(&shared);
+        let mut live = [false; LANE_WIDTH];
+        for (lane, item) in chunk.iter_mut().enumerate() {
+            let s = sim(item);
+            if s.is_running() {
+                debug_assert!(Arc::ptr_eq(&s.model, &shared) && s.can_stay_in_lanes());
+                // The lanes move the springs' natural lengths themselves.
+                s.advance_torsions();
+                if loaded[lane] {
+                    buffers.load_targets(lane, s, &shared);
+                } else {
+                    buffers.load(lane, s, &shared);
+                }
+                live[lane] = true;
+            }
+        }
+        buffers.fill_idle(first, live, &shared);
+        step_lanes(chunk, &sim, buffers, (&shared, live), true);
+        let after = buffers.summaries();
+        for (lane, item) in chunk.iter_mut().enumerate() {
+            if !live[lane] {
+                continue;
+            }
+            let s = sim(item);
+            // `finish_step` without segments or claws. The muscles' forces
+            // and lengths stay in the lanes too: the lanes sum their work.
+            let (summary, sane) = after[lane];
+            s.steps += 1;
+            s.unstable = !sane;
+            if s.unstable {
+                s.take_lane(buffers, lane);
+            }
+            summaries[lane] = Some(summary);
+        }
+        summaries
     }
+
+    /// What the resident lanes have summed of this simulation's muscle
+    /// work and peak force since its start (see
+    /// [`LaneBuffers::muscle_totals`]); `before_last_step` gives them as
+    /// they were before the last step, for a simulation that blew up in it.
+    pub(crate) fn lane_muscles(
+        &self,
+        buffers: &LaneBuffers,
+        lane: usize,
+        before_last_step: bool,
+    ) -> (f64, f64) {
+        buffers.muscle_totals(lane, before_last_step)
+    }
+
+    /// Copies this simulation's state out of `lane` of `buffers`, where
+    /// [`Simulation::step_resident`] left it.
+    pub(crate) fn take_lane(&mut self, buffers: &LaneBuffers, lane: usize) {
+        buffers.store(lane, self);
+        buffers.store_naturals(lane, self);
+    }
+}
+
+/// [`LaneBuffers::step`] of the loaded lanes `live` of `chunk`, with each
+/// running simulation's torsion springs' natural angles (torsion springs
+/// are applied lane by lane and need them); `resident` as there.
+fn step_lanes<T>(
+    chunk: &mut [T],
+    sim: &impl Fn(&mut T) -> &mut Simulation,
+    buffers: &mut LaneBuffers,
+    (model, live): (&Model, [bool; LANE_WIDTH]),
+    resident: bool,
+) {
+    let mut naturals: [Option<&[f64]>; LANE_WIDTH] = [None; LANE_WIDTH];
+    for (slot, item) in naturals.iter_mut().zip(chunk.iter_mut()) {
+        let s: &Simulation = sim(item);
+        if s.is_running() {
+            *slot = Some(&s.torsion_natural[..]);
+        }
+    }
+    buffers.step(model, live, &naturals, resident);
+}
+
+/// One [`Simulation::step_together`] call for at most [`LANE_WIDTH`] simulations.
+fn step_chunk<T>(
+    chunk: &mut [T],
+    sim: &impl Fn(&mut T) -> &mut Simulation,
+    buffers: &mut LaneBuffers,
+) {
+    debug_assert!(chunk.len() <= LANE_WIDTH);
+    let Some(first) = chunk.iter_mut().position(|item| sim(item).is_running()) else {
+        return;
+    };
+    let shared = Arc::clone(&sim(&mut chunk[first]).model);
+    let one_creature = chunk.iter_mut().all(|item| {
+        let s = sim(item);
+        !s.is_running() || Arc::ptr_eq(&s.model, &shared) || *s.model == *shared
+    });
+    if !one_creature {
+        for item in chunk.iter_mut() {
+            sim(item).step();
+        }
+        return;
+    }
+    buffers.prepare(&shared);
+    let mut live = [false; LANE_WIDTH];
+    for (lane, item) in chunk.iter_mut().enumerate() {
+        let s = sim(item);
+        if s.is_running() {
+            s.advance_muscles();
+            buffers.load(lane, s, &shared);
+            live[lane] = true;
+        }
+    }
+    buffers.fill_idle(first, live, &shared);
+    step_lanes(chunk, sim, buffers, (&shared, live), false);
+    for (lane, item) in chunk.iter_mut().enumerate() {
+        if live[lane] {
+            let s = sim(item);
+            buffers.store(lane, s);
+            s.finish_step();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{LANE_WIDTH, LaneBuffers, LaneF64};
 
     /// Every number the lanes hold after a step, as bits.
     fn state_bits(b: &LaneBuffers, particles: usize) -> Vec<u64> {

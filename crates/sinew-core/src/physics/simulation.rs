@@ -12,7 +12,8 @@
 //! per-step quantities (effective inverse mass, contact push) have their own
 //! arrays so they can be cleared with one `fill`. Evolution steps many
 //! simulations at once through [`Simulation::step_together`], which runs the
-//! same step as vector lanes (`lanes.rs`), bit-identical to this scalar one.
+//! same step as vector lanes (`lanes.rs`), bit-identical to this scalar one:
+//! both run the kernels of `kernels.rs`.
 //!
 //! # The step
 //! 1. Forces: gravity, springs (Hooke plus axial damping), torsion springs
@@ -32,305 +33,22 @@
 //! 6. Stability check: any coordinate non-finite or beyond [`MAX_COORDINATE`],
 //!    or any speed beyond [`MAX_SPEED`], marks the simulation unstable.
 
-use crate::creature::{Creature, GroundProfile, bend_angle};
-use crate::opcode::{Action, ClawCommand, MuscleState, Sense};
-use crate::physics::hash::StateHasher;
-use crate::physics::lanes::{LANE_WIDTH, LaneBuffers};
-use crate::vec2::{Vec2, wrap_angle};
 use std::sync::Arc;
 
-/// A particle farther than this from the origin (m) makes the simulation unstable.
-pub const MAX_COORDINATE: f64 = 1.0e6;
-/// A particle faster than this (m/s) makes the simulation unstable.
-pub const MAX_SPEED: f64 = 1.0e3;
-/// Lengths below this (m) are treated as degenerate and skipped by constraints and forces.
-pub(super) const EPSILON_LENGTH: f64 = 1.0e-12;
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct BoneConstraint {
-    pub(super) a: usize,
-    pub(super) b: usize,
-    /// Rest length squared, m².
-    pub(super) rest2: f64,
-    /// The inverse masses of `a` and `b` and their sum, 1/kg: the ends'
-    /// weights while neither is anchored, which the vector lanes use
-    /// instead of reading the weights (the same numbers, fewer loads).
-    pub(super) free_weights: [f64; 2],
-    pub(super) free_weight_sum: f64,
-}
-
-/// A joint limit, with the allowed range also stored as a cone (mid-angle
-/// direction and the cosine of the half-width) so the common case, a bend
-/// inside its limits, is decided with a few multiplications instead of an
-/// `atan2`. The angle itself is computed only when the limit is violated.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct JointConstraint {
-    pub(super) a: usize,
-    pub(super) b: usize,
-    pub(super) c: usize,
-    min: f64,
-    max: f64,
-    pub(super) cos_mid: f64,
-    pub(super) sin_mid: f64,
-    pub(super) cos_half: f64,
-}
-
-impl JointConstraint {
-    fn new(particles: [usize; 3], min: f64, max: f64) -> Self {
-        let mid = 0.5 * (min + max);
-        let half = 0.5 * (max - min);
-        Self {
-            a: particles[0],
-            b: particles[1],
-            c: particles[2],
-            min,
-            max,
-            cos_mid: libm::cos(mid),
-            sin_mid: libm::sin(mid),
-            cos_half: libm::cos(half),
-        }
-    }
-
-    /// `true` when the bend whose (cosine, sine) direction is `(dot, cross)`
-    /// (unnormalised) lies within the limits: `cos(θ − mid) >= cos(half)`,
-    /// tested without a square root by comparing squares with signs.
-    fn contains(&self, dot: f64, cross: f64) -> bool {
-        let proj = dot * self.cos_mid + cross * self.sin_mid;
-        let r2 = dot * dot + cross * cross;
-        let bound2 = self.cos_half * self.cos_half * r2;
-        if self.cos_half >= 0.0 {
-            proj >= 0.0 && proj * proj >= bound2
-        } else {
-            proj >= 0.0 || proj * proj <= bound2
-        }
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct LinearMuscle {
-    pub(super) a: usize,
-    pub(super) b: usize,
-    pub(super) stiffness: f64,
-    pub(super) damping: f64,
-    /// Natural length per state, indexed by `MuscleState::code()`.
-    pub(super) lengths: [f64; 3],
-    /// Largest change of the natural length in one step, m (`∞`: instant).
-    pub(super) rate: f64,
-    /// Force cap, N (`∞`: none).
-    pub(super) max_force: f64,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct AngularMuscle {
-    pub(super) a: usize,
-    pub(super) b: usize,
-    pub(super) c: usize,
-    pub(super) stiffness: f64,
-    pub(super) damping: f64,
-    /// Natural angle per state, indexed by `MuscleState::code()`.
-    pub(super) angles: [f64; 3],
-    /// Largest change of the natural angle in one step, radians (`∞`: instant).
-    pub(super) rate: f64,
-    /// Torque cap, N·m (`∞`: none).
-    pub(super) max_torque: f64,
-    /// `1 / shorter rest arm`, 1/m: the force at the end of that arm per
-    /// unit torque (the motion measures' peak muscle force).
-    pub(super) inv_arm: f64,
-}
-
-/// How far a muscle's natural length or angle may move in one step of `dt`
-/// s: a full relaxed-to-contracted change (`contracted` from `relaxed`, or
-/// the relaxed-to-stretched one when those two are equal) in
-/// `contraction_time` s. Infinite for `contraction_time = 0`, the paper's
-/// instant switch.
-fn muscle_rate([contracted, relaxed, stretched]: [f64; 3], contraction_time: f64, dt: f64) -> f64 {
-    if contraction_time == 0.0 {
-        return f64::INFINITY;
-    }
-    let full = if contracted == relaxed {
-        (stretched - relaxed).abs()
-    } else {
-        (relaxed - contracted).abs()
-    };
-    full * dt / contraction_time
-}
-
-/// `value` clamped to `[-cap, cap]`, keeping its exact bits inside (and NaN as NaN).
-#[inline(always)]
-pub(super) fn cap(value: f64, cap: f64) -> f64 {
-    if value > cap {
-        cap
-    } else if value < -cap {
-        -cap
-    } else {
-        value
-    }
-}
-
-/// `value` moved towards `target` by at most `rate` (`rate >= 0`), landing
-/// on `target`'s exact bits once within reach.
-#[inline(always)]
-fn move_towards(value: f64, target: f64, rate: f64) -> f64 {
-    if value < target {
-        let up = value + rate;
-        if up < target { up } else { target }
-    } else {
-        let down = value - rate;
-        if down > target { down } else { target }
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct Surface {
-    pub(super) from: Vec2,
-    pub(super) dir: Vec2,
-    pub(super) inv_len2: f64,
-    /// Unit normal, counter-clockwise of `dir` (the segment's "left" side).
-    pub(super) normal: Vec2,
-    pub(super) friction: f64,
-}
-
-/// The fixed part of a simulation: everything a step reads that never
-/// changes during a run (world constants, masses, constraints, muscles and
-/// surfaces).
-///
-/// Shared behind an `Arc` by every clone of a [`Simulation`], so
-/// [`Simulation::step_together`] can tell with one pointer comparison that
-/// its lanes simulate the same creature and may share one copy of it.
-#[derive(Debug, PartialEq)]
-pub(super) struct Model {
-    pub(super) iterations: u32,
-    /// Step length, s.
-    pub(super) dt: f64,
-    pub(super) dt2: f64,
-    /// Physics frequency, Hz (`1/dt`).
-    pub(super) inv_dt: f64,
-    /// Fraction of velocity kept per step after air damping, `e^(−c·dt)`.
-    pub(super) velocity_keep: f64,
-    pub(super) gravity: Vec2,
-    pub(super) ground: f64,
-    /// The terrain's solid ground; `None`: the flat floor at `ground`.
-    pub(super) terrain: Option<GroundProfile>,
-    pub(super) friction: f64,
-    pub(super) grip_distance: f64,
-    pub(super) total_mass: f64,
-    pub(super) initial: Vec<Vec2>,
-    /// `mᵢ·(xᵢ⁰ − c₀)` of each particle, `xᵢ⁰` its starting position and
-    /// `c₀` the starting centre of mass: the weights of the body's best-fit
-    /// rotation ([`rotation_sums`]).
-    pub(super) arms: Vec<Vec2>,
-    pub(super) mass: Vec<f64>,
-    pub(super) inv_mass: Vec<f64>,
-    pub(super) bones: Vec<BoneConstraint>,
-    pub(super) joints: Vec<JointConstraint>,
-    pub(super) springs: Vec<LinearMuscle>,
-    pub(super) torsions: Vec<AngularMuscle>,
-    pub(super) claw_particle: Vec<usize>,
-    pub(super) surfaces: Vec<Surface>,
-}
-
-impl Model {
-    pub(super) fn new(creature: &Creature) -> Self {
-        let settings = creature.simulation();
-        let world = creature.world();
-        let dt = 1.0 / f64::from(settings.physics_hz);
-        let particles = creature.particles();
-        let mass: Vec<f64> = particles.iter().map(|p| p.mass).collect();
-        let total_mass: f64 = mass.iter().sum();
-        let initial: Vec<Vec2> = particles.iter().map(|p| p.position).collect();
-        let start = mass_centre(&initial, &mass, total_mass);
-        let inv_mass: Vec<f64> = mass.iter().map(|m| 1.0 / m).collect();
-        Self {
-            iterations: settings.iterations,
-            dt,
-            dt2: dt * dt,
-            inv_dt: f64::from(settings.physics_hz),
-            velocity_keep: libm::exp(-world.air_damping * dt),
-            gravity: world.gravity,
-            ground: world.ground,
-            terrain: world.ground_profile(),
-            friction: world.friction,
-            grip_distance: world.grip_distance,
-            total_mass,
-            arms: initial
-                .iter()
-                .zip(&mass)
-                .map(|(p, m)| (*p - start) * *m)
-                .collect(),
-            initial,
-            bones: creature
-                .bones()
-                .iter()
-                .map(|b| BoneConstraint {
-                    a: b.a,
-                    b: b.b,
-                    rest2: b.length * b.length,
-                    free_weights: [inv_mass[b.a], inv_mass[b.b]],
-                    free_weight_sum: inv_mass[b.a] + inv_mass[b.b],
-                })
-                .collect(),
-            inv_mass,
-            mass,
-            joints: creature
-                .joints()
-                .iter()
-                .map(|j| JointConstraint::new(j.particles, j.min_angle, j.max_angle))
-                .collect(),
-            springs: creature
-                .springs()
-                .iter()
-                .map(|s| LinearMuscle {
-                    a: s.a,
-                    b: s.b,
-                    stiffness: s.stiffness,
-                    damping: s.damping,
-                    lengths: s.natural_lengths(),
-                    rate: muscle_rate(s.natural_lengths(), s.contraction_time, dt),
-                    max_force: s.max_force.unwrap_or(f64::INFINITY),
-                })
-                .collect(),
-            torsions: creature
-                .torsion_springs()
-                .iter()
-                .map(|t| AngularMuscle {
-                    a: t.particles[0],
-                    b: t.particles[1],
-                    c: t.particles[2],
-                    stiffness: t.stiffness,
-                    damping: t.damping,
-                    angles: t.natural_angles(),
-                    rate: muscle_rate(t.natural_angles(), t.contraction_time, dt),
-                    max_torque: t.max_torque.unwrap_or(f64::INFINITY),
-                    inv_arm: {
-                        let [a, b, c] = t.particles.map(|i| particles[i].position);
-                        1.0 / (b - a).length().min((c - b).length())
-                    },
-                })
-                .collect(),
-            claw_particle: creature.claws().iter().map(|c| c.particle).collect(),
-            surfaces: world
-                .segments
-                .iter()
-                .map(|s| {
-                    let dir = s.to - s.from;
-                    let len2 = dir.length_squared();
-                    Surface {
-                        from: s.from,
-                        dir,
-                        inv_len2: 1.0 / len2,
-                        normal: dir.perp() * (1.0 / len2.sqrt()),
-                        friction: s.friction,
-                    }
-                })
-                .collect(),
-        }
-    }
-
-    /// Number of particles.
-    pub(super) fn particle_count(&self) -> usize {
-        self.initial.len()
-    }
-}
+use super::ground_contact::ground_contact;
+use super::hash::StateHasher;
+use super::kernels::{
+    bone_ends, floor_push, friction_slip, joint_correction, move_towards, spring_pull,
+    surface_push, torsion_forces, verlet,
+};
+#[cfg(doc)]
+use super::lanes::LaneBuffers;
+use super::model::{MAX_COORDINATE, MAX_SPEED, Model, mass_centre};
+use crate::creature::{Creature, bend_angle};
+use crate::opcode::{Action, ClawCommand, MuscleState, Sense};
+#[cfg(doc)]
+use crate::terrain::GroundProfile;
+use crate::vec2::{Vec2, wrap_angle};
 
 /// The full dynamic state of one creature in its world.
 #[derive(Clone, Debug)]
@@ -599,19 +317,6 @@ impl Simulation {
         self.model.torsions.iter().map(|t| t.inv_arm)
     }
 
-    /// What the resident lanes have summed of this simulation's muscle
-    /// work and peak force since its start (see
-    /// [`LaneBuffers::muscle_totals`]); `before_last_step` gives them as
-    /// they were before the last step, for a simulation that blew up in it.
-    pub(crate) fn lane_muscles(
-        &self,
-        buffers: &LaneBuffers,
-        lane: usize,
-        before_last_step: bool,
-    ) -> (f64, f64) {
-        buffers.muscle_totals(lane, before_last_step)
-    }
-
     /// `mᵢ·(xᵢ⁰ − c₀)` of each particle: the weights of the body's best-fit
     /// rotation from its starting pose ([`rotation_sums`]).
     #[cfg(test)]
@@ -791,125 +496,10 @@ impl Simulation {
         self.end_step();
     }
 
-    /// Advances several simulations of the same creature by one step each,
-    /// stepping them side by side as vector lanes.
-    ///
-    /// Up to [`LANE_WIDTH`] simulations at a time are copied into `buffers`
-    /// as structure-of-arrays (for each particle, its coordinates in every
-    /// lane), and each spring, integration, bone, joint check, contact and
-    /// friction update is then one vector operation across the lanes (see
-    /// [`LaneBuffers`]). Each lane
-    /// still performs exactly the operations of [`Simulation::step`] in
-    /// exactly the same order, so the result is bit-identical to stepping
-    /// each simulation alone (tests check this bit for bit).
-    ///
-    /// Simulations that are unstable or stopped are left alone. Lanes share one copy of
-    /// the constraints, so simulations of different creatures (or of equal
-    /// creatures built separately with different constraints) are simply
-    /// stepped alone. `buffers` grows to the largest creature it has seen and
-    /// is reused: after the first call nothing is allocated.
-    pub fn step_together<T>(
-        items: &mut [T],
-        sim: impl Fn(&mut T) -> &mut Simulation,
-        buffers: &mut LaneBuffers,
-    ) {
-        for chunk in items.chunks_mut(LANE_WIDTH) {
-            step_chunk(chunk, &sim, buffers);
-        }
-    }
-
-    /// `true` when this simulation can be stepped with its state left in
-    /// the vector lanes between steps ([`Simulation::step_resident`]):
-    /// nothing but the step itself moves its particles or changes their
-    /// weights, and the lanes compute everything its step ends with. That
-    /// holds for a body without claws (which anchor particles after the
-    /// step) in a world without segments (whose sides are updated after
-    /// it).
-    #[must_use]
-    pub(crate) fn can_stay_in_lanes(&self) -> bool {
-        self.model.claw_particle.is_empty()
-            && self.model.surfaces.is_empty()
-            && self.model.inv_mass.iter().all(|w| *w != 0.0)
-    }
-
-    /// Steps at most [`LANE_WIDTH`] simulations of one creature (the same
-    /// `Arc`'d model; see [`Simulation::can_stay_in_lanes`]) by one step
-    /// each, with their positions left in `buffers` between calls:
-    /// `loaded[lane]` says `buffers` already holds that lane's simulation's
-    /// state after its last step (the previous call's, with nothing moving
-    /// its particles since), so only the natural length each spring's state
-    /// commands is copied in (the lanes move the natural lengths towards
-    /// it); a lane not loaded is copied in whole (a simulation just started
-    /// there). Lanes may be at different steps.
-    /// Each simulation gets its step count and its stability flag; its
-    /// positions, springs' natural lengths and muscles' forces and lengths
-    /// stay in the lanes until [`Simulation::take_lane`] copies them out,
-    /// which this call does itself for a simulation that has just become
-    /// unstable. The lanes also sum each simulation's muscle work and peak
-    /// force, as the motion measures do ([`Simulation::lane_muscles`]). Returns each running lane's [`StepSummary`].
-    ///
-    /// Bit-identical to [`Simulation::step_together`]: the lanes do the same
-    /// arithmetic; only the copies in and out are skipped.
-    pub(crate) fn step_resident<T>(
-        chunk: &mut [T],
-        sim: impl Fn(&mut T) -> &mut Simulation,
-        buffers: &mut LaneBuffers,
-        loaded: [bool; LANE_WIDTH],
-    ) -> [Option<StepSummary>; LANE_WIDTH] {
-        let mut summaries = [None; LANE_WIDTH];
-        assert!(chunk.len() <= LANE_WIDTH, "at most {LANE_WIDTH} lanes");
-        let Some(first) = chunk.iter_mut().position(|item| sim(item).is_running()) else {
-            return summaries;
-        };
-        let shared = Arc::clone(&sim(&mut chunk[first]).model);
-        buffers.prepare(&shared);
-        let mut live = [false; LANE_WIDTH];
-        for (lane, item) in chunk.iter_mut().enumerate() {
-            let s = sim(item);
-            if s.is_running() {
-                debug_assert!(Arc::ptr_eq(&s.model, &shared) && s.can_stay_in_lanes());
-                // The lanes move the springs' natural lengths themselves.
-                s.advance_torsions();
-                if loaded[lane] {
-                    buffers.load_targets(lane, s, &shared);
-                } else {
-                    buffers.load(lane, s, &shared);
-                }
-                live[lane] = true;
-            }
-        }
-        buffers.fill_idle(first, live, &shared);
-        step_lanes(chunk, &sim, buffers, (&shared, live), true);
-        let after = buffers.summaries();
-        for (lane, item) in chunk.iter_mut().enumerate() {
-            if !live[lane] {
-                continue;
-            }
-            let s = sim(item);
-            // `finish_step` without segments or claws. The muscles' forces
-            // and lengths stay in the lanes too: the lanes sum their work.
-            let (summary, sane) = after[lane];
-            s.steps += 1;
-            s.unstable = !sane;
-            if s.unstable {
-                s.take_lane(buffers, lane);
-            }
-            summaries[lane] = Some(summary);
-        }
-        summaries
-    }
-
     /// `true` when `other` is a clone of this simulation's creature (the
     /// same shared model).
     pub(crate) fn shares_model(&self, other: &Simulation) -> bool {
         Arc::ptr_eq(&self.model, &other.model)
-    }
-
-    /// Copies this simulation's state out of `lane` of `buffers`, where
-    /// [`Simulation::step_resident`] left it.
-    pub(crate) fn take_lane(&mut self, buffers: &LaneBuffers, lane: usize) {
-        buffers.store(lane, self);
-        buffers.store_naturals(lane, self);
     }
 
     /// Moves each muscle's natural length or angle towards the one its state
@@ -968,24 +558,23 @@ impl Simulation {
             *f = self.model.gravity * *m;
         }
         for (i, s) in self.model.springs.iter().enumerate() {
-            let d = self.pos[s.b] - self.pos[s.a];
-            let len = d.length();
-            self.spring_length[i] = len;
+            let xy = |v: Vec2| [v.x, v.y];
+            let pull = spring_pull(
+                [xy(self.pos[s.a]), xy(self.pos[s.b])],
+                [xy(self.prev[s.a]), xy(self.prev[s.b])],
+                self.spring_natural[i],
+                s,
+                self.model.inv_dt,
+            );
+            self.spring_length[i] = pull.len;
             self.spring_force[i] = 0.0;
-            if len < EPSILON_LENGTH {
+            if !pull.acts {
                 continue;
             }
-            let n = d * (1.0 / len);
-            let rel_v = ((self.pos[s.b] - self.prev[s.b]) - (self.pos[s.a] - self.prev[s.a]))
-                .dot(n)
-                * self.model.inv_dt;
-            let magnitude = cap(
-                s.stiffness * (self.spring_natural[i] - len) - s.damping * rel_v,
-                s.max_force,
-            );
-            self.spring_force[i] = magnitude;
-            self.force[s.b] += n * magnitude;
-            self.force[s.a] -= n * magnitude;
+            self.spring_force[i] = pull.magnitude;
+            let on_b = Vec2::new(pull.on_b[0], pull.on_b[1]);
+            self.force[s.b] += on_b;
+            self.force[s.a] -= on_b;
         }
         for (i, t) in self.model.torsions.iter().enumerate() {
             let at = [self.pos[t.a], self.pos[t.b], self.pos[t.c]];
@@ -1018,22 +607,46 @@ impl Simulation {
                 self.prev[i] = self.pos[i];
                 continue;
             }
-            let p = self.pos[i];
-            let v = (p - self.prev[i]) * self.model.velocity_keep;
+            let (p, q, f) = (self.pos[i], self.prev[i], self.force[i]);
+            let scale = self.model.inv_mass[i] * accel_scale;
+            let keep = self.model.velocity_keep;
             self.prev[i] = p;
-            self.pos[i] = p + v + self.force[i] * (self.model.inv_mass[i] * accel_scale);
+            self.pos[i] = Vec2::new(
+                verlet(p.x, q.x, f.x, scale, keep),
+                verlet(p.y, q.y, f.y, scale, keep),
+            );
         }
     }
 
     fn relax_bones(&mut self) {
         for b in &self.model.bones {
-            relax_bone(&mut self.pos, &self.weight, b);
+            let (wa, wb) = (self.weight[b.a], self.weight[b.b]);
+            let wsum = wa + wb;
+            if wsum == 0.0 {
+                continue;
+            }
+            let (pa, pb) = (self.pos[b.a], self.pos[b.b]);
+            let [a, b_end] = bone_ends([[pa.x, pa.y], [pb.x, pb.y]], [wa, wb, wsum], b.rest2);
+            self.pos[b.a] = Vec2::new(a[0], a[1]);
+            self.pos[b.b] = Vec2::new(b_end[0], b_end[1]);
         }
     }
 
+    /// Relaxes each joint limit: nothing when the bend is inside its limits,
+    /// otherwise a position-based correction to the nearer limit.
     fn relax_joints(&mut self) {
         for j in &self.model.joints {
-            relax_joint(&mut self.pos, &self.weight, j);
+            let (pa, pb, pc) = (self.pos[j.a], self.pos[j.b], self.pos[j.c]);
+            let (d1, d2) = (pb - pa, pc - pb);
+            if j.contains(d1.dot(d2), d1.cross(d2)) {
+                continue;
+            }
+            let w = [self.weight[j.a], self.weight[j.b], self.weight[j.c]];
+            if let Some([da, db, dc]) = joint_correction(j, [pa, pb, pc], w) {
+                self.pos[j.a] += da;
+                self.pos[j.b] += db;
+                self.pos[j.c] += dc;
+            }
         }
     }
 
@@ -1046,30 +659,24 @@ impl Simulation {
             }
             let mut p = self.pos[i];
             if let Some(ground) = &c.terrain {
-                if let Some(hit) = ground.contact(p) {
+                if let Some(hit) = ground_contact(ground, p) {
                     self.push[i] += hit.depth;
                     self.contact_normal[i] = hit.normal;
                     self.contact_friction[i] = c.friction;
                     p = hit.point;
                 }
-            } else if p.y < c.ground {
-                self.push[i] += c.ground - p.y;
+            } else if let (true, depth) = floor_push(p.y, c.ground) {
+                self.push[i] += depth;
                 self.contact_normal[i] = Vec2::new(0.0, 1.0);
                 self.contact_friction[i] = c.friction;
                 p.y = c.ground;
             }
             for (s, surface) in c.surfaces.iter().enumerate() {
-                let rel = p - surface.from;
-                let t = rel.dot(surface.dir) * surface.inv_len2;
-                if !(0.0..=1.0).contains(&t) {
-                    continue;
-                }
-                let side = self.side[i * surfaces + s];
-                let depth = -rel.dot(surface.normal) * side;
-                if depth > 0.0 {
-                    let n = surface.normal * side;
-                    p += n * depth;
-                    self.push[i] += depth;
+                let push = surface_push([p.x, p.y], surface, self.side[i * surfaces + s]);
+                if push.hits {
+                    let n = Vec2::new(push.normal[0], push.normal[1]);
+                    p += n * push.depth;
+                    self.push[i] += push.depth;
                     self.contact_normal[i] = n;
                     self.contact_friction[i] = surface.friction;
                 }
@@ -1084,16 +691,10 @@ impl Simulation {
             if push <= 0.0 || self.weight[i] == 0.0 {
                 continue;
             }
-            let n = self.contact_normal[i];
-            let motion = self.pos[i] - self.prev[i];
-            let tangential = motion - n * motion.dot(n);
-            let slide = tangential.length();
+            let (p, q, n) = (self.pos[i], self.prev[i], self.contact_normal[i]);
             let limit = self.contact_friction[i] * push;
-            if slide <= limit {
-                self.pos[i] -= tangential;
-            } else {
-                self.pos[i] -= tangential * (limit / slide);
-            }
+            let [x, y] = friction_slip([p.x, p.y], [q.x, q.y], [n.x, n.y], limit);
+            self.pos[i] = Vec2::new(x, y);
         }
     }
 
@@ -1196,15 +797,6 @@ pub(crate) struct StepSummary {
     pub(crate) touches: bool,
 }
 
-/// `Σ mᵢ·xᵢ / M`, summed in particle order: the centre of mass of `positions`.
-fn mass_centre(positions: &[Vec2], mass: &[f64], total_mass: f64) -> Vec2 {
-    let mut sum = Vec2::ZERO;
-    for (p, m) in positions.iter().zip(mass) {
-        sum += *p * *m;
-    }
-    sum * (1.0 / total_mass)
-}
-
 /// `(Σ armᵢ·xᵢ, Σ armᵢ×xᵢ)` in particle order, with `armᵢ = mᵢ·(xᵢ⁰ − c₀)`:
 /// since `Σ armᵢ = 0` these equal the sums over positions relative to the
 /// current centre of mass, the (cosine, sine) of the best-fit rotation
@@ -1216,191 +808,4 @@ pub(crate) fn rotation_sums(arms: &[Vec2], positions: &[Vec2]) -> (f64, f64) {
         s += arm.cross(*p);
     }
     (c, s)
-}
-
-/// [`LaneBuffers::step`] of the loaded lanes `live` of `chunk`, with each
-/// running simulation's torsion springs' natural angles (torsion springs
-/// are applied lane by lane and need them); `resident` as there.
-fn step_lanes<T>(
-    chunk: &mut [T],
-    sim: &impl Fn(&mut T) -> &mut Simulation,
-    buffers: &mut LaneBuffers,
-    (model, live): (&Model, [bool; LANE_WIDTH]),
-    resident: bool,
-) {
-    let mut naturals: [Option<&[f64]>; LANE_WIDTH] = [None; LANE_WIDTH];
-    for (slot, item) in naturals.iter_mut().zip(chunk.iter_mut()) {
-        let s: &Simulation = sim(item);
-        if s.is_running() {
-            *slot = Some(&s.torsion_natural[..]);
-        }
-    }
-    buffers.step(model, live, &naturals, resident);
-}
-
-/// One [`Simulation::step_together`] call for at most [`LANE_WIDTH`] simulations.
-fn step_chunk<T>(
-    chunk: &mut [T],
-    sim: &impl Fn(&mut T) -> &mut Simulation,
-    buffers: &mut LaneBuffers,
-) {
-    debug_assert!(chunk.len() <= LANE_WIDTH);
-    let Some(first) = chunk.iter_mut().position(|item| sim(item).is_running()) else {
-        return;
-    };
-    let shared = Arc::clone(&sim(&mut chunk[first]).model);
-    let one_creature = chunk.iter_mut().all(|item| {
-        let s = sim(item);
-        !s.is_running() || Arc::ptr_eq(&s.model, &shared) || *s.model == *shared
-    });
-    if !one_creature {
-        for item in chunk.iter_mut() {
-            sim(item).step();
-        }
-        return;
-    }
-    buffers.prepare(&shared);
-    let mut live = [false; LANE_WIDTH];
-    for (lane, item) in chunk.iter_mut().enumerate() {
-        let s = sim(item);
-        if s.is_running() {
-            s.advance_muscles();
-            buffers.load(lane, s, &shared);
-            live[lane] = true;
-        }
-    }
-    buffers.fill_idle(first, live, &shared);
-    step_lanes(chunk, sim, buffers, (&shared, live), false);
-    for (lane, item) in chunk.iter_mut().enumerate() {
-        if live[lane] {
-            let s = sim(item);
-            buffers.store(lane, s);
-            s.finish_step();
-        }
-    }
-}
-
-/// Relaxes one bone. Bones use Jakobsen's square-root-free projection: the
-/// correction factor `(d² − r²)/(d² + r²)` replaces the exact `1 − r/|d|`.
-/// Both are 0 exactly when `|d| = r`, so the fixed point the passes converge
-/// to is the same; they differ by `O(ε²)` for a bone stretched by a fraction
-/// `ε`, which only changes how fast the passes converge, not where. It saves
-/// a square root per bone per pass.
-#[inline(always)]
-fn relax_bone(pos: &mut [Vec2], weight: &[f64], b: &BoneConstraint) {
-    let (wa, wb) = (weight[b.a], weight[b.b]);
-    let wsum = wa + wb;
-    if wsum == 0.0 {
-        return;
-    }
-    let d = pos[b.b] - pos[b.a];
-    let d2 = d.length_squared();
-    let k = (d2 - b.rest2) / ((d2 + b.rest2) * wsum);
-    pos[b.a] += d * (wa * k);
-    pos[b.b] -= d * (wb * k);
-}
-
-/// Relaxes one joint limit: nothing when the bend is inside its limits,
-/// otherwise a position-based correction to the nearer limit.
-#[inline(always)]
-fn relax_joint(pos: &mut [Vec2], weight: &[f64], j: &JointConstraint) {
-    let (pa, pb, pc) = (pos[j.a], pos[j.b], pos[j.c]);
-    let (d1, d2) = (pb - pa, pc - pb);
-    if j.contains(d1.dot(d2), d1.cross(d2)) {
-        return;
-    }
-    let w = [weight[j.a], weight[j.b], weight[j.c]];
-    if let Some([da, db, dc]) = joint_correction(j, [pa, pb, pc], w) {
-        pos[j.a] += da;
-        pos[j.b] += db;
-        pos[j.c] += dc;
-    }
-}
-
-/// What one torsion spring does in one step.
-pub(super) struct TorsionEffect {
-    /// The bend, radians (0 when an arm is degenerate).
-    pub(super) angle: f64,
-    /// The torque after the cap, N·m (0 when an arm is degenerate).
-    pub(super) torque: f64,
-    /// The forces on particles `a`, `b` and `c`; `None` when an arm is degenerate.
-    pub(super) forces: Option<[Vec2; 3]>,
-}
-
-/// What torsion spring `t` with natural angle `natural` does to its
-/// particles `a`, `b` and `c`, given their positions now and one step ago.
-/// Shared by the scalar step and the vector lanes.
-pub(super) fn torsion_forces(
-    t: &AngularMuscle,
-    natural: f64,
-    [pa, pb, pc]: [Vec2; 3],
-    [qa, qb, qc]: [Vec2; 3],
-    inv_dt: f64,
-) -> TorsionEffect {
-    let Some((theta, ga, gb, gc)) = angle_gradients(pa, pb, pc) else {
-        return TorsionEffect {
-            angle: 0.0,
-            torque: 0.0,
-            forces: None,
-        };
-    };
-    let rate = (ga.dot(pa - qa) + gb.dot(pb - qb) + gc.dot(pc - qc)) * inv_dt;
-    let torque = cap(
-        t.stiffness * wrap_angle(natural - theta) - t.damping * rate,
-        t.max_torque,
-    );
-    TorsionEffect {
-        angle: theta,
-        torque,
-        forces: Some([ga * torque, gb * torque, gc * torque]),
-    }
-}
-
-/// The moves of particles `a`, `b` and `c` that bring a joint whose bend is
-/// outside its limits to the nearer limit, given their positions and
-/// weights (inverse masses, 0 when anchored); `None` when no move is
-/// possible (a degenerate arm, or all three anchored). Shared by
-/// [`relax_joint`] and the vector lanes, which call it for the lanes whose
-/// bend is outside.
-pub(super) fn joint_correction(
-    j: &JointConstraint,
-    [pa, pb, pc]: [Vec2; 3],
-    [wa, wb, wc]: [f64; 3],
-) -> Option<[Vec2; 3]> {
-    let (theta, ga, gb, gc) = angle_gradients(pa, pb, pc)?;
-    // Distance to each limit the short way round; move to the nearer one.
-    let to_min = wrap_angle(theta - j.min);
-    let to_max = wrap_angle(theta - j.max);
-    let error = if to_min.abs() < to_max.abs() {
-        to_min
-    } else {
-        to_max
-    };
-    let denom = wa * ga.length_squared() + wb * gb.length_squared() + wc * gc.length_squared();
-    if denom < EPSILON_LENGTH {
-        return None;
-    }
-    let lambda = -error / denom;
-    Some([ga * (wa * lambda), gb * (wb * lambda), gc * (wc * lambda)])
-}
-
-/// The bend angle `θ` at `b` and its gradients with respect to `a`, `b` and `c`.
-///
-/// `θ = angle(c − b) − angle(b − a)`, so `∂θ/∂a = ⊥(b − a)/|b − a|²`,
-/// `∂θ/∂c = ⊥(c − b)/|c − b|²`, and `∂θ/∂b = −∂θ/∂a − ∂θ/∂c` (the three sum
-/// to zero, so forces along them carry no net force). `None` when an arm is
-/// degenerate.
-fn angle_gradients(a: Vec2, b: Vec2, c: Vec2) -> Option<(f64, Vec2, Vec2, Vec2)> {
-    let d1 = b - a;
-    let d2 = c - b;
-    let l1 = d1.length_squared();
-    let l2 = d2.length_squared();
-    if l1 < EPSILON_LENGTH || l2 < EPSILON_LENGTH {
-        return None;
-    }
-    let theta = libm::atan2(d1.cross(d2), d1.dot(d2));
-    let ga = d1.perp() * (1.0 / l1);
-    let gc = d2.perp() * (1.0 / l2);
-    let gb = -(ga + gc);
-    Some((theta, ga, gb, gc))
 }

@@ -1,4 +1,4 @@
-//! Terrain: ground described in a few lines (stairs, slopes, rough ground, ledges, gaps, walls) and the solid ground profile it builds.
+//! The solid ground a terrain builds ([`GroundProfile`]): its height, its outline and the nearest point of its surface.
 //!
 //! # Design
 //! A terrain is a list of features, each an *offset* added to the flat floor
@@ -26,271 +26,12 @@
 
 use sinew_rng::SinewRng;
 
+use super::feature::TerrainFeature;
 use crate::vec2::Vec2;
-
-/// Largest number of vertices a terrain may build (rough ground with a tiny spacing over a long way).
-pub const MAX_TERRAIN_VERTICES: usize = 100_000;
 
 /// The profile is extended flat this far (m) beyond its first and last
 /// vertex: twice the largest coordinate a stable simulation can reach.
 const PROFILE_REACH: f64 = 2.0e6;
-
-/// A terrain on its own, as read from a terrain file (`--terrain FILE`):
-/// the features that replace a creature's `[[world.terrain]]`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Terrain {
-    /// The file's `name`, or `flat` for [`Terrain::flat`]; for listings and run records.
-    pub name: String,
-    /// Its features, in file order.
-    pub features: Vec<TerrainFeature>,
-}
-
-impl Terrain {
-    /// The flat floor: no features at all.
-    #[must_use]
-    pub fn flat() -> Self {
-        Self {
-            name: "flat".to_owned(),
-            features: Vec::new(),
-        }
-    }
-}
-
-/// One feature of a terrain. Lengths in metres; `at` is where along x the
-/// feature starts.
-#[derive(Clone, Debug, PartialEq)]
-pub enum TerrainFeature {
-    /// `count` steps: a riser of `step_height` every `step_depth` from `at`;
-    /// the ground stays at the top after the last riser. A negative
-    /// `step_height` makes stairs down.
-    Stairs {
-        /// x of the first riser, m.
-        at: f64,
-        /// Rise of each step, m, non-zero, `|h| <= 10`; negative goes down.
-        step_height: f64,
-        /// Tread length, m, `> 0`.
-        step_depth: f64,
-        /// Number of steps, `1..=1000`.
-        count: u32,
-    },
-    /// One riser of `height` at `at` (stairs of one step); negative goes down.
-    Step {
-        /// x of the riser, m.
-        at: f64,
-        /// Rise, m, non-zero, `|h| <= 10`.
-        height: f64,
-    },
-    /// A straight incline over `length` (m, horizontal) at `angle` degrees
-    /// (`-60..=60`, positive climbs to the right); the ground stays at the top after it.
-    Slope {
-        /// x where the incline starts, m.
-        at: f64,
-        /// Horizontal length, m, `> 0`.
-        length: f64,
-        /// Incline, degrees, `-60..=60`.
-        angle: f64,
-    },
-    /// Seeded bumps: a height drawn uniformly from `[-amplitude, amplitude]`
-    /// every `spacing` m over `length`, zero at both ends, straight between.
-    Rough {
-        /// x where the rough ground starts, m.
-        at: f64,
-        /// Horizontal length, m, `> 0`.
-        length: f64,
-        /// Largest bump, m, `0..=1`.
-        amplitude: f64,
-        /// Horizontal distance between bumps, m, `> 0` (rounded so a whole number fits in `length`).
-        spacing: f64,
-        /// Seed of the bumps (the same seed gives the same ground everywhere).
-        seed: u64,
-    },
-    /// Seeded ledges side by side over `length` from `at`, each between
-    /// `width / 2` and `width` wide and each `step_height / 3` to
-    /// `step_height` higher or lower than the one before (either way at even
-    /// odds, but the other way where the drawn one would leave 0 to
-    /// `height` above the floor); the ground is back on the floor after
-    /// `length`. Rough ground with edges: where [`TerrainFeature::Rough`] is
-    /// bumps with slopes between them, every change here is a riser or a drop.
-    Ledges {
-        /// x of the first ledge's near edge, m.
-        at: f64,
-        /// Horizontal length, m, `> 0`.
-        length: f64,
-        /// Widest ledge, m, `> 0` (each is drawn from `width / 2` to `width`).
-        width: f64,
-        /// Largest edge, m, `0 < step_height <= height / 2`.
-        step_height: f64,
-        /// Highest ledge above the floor, m, `2 × step_height..=10`.
-        height: f64,
-        /// Seed of the ledges (the same seed gives the same ground everywhere).
-        seed: u64,
-    },
-    /// A pit `width` wide and `depth` deep.
-    Gap {
-        /// x of the near edge, m.
-        at: f64,
-        /// Width, m, `> 0`.
-        width: f64,
-        /// Depth, m, `> 0`.
-        depth: f64,
-    },
-    /// A block `height` high and `thickness` thick standing on the ground.
-    Wall {
-        /// x of the near face, m.
-        at: f64,
-        /// Height, m, `> 0`.
-        height: f64,
-        /// Thickness, m, `> 0`.
-        thickness: f64,
-    },
-}
-
-impl TerrainFeature {
-    /// The kind as written in files: `stairs`, `step`, `slope`, `rough`, `ledges`, `gap` or `wall`.
-    #[must_use]
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Self::Stairs { .. } => "stairs",
-            Self::Step { .. } => "step",
-            Self::Slope { .. } => "slope",
-            Self::Rough { .. } => "rough",
-            Self::Ledges { .. } => "ledges",
-            Self::Gap { .. } => "gap",
-            Self::Wall { .. } => "wall",
-        }
-    }
-
-    /// One line in words, for listings: `stairs at 1 m: 5 steps of 0.05 m × 0.3 m`.
-    #[must_use]
-    pub fn describe(&self) -> String {
-        match *self {
-            Self::Stairs {
-                at,
-                step_height,
-                step_depth,
-                count,
-            } => format!(
-                "stairs {} at {at} m: {count} steps of {} m, {step_depth} m deep",
-                if step_height > 0.0 { "up" } else { "down" },
-                step_height.abs()
-            ),
-            Self::Step { at, height } => format!(
-                "step {} at {at} m: {} m",
-                if height > 0.0 { "up" } else { "down" },
-                height.abs()
-            ),
-            Self::Slope { at, length, angle } => {
-                format!("slope at {at} m: {angle}° over {length} m")
-            }
-            Self::Rough {
-                at,
-                length,
-                amplitude,
-                spacing,
-                seed,
-            } => format!(
-                "rough ground at {at} m: ±{amplitude} m every {spacing} m over {length} m (seed {seed})"
-            ),
-            Self::Ledges {
-                at,
-                length,
-                width,
-                step_height,
-                height,
-                seed,
-            } => format!(
-                "ledges at {at} m: up to {width} m wide, edges up to {step_height} m, within {} m of the floor, over {length} m (seed {seed})",
-                // The default height is 3 × step_height, which may print as 0.15000000000000002.
-                short(height)
-            ),
-            Self::Gap { at, width, depth } => {
-                format!("gap at {at} m: {width} m wide, {depth} m deep")
-            }
-            Self::Wall {
-                at,
-                height,
-                thickness,
-            } => format!("wall at {at} m: {height} m high, {thickness} m thick"),
-        }
-    }
-
-    /// The ledges of [`TerrainFeature::Ledges`] as (near edge x, height
-    /// above the floor) pairs in order of x, the first at `at`; empty for
-    /// every other kind. Draws from `SinewRng::from_seed(seed)`, three draws
-    /// a ledge (width, edge height, up or down), so a seed gives one ground
-    /// on every machine. At most [`MAX_TERRAIN_VERTICES`] / 2 ledges.
-    fn ledges(&self) -> Vec<(f64, f64)> {
-        let Self::Ledges {
-            at,
-            length,
-            width,
-            step_height,
-            height,
-            seed,
-        } = *self
-        else {
-            return Vec::new();
-        };
-        let mut rng = SinewRng::from_seed(seed);
-        let mut out = Vec::new();
-        let (mut x, mut level) = (at, 0.0_f64);
-        while x < at + length && out.len() < MAX_TERRAIN_VERTICES / 2 {
-            let wide = width * (0.5 + 0.5 * rng.unit());
-            let edge = step_height * (1.0 + 2.0 * rng.unit()) / 3.0;
-            let up = rng.unit() < 0.5;
-            // With `height >= 2 × edge` one of the two ways always stays within 0..=height.
-            level = if (up && level + edge <= height) || level - edge < 0.0 {
-                level + edge
-            } else {
-                level - edge
-            };
-            out.push((x, level));
-            x += wide;
-        }
-        out
-    }
-
-    /// Number of intervals of rough ground (`length / spacing`, rounded, at least 1).
-    fn rough_points(&self) -> usize {
-        match *self {
-            Self::Rough {
-                length, spacing, ..
-            } => {
-                let n = libm::round(length / spacing);
-                if n.is_finite() && n >= 1.0 {
-                    (n as usize).min(MAX_TERRAIN_VERTICES)
-                } else {
-                    1
-                }
-            }
-            _ => 0,
-        }
-    }
-
-    /// The number of vertices this feature adds to a profile (for the size check).
-    pub(crate) fn vertex_count(&self) -> usize {
-        match *self {
-            Self::Stairs { count, .. } => 2 * count as usize,
-            Self::Rough { .. } => self.rough_points() + 1,
-            Self::Ledges { length, width, .. } => {
-                // Every ledge is at least width / 2 wide: at most 2·length/width + 1 of them.
-                let most = libm::ceil(2.0 * length / width) + 1.0;
-                if most.is_finite() && most < MAX_TERRAIN_VERTICES as f64 {
-                    2 * most as usize + 2
-                } else {
-                    MAX_TERRAIN_VERTICES + 1
-                }
-            }
-            _ => 4,
-        }
-    }
-}
-
-/// `v` with at most nine decimals and no trailing zeros, for listings.
-fn short(v: f64) -> String {
-    let text = format!("{v:.9}");
-    text.trim_end_matches('0').trim_end_matches('.').to_owned()
-}
 
 /// The bumps of rough ground: heights at its `n + 1` points, zero at both ends.
 fn rough_heights(amplitude: f64, seed: u64, n: usize) -> Vec<f64> {
@@ -479,17 +220,6 @@ pub struct GroundProfile {
 /// Buckets of the quick "above the ground" test.
 const BUCKETS: usize = 1024;
 
-/// A point pushed out of the ground.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct GroundContact {
-    /// Where the point goes: the nearest point of the profile, m.
-    pub point: Vec2,
-    /// How far it moved, m, `> 0`.
-    pub depth: f64,
-    /// Unit direction it moved in: the surface's outward normal there.
-    pub normal: Vec2,
-}
-
 impl GroundProfile {
     /// The profile of `features` over a floor at height `ground` (m).
     #[must_use]
@@ -599,7 +329,7 @@ impl GroundProfile {
     /// `true` when `p` is surely not inside the ground: at or above the
     /// highest point of the profile in its bucket (or beyond the buckets,
     /// where the profile is flat, at or above that flat height).
-    fn surely_above(&self, p: Vec2) -> bool {
+    pub(crate) fn surely_above(&self, p: Vec2) -> bool {
         if self.bucket_top.is_empty() {
             return false;
         }
@@ -653,7 +383,7 @@ impl GroundProfile {
 
     /// The height at `x` and the index of the first edge (counted by its
     /// right vertex) that reaches `x`.
-    fn height_and_edge(&self, x: f64) -> (f64, usize) {
+    pub(crate) fn height_and_edge(&self, x: f64) -> (f64, usize) {
         let n = self.xs.len();
         // The first edge whose right end is at or past x.
         let i = self.first_vertex_from(x).clamp(1, n - 1);
@@ -681,7 +411,7 @@ impl GroundProfile {
     /// The nearest point of the profile to `p` among the edges that reach
     /// into `[p.x − reach, p.x + reach]`, with its squared distance; `edge`
     /// is the first edge reaching `p.x` ([`GroundProfile::height_and_edge`]).
-    fn nearest(&self, p: Vec2, reach: f64, edge: usize) -> (Vec2, f64) {
+    pub(crate) fn nearest(&self, p: Vec2, reach: f64, edge: usize) -> (Vec2, f64) {
         let n = self.xs.len();
         let lo = p.x - reach;
         let hi = p.x + reach;
@@ -716,30 +446,6 @@ impl GroundProfile {
         best
     }
 
-    /// `p` pushed out of the ground, or `None` when it is not inside.
-    pub(crate) fn contact(&self, p: Vec2) -> Option<GroundContact> {
-        if self.surely_above(p) {
-            return None;
-        }
-        let (surface, edge) = self.height_and_edge(p.x);
-        if p.y >= surface {
-            return None;
-        }
-        // The surface straight above is at most `surface − p.y` away, so no
-        // nearer point lies outside that reach.
-        let (point, d2) = self.nearest(p, surface - p.y, edge);
-        let depth = d2.sqrt();
-        if depth > 0.0 {
-            Some(GroundContact {
-                point,
-                depth,
-                normal: (point - p) * (1.0 / depth),
-            })
-        } else {
-            None
-        }
-    }
-
     /// `true` when `p` is inside the ground or within `distance` (m) of its surface.
     #[must_use]
     pub fn within(&self, p: Vec2, distance: f64) -> bool {
@@ -753,7 +459,9 @@ impl GroundProfile {
 
 #[cfg(test)]
 mod tests {
-    use super::{GroundProfile, TerrainFeature, short};
+    use super::{GroundProfile, TerrainFeature};
+    use crate::physics::ground_contact::ground_contact;
+    use crate::terrain::feature::{MAX_TERRAIN_VERTICES, short};
     use crate::vec2::Vec2;
 
     /// (near edge x, height) of `ledges_of_a_seed_are_pinned`'s ledges, m, to a micrometre.
@@ -797,17 +505,17 @@ mod tests {
     fn a_foot_under_a_tread_goes_up_and_a_foot_in_a_riser_goes_back() {
         let g = stairs(2, 0.2);
         // Landing on the first tread from above: straight up.
-        let c = g.contact(Vec2::new(1.3, 0.19)).expect("inside");
+        let c = ground_contact(&g, Vec2::new(1.3, 0.19)).expect("inside");
         assert!((c.point.y - 0.2).abs() < 1e-12 && (c.point.x - 1.3).abs() < 1e-12);
         assert!((c.normal.y - 1.0).abs() < 1e-12);
         // Walking into the first riser at floor height: pushed back to x = 1.
-        let c = g.contact(Vec2::new(1.004, 0.05)).expect("inside");
+        let c = ground_contact(&g, Vec2::new(1.004, 0.05)).expect("inside");
         assert_eq!(c.point, Vec2::new(1.0, 0.05));
         assert!((c.normal.x + 1.0).abs() < 1e-12);
         assert!((c.depth - 0.004).abs() < 1e-12);
         // Above the ground: no contact.
-        assert!(g.contact(Vec2::new(1.3, 0.21)).is_none());
-        assert!(g.contact(Vec2::new(0.5, 0.0)).is_none());
+        assert!(ground_contact(&g, Vec2::new(1.3, 0.21)).is_none());
+        assert!(ground_contact(&g, Vec2::new(0.5, 0.0)).is_none());
     }
 
     #[test]
@@ -844,7 +552,7 @@ mod tests {
         assert!((g.height_at(6.75) - (0.1 + 1.75 * tan)).abs() < 1e-12);
         assert!((g.height_at(9.0) - (0.1 + 2.0 * tan)).abs() < 1e-12);
         // Under the slope the way out is along its normal, (-sin 30°, cos 30°).
-        let c = g.contact(Vec2::new(5.5, 0.3)).expect("inside");
+        let c = ground_contact(&g, Vec2::new(5.5, 0.3)).expect("inside");
         assert!((c.normal.x + 0.5).abs() < 1e-9 && (c.normal.y - 0.75f64.sqrt()).abs() < 1e-9);
         assert!((c.depth - (0.1 + 0.5 * tan - 0.3) * 0.75f64.sqrt()).abs() < 1e-12);
     }
@@ -952,7 +660,7 @@ mod tests {
             height: 0.05,
             seed: 3,
         };
-        assert_eq!(ledges.ledges().len(), super::MAX_TERRAIN_VERTICES / 2);
+        assert_eq!(ledges.ledges().len(), MAX_TERRAIN_VERTICES / 2);
     }
 
     /// Ledges: seeded, every edge a riser or a drop of `step_height / 3` to
@@ -1208,7 +916,10 @@ mod tests {
             // Above the highest point of the whole course: surely above.
             assert!(g.surely_above(Vec2::new(x, highest + 1e-9)), "x = {x}");
             // Not inside the ground, whatever the shortcut says.
-            assert!(g.contact(Vec2::new(x, surface + 1e-9)).is_none(), "x = {x}");
+            assert!(
+                ground_contact(&g, Vec2::new(x, surface + 1e-9)).is_none(),
+                "x = {x}"
+            );
         }
         // Left and right of the buckets: the flat extensions' heights.
         assert!(g.surely_above(Vec2::new(g.xs[0] - 5.0, g.ys[0])));
@@ -1247,10 +958,10 @@ mod tests {
                 let slow = nearest_by_every_edge(&g, p);
                 if slow == 0.0 {
                     // On a vertical face: on the surface, not in it.
-                    assert!(g.contact(p).is_none(), "{p:?}");
+                    assert!(ground_contact(&g, p).is_none(), "{p:?}");
                     continue;
                 }
-                let c = g.contact(p).unwrap_or_else(|| panic!("{p:?} is inside"));
+                let c = ground_contact(&g, p).unwrap_or_else(|| panic!("{p:?} is inside"));
                 assert!(
                     (c.depth - slow).abs() < 1e-12,
                     "{p:?}: {} against {slow}",
@@ -1267,7 +978,7 @@ mod tests {
                 .position(|w| w[0] == w[1])
                 .expect("a vertical face");
         let (x, y) = (g.xs[riser], 0.5 * (g.ys[riser] + g.ys[riser + 1]));
-        assert!(g.contact(Vec2::new(x, y)).is_none());
+        assert!(ground_contact(&g, Vec2::new(x, y)).is_none());
     }
 
     /// Past the profile's two far ends (2,000 km out), the ground goes on
@@ -1278,8 +989,8 @@ mod tests {
         let n = g.xs.len();
         for x in [g.xs[n - 1], g.xs[n - 1] + 1.0, 2.0 * g.xs[n - 1], 1e9] {
             assert_eq!(g.height_at(x), g.ys[n - 1], "x = {x}");
-            assert!(g.contact(Vec2::new(x, g.ys[n - 1] + 1e-9)).is_none());
-            let inside = g.contact(Vec2::new(x, g.ys[n - 1] - 0.01));
+            assert!(ground_contact(&g, Vec2::new(x, g.ys[n - 1] + 1e-9)).is_none());
+            let inside = ground_contact(&g, Vec2::new(x, g.ys[n - 1] - 0.01));
             assert!(
                 inside.is_some_and(|c| (c.depth - 0.01).abs() < 1e-12),
                 "x = {x}"
