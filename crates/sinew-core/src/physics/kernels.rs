@@ -263,3 +263,268 @@ fn angle_gradients(a: Vec2, b: Vec2, c: Vec2) -> Option<(f64, Vec2, Vec2, Vec2)>
     let gb = -(ga + gc);
     Some((theta, ga, gb, gc))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::real::{LANE_WIDTH, LaneF64};
+
+    /// Eight scalar cases as lanes, and each lane's scalar answer beside the lanes' answer.
+    fn lanes(values: [f64; LANE_WIDTH]) -> LaneF64 {
+        LaneF64(values)
+    }
+
+    /// Numbers of many signs and sizes, a zero of each sign and a NaN, by lane.
+    const SPREAD: [[f64; LANE_WIDTH]; 4] = [
+        [-3.5, -0.0, 0.0, 1e-13, 0.7, 2.0, 1e9, f64::NAN],
+        [1.25, -2.0, 0.5, -1e-3, 0.7, -7.0, 3.0, 0.1],
+        [0.0, 4.0, -0.25, 2.5, -0.7, 1e-12, -1e9, 5.0],
+        [2.0, 0.5, 1.5, 0.0, 0.7, 3.0, f64::INFINITY, 1.0],
+    ];
+
+    /// A number's bits, with every NaN as one: IEEE-754 leaves the sign and
+    /// payload of a NaN that an invalid operation makes to the hardware (and
+    /// to constant folding), and a NaN ends a simulation as unstable whatever
+    /// its bits.
+    fn bits(x: f64) -> u64 {
+        if x.is_nan() {
+            f64::NAN.to_bits()
+        } else {
+            x.to_bits()
+        }
+    }
+
+    fn same_bits(lane: LaneF64, scalar: impl Fn(usize) -> f64, what: &str) {
+        for i in 0..LANE_WIDTH {
+            assert_eq!(bits(lane.0[i]), bits(scalar(i)), "{what}, lane {i}");
+        }
+    }
+
+    #[test]
+    fn cap_clamps_both_ways_and_keeps_the_bits_inside() {
+        assert_eq!(cap(5.0, 2.0), 2.0);
+        assert_eq!(cap(-5.0, 2.0), -2.0);
+        assert_eq!(cap(1.5, 2.0), 1.5);
+        assert_eq!(cap(-0.0, 2.0).to_bits(), (-0.0f64).to_bits());
+        assert!(cap(f64::NAN, 2.0).is_nan());
+        assert_eq!(cap(-1e300, f64::INFINITY), -1e300);
+        let [v, c, ..] = SPREAD;
+        let c = c.map(f64::abs);
+        same_bits(cap(lanes(v), lanes(c)), |i| cap(v[i], c[i]), "cap");
+    }
+
+    #[test]
+    fn move_towards_steps_by_the_rate_and_lands_on_the_target() {
+        assert_eq!(move_towards(1.0, 2.0, 0.25), 1.25);
+        assert_eq!(move_towards(1.0, 0.0, 0.25), 0.75);
+        assert_eq!(move_towards(1.9, 2.0, 0.25), 2.0);
+        assert_eq!(move_towards(0.1, 0.0, 0.25), 0.0);
+        assert_eq!(move_towards(0.5, 2.0, f64::INFINITY), 2.0);
+        assert_eq!(move_towards(2.0, 2.0, 0.25), 2.0);
+        let [v, t, r, _] = SPREAD;
+        let r = r.map(f64::abs);
+        same_bits(
+            move_towards(lanes(v), lanes(t), lanes(r)),
+            |i| move_towards(v[i], t[i], r[i]),
+            "move_towards",
+        );
+    }
+
+    fn spring(max_force: f64) -> LinearMuscle {
+        LinearMuscle {
+            a: 0,
+            b: 1,
+            stiffness: 100.0,
+            damping: 2.0,
+            lengths: [0.5, 1.0, 2.0],
+            rate: f64::INFINITY,
+            max_force,
+        }
+    }
+
+    #[test]
+    fn a_spring_pulls_along_itself_by_hooke_and_damping_within_its_cap() {
+        // 1 m apart along x, natural 0.5 m, the ends closing at 0.5 m per step of 0.01 s.
+        let pull = spring_pull(
+            [[0.0, 0.0], [1.0, 0.0]],
+            [[-0.25, 0.0], [1.25, 0.0]],
+            0.5,
+            &spring(f64::INFINITY),
+            100.0,
+        );
+        assert!(pull.acts);
+        assert_eq!(pull.len, 1.0);
+        // 100·(0.5 − 1) − 2·(−50) = 50: the damping of the closing wins, pushing b away.
+        assert_eq!(pull.magnitude, 50.0);
+        assert_eq!(pull.on_b, [50.0, 0.0]);
+        let capped = spring_pull(
+            [[0.0, 0.0], [0.0, 3.0]],
+            [[0.0, 0.0], [0.0, 3.0]],
+            1.0,
+            &spring(50.0),
+            100.0,
+        );
+        assert_eq!((capped.magnitude, capped.on_b), (-50.0, [0.0, -50.0]));
+        let pushed = spring_pull(
+            [[0.0, 0.0], [0.0, 0.1]],
+            [[0.0, 0.0], [0.0, 0.1]],
+            1.0,
+            &spring(50.0),
+            100.0,
+        );
+        assert_eq!(
+            pushed.magnitude, 50.0,
+            "compressed: the cap holds the other way too"
+        );
+        let too_short = spring_pull([[1.0, 1.0]; 2], [[1.0, 1.0]; 2], 1.0, &spring(50.0), 100.0);
+        assert!(!too_short.acts);
+    }
+
+    #[test]
+    fn every_kernel_gives_each_lane_the_scalar_bits() {
+        let [a, b, c, d] = SPREAD;
+        let (la, lb, lc, ld) = (lanes(a), lanes(b), lanes(c), lanes(d));
+        let s = spring(40.0);
+        let lane_pull = spring_pull([[la, lb], [lc, ld]], [[lb, la], [ld, lc]], lb, &s, 500.0);
+        for i in 0..LANE_WIDTH {
+            let one = spring_pull(
+                [[a[i], b[i]], [c[i], d[i]]],
+                [[b[i], a[i]], [d[i], c[i]]],
+                b[i],
+                &s,
+                500.0,
+            );
+            assert_eq!(lane_pull.acts.lane(i), one.acts, "acts, lane {i}");
+            assert_eq!(bits(lane_pull.len.0[i]), bits(one.len), "len, lane {i}");
+            if one.acts {
+                assert_eq!(bits(lane_pull.magnitude.0[i]), bits(one.magnitude));
+                assert_eq!(bits(lane_pull.on_b[0].0[i]), bits(one.on_b[0]));
+                assert_eq!(bits(lane_pull.on_b[1].0[i]), bits(one.on_b[1]));
+            }
+        }
+        let keep = lanes([0.999; LANE_WIDTH]);
+        same_bits(
+            verlet(la, lb, lc, ld, keep),
+            |i| verlet(a[i], b[i], c[i], d[i], 0.999),
+            "verlet",
+        );
+        let w = d.map(|x| x.abs() + 0.5);
+        let lw = lanes(w);
+        let [[xa, ya], [xb, yb]] = bone_ends([[la, lb], [lc, ld]], [lw, lw, lw + lw], la * la);
+        for i in 0..LANE_WIDTH {
+            let one = bone_ends(
+                [[a[i], b[i]], [c[i], d[i]]],
+                [w[i], w[i], w[i] + w[i]],
+                a[i] * a[i],
+            );
+            assert_eq!(
+                [xa.0[i], ya.0[i], xb.0[i], yb.0[i]].map(bits),
+                [one[0][0], one[0][1], one[1][0], one[1][1]].map(bits),
+                "bone, lane {i}"
+            );
+        }
+        let n = [lanes([0.6; LANE_WIDTH]), lanes([0.8; LANE_WIDTH])];
+        let limit = lanes(w.map(|x| x * 0.01));
+        let [fx, fy] = friction_slip([la, lb], [lc, ld], n, limit);
+        for i in 0..LANE_WIDTH {
+            let one = friction_slip([a[i], b[i]], [c[i], d[i]], [0.6, 0.8], w[i] * 0.01);
+            assert_eq!(
+                [bits(fx.0[i]), bits(fy.0[i])],
+                one.map(bits),
+                "friction, lane {i}"
+            );
+        }
+        let (under, depth) = floor_push(la, lb);
+        for i in 0..LANE_WIDTH {
+            assert_eq!(under.lane(i), floor_push(a[i], b[i]).0, "floor, lane {i}");
+            assert_eq!(bits(depth.0[i]), bits(floor_push(a[i], b[i]).1));
+        }
+        let surface = segment([0.0, 0.0], [2.0, 1.0]);
+        let side = lanes([1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0]);
+        let push = surface_push([la, lb], &surface, side);
+        for i in 0..LANE_WIDTH {
+            let one = surface_push([a[i], b[i]], &surface, side.0[i]);
+            assert_eq!(push.hits.lane(i), one.hits, "surface, lane {i}");
+            assert_eq!(bits(push.depth.0[i]), bits(one.depth));
+            assert_eq!(push.normal.map(|v| bits(v.0[i])), one.normal.map(bits));
+        }
+    }
+
+    #[test]
+    fn friction_holds_a_slow_slide_and_shortens_a_fast_one() {
+        // The floor's normal is up: a move of (0.25, −0.25) slides 0.25 along it.
+        let held = friction_slip([1.25, -0.25], [1.0, 0.0], [0.0, 1.0], 0.5);
+        assert_eq!(held, [1.0, -0.25]);
+        let slid = friction_slip([1.25, -0.25], [1.0, 0.0], [0.0, 1.0], 0.125);
+        assert_eq!(slid, [1.125, -0.25]);
+        assert_eq!(
+            friction_slip([1.5, 0.0], [1.0, 0.0], [0.0, 1.0], 0.5),
+            [1.0, 0.0]
+        );
+    }
+
+    fn segment(from: [f64; 2], to: [f64; 2]) -> Surface {
+        let from = Vec2::new(from[0], from[1]);
+        let dir = Vec2::new(to[0], to[1]) - from;
+        Surface {
+            from,
+            dir,
+            inv_len2: 1.0 / dir.length_squared(),
+            normal: dir.perp() * (1.0 / dir.length()),
+            friction: 0.5,
+        }
+    }
+
+    #[test]
+    fn a_segment_pushes_only_beside_it_and_only_from_the_far_side() {
+        let floor = segment([0.0, 0.0], [2.0, 0.0]);
+        // Normal up (left of from → to); a particle that was above (side +1) and is now 5 cm under.
+        let hit = surface_push([1.0, -0.05], &floor, 1.0);
+        assert!(hit.hits);
+        assert!((hit.depth - 0.05).abs() < 1e-15);
+        assert_eq!(hit.normal, [0.0, 1.0]);
+        assert!(
+            !surface_push([1.0, 0.05], &floor, 1.0).hits,
+            "still on its side"
+        );
+        assert!(
+            !surface_push([2.5, -0.05], &floor, 1.0).hits,
+            "past the end"
+        );
+        assert!(
+            !surface_push([-0.5, -0.05], &floor, 1.0).hits,
+            "before the start"
+        );
+        assert!(
+            surface_push([2.0, -0.05], &floor, 1.0).hits,
+            "at the end itself"
+        );
+        let from_below = surface_push([1.0, 0.05], &floor, -1.0);
+        assert!(from_below.hits);
+        assert_eq!(from_below.normal, [0.0, -1.0]);
+        assert_eq!(floor_push(-0.25, 0.0), (true, 0.25));
+        assert!(!floor_push(0.0, 0.0).0);
+    }
+
+    #[test]
+    fn a_bone_is_restored_to_its_length_by_its_ends_weights() {
+        // 2 m apart, rest 1 m, equal weights: both ends move, the bone shortens.
+        let [a, b] = bone_ends([[0.0, 0.0], [2.0, 0.0]], [1.0, 1.0, 2.0], 1.0);
+        assert!(a[0] > 0.0 && b[0] < 2.0 && (a[0] - (2.0 - b[0])).abs() < 1e-15);
+        // One end anchored (weight 0): only the other moves.
+        let [a, b] = bone_ends([[0.0, 0.0], [2.0, 0.0]], [0.0, 1.0, 1.0], 1.0);
+        assert_eq!(a, [0.0, 0.0]);
+        assert_eq!(
+            b,
+            [0.8, 0.0],
+            "the square-root-free factor (4 − 1)/(4 + 1) of the 2 m"
+        );
+        // At its length it stays.
+        assert_eq!(
+            bone_ends([[0.0, 0.0], [0.0, 1.0]], [1.0, 1.0, 2.0], 1.0),
+            [[0.0, 0.0], [0.0, 1.0]]
+        );
+        assert_eq!(verlet(1.0, 0.5, 2.0, 0.25, 1.0), 2.0);
+        assert_eq!(verlet(1.0, 0.5, 0.0, 0.25, 0.5), 1.25);
+    }
+}
