@@ -502,6 +502,17 @@ mod tests {
         let from_below = surface_push([1.0, 0.05], &floor, -1.0);
         assert!(from_below.hits);
         assert_eq!(from_below.normal, [0.0, -1.0]);
+        // A ramp from (0, 0) to (1, 1): beside it is along its slope, not along x.
+        let ramp = segment([0.0, 0.0], [1.0, 1.0]);
+        assert!(
+            surface_push([0.9, 0.8], &ramp, 1.0).hits,
+            "under the ramp near its top"
+        );
+        assert!(!surface_push([1.3, 1.2], &ramp, 1.0).hits, "past its top");
+        assert!(
+            !surface_push([0.9, 0.8], &ramp, -1.0).hits,
+            "on the side it came from"
+        );
         assert_eq!(floor_push(-0.25, 0.0), (true, 0.25));
         assert!(!floor_push(0.0, 0.0).0);
     }
