@@ -721,11 +721,12 @@ impl LaneBuffers {
                     (p.x, p.y) = (x, y);
                 }
             }
-            let (under, depth) = floor_push(y, ground);
-            let below = if TERRAIN {
-                LaneMask::from_bools([false; LANE_WIDTH])
+            // With a terrain the floor is its profile, handled above.
+            let (below, depth) = if TERRAIN {
+                (LaneMask::from_bools([false; LANE_WIDTH]), LaneF64::ZERO)
             } else {
-                under & free
+                let (under, depth) = floor_push(y, ground);
+                (under & free, depth)
             };
             let mut touched = below.any();
             if surfaces == 0 && !touched {
