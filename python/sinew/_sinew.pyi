@@ -193,6 +193,7 @@ class Evolution:
         elitism: int | None = None,
         islands: int | None = None,
         crossover_kind: Literal["one-point", "aligned"] | None = None,
+        local_search: bool | None = None,
         contraction_time: float | None = None,
         force_caps: Literal["creature", "off"] | None = None,
         config: str | PathLike[str] | None = None,

@@ -468,6 +468,14 @@ pub struct SettingsArgs {
     /// paper's. [default: one per 60 programs, 4 at the default population]
     #[arg(long, value_name = "N", help_heading = GA)]
     pub islands: Option<usize>,
+    /// Local search: the last island holds the generation's best and
+    /// mutants of it made by edits that keep every other op-code at its tick
+    /// (replace one, move two by one tick, or lengthen or shorten the loop at
+    /// its end), so a good gait is refined without its timing wrecked; `off`
+    /// breeds every island. Needs 2 islands or more; measured no better than
+    /// breeding (docs/evolution.md). [default: off]
+    #[arg(long, value_parser = ["on", "off"], help_heading = GA)]
+    pub local_search: Option<String>,
 
     /// Evaluate every program on this ground (repeat for several): a
     /// terrain file of [[terrain]] tables (docs/terrain.md), or `flat`. Each
@@ -518,6 +526,7 @@ impl SettingsArgs {
             elitism: self.elitism,
             islands: self.islands,
             crossover_kind: self.crossover_kind.clone(),
+            local_search: self.local_search.clone(),
             terrain_score: self.terrain_score.clone(),
             contraction_time: self.contraction_time,
             force_caps: self.force_caps.clone(),

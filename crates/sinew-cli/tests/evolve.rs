@@ -353,6 +353,11 @@ fn bad_settings_are_refused_before_any_work() {
     expect_refusal(&["--clones", "sometimes"], "sometimes");
     expect_refusal(&["--elitism", "60"], "elitism");
     expect_refusal(&["--elitism", "240"], "elitism");
+    expect_refusal(
+        &["--local-search", "on", "--islands", "1"],
+        "--local-search must be off with one island",
+    );
+    expect_refusal(&["--local-search", "maybe"], "maybe");
     expect_refusal(&["--seconds", "0"], "seconds");
     expect_refusal(&["--max-tilt", "sideways"], "--max-tilt");
     expect_refusal(&["--max-tilt", "-5"], "--max-tilt is -5 degrees");

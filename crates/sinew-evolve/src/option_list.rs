@@ -297,6 +297,14 @@ impl SettingsOptions {
                 "aligned: both parents cut at the same index; one-point: each at its own (the paper's)",
             ),
             spec(
+                "local_search",
+                Search,
+                choice(&["on", "off"]),
+                "Local search",
+                "",
+                "on: the last island climbs from the best by edits that keep the timing (2 islands or more; default off)",
+            ),
+            spec(
                 "terrain_score",
                 Task,
                 choice(&["mean", "min"]),
@@ -370,6 +378,10 @@ impl SettingsOptions {
             elitism: Some(s.ga.elitism),
             islands: s.ga.islands,
             crossover_kind: s.ga.crossover_kind.map(|k| k.name().to_owned()),
+            local_search: s
+                .ga
+                .local_search
+                .map(|on| if on { "on" } else { "off" }.to_owned()),
             terrain_score: Some(s.terrain_score.name().to_owned()),
             contraction_time: s.contraction_time,
             force_caps: Some(s.force_caps.unwrap_or_default().name().to_owned()),
@@ -503,7 +515,7 @@ mod tests {
             OptionScope::Machine,
         ]
         .map(count);
-        assert_eq!(counts, [6, 12, 23, 24]);
+        assert_eq!(counts, [6, 12, 24, 25]);
         assert_eq!(
             SettingsOptions::spec("max_tilt").unwrap().flag(),
             "--max-tilt"

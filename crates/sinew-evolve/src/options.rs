@@ -80,6 +80,10 @@ pub struct SettingsOptions {
     /// default) or `one-point` (each cut at its own point, the paper's)
     /// (`ga.crossover_kind`).
     pub crossover_kind: Option<String>,
+    /// `on`: the last island climbs from the generation's best by edits that
+    /// keep the timing of the rest of the program (`ga.local_search`; needs
+    /// 2 islands or more); `off` (the default): every island breeds.
+    pub local_search: Option<String>,
     /// With several terrains: `mean` or `min` of their fitness.
     pub terrain_score: Option<String>,
     /// Every muscle's contraction time, s, `0..=60`, replacing the creature's. Default: the
@@ -194,7 +198,7 @@ impl SettingsOptions {
         // Each option, whether it was given, and how the messages of the
         // settings it sets name them (GA fields in backticks, the run's own
         // settings as a sentence's subject).
-        let given: [(&'static str, bool, &[&str]); 14] = [
+        let given: [(&'static str, bool, &[&str]); 15] = [
             (
                 "population",
                 self.population.is_some(),
@@ -223,6 +227,11 @@ impl SettingsOptions {
             ),
             ("elitism", self.elitism.is_some(), &["`elitism`"]),
             ("islands", self.islands.is_some(), &["`islands`"]),
+            (
+                "local_search",
+                self.local_search.is_some(),
+                &["`local_search`"],
+            ),
             ("seconds", self.seconds.is_some(), &["seconds is"]),
             ("max_tilt", self.max_tilt.is_some(), &["max_tilt is"]),
             ("max_froude", self.max_froude.is_some(), &["max_froude is"]),
@@ -320,6 +329,7 @@ impl SettingsOptions {
             elitism,
             islands,
             crossover_kind,
+            local_search,
             terrain_score,
             contraction_time,
             force_caps
@@ -430,6 +440,19 @@ impl SettingsOptions {
                     "aligned (the default) or one-point (the paper's)",
                 )
             })?);
+        }
+        if let Some(word) = &self.local_search {
+            s.ga.local_search = Some(match word.trim() {
+                "on" | "true" => true,
+                "off" | "false" => false,
+                other => {
+                    return Err(OptionError::new(
+                        "local_search",
+                        format!("`{other}` is neither `on` nor `off`"),
+                        "on (the last island climbs from the best; needs 2 islands or more) or off (the default)",
+                    ));
+                }
+            });
         }
         if let Some(rule) = &self.terrain_score {
             s.terrain_score = rule

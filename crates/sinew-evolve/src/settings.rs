@@ -423,11 +423,14 @@ impl EvolveSettings {
             .conditional_ratio
             .or(Some(sinew_ga::DEFAULT_CONDITIONAL_RATIO));
         // Likewise: a run stored without `clones` keeps its clones, one
-        // without `islands` breeds one population, and one without
+        // without `islands` breeds one population, one without
         // `crossover_kind` cuts each parent at its own point.
         ga.clones = ga.clones.or(Some(sinew_ga::ClonePolicy::Mutate));
         ga.islands = ga.islands.or(Some(ga.default_islands()));
         ga.crossover_kind = ga.crossover_kind.or(Some(sinew_ga::DEFAULT_CROSSOVER_KIND));
+        // And one without `local_search` breeds every island, as a new run
+        // does unless asked (measured no gain: docs/evolution.md).
+        ga.local_search = ga.local_search.or(Some(false));
         Self {
             ga,
             preset: Some(self.preset.unwrap_or_default()),
@@ -526,13 +529,14 @@ impl EvolveSettings {
                 SettingsError::Terrain(format!("terrain `{}` is invalid: {e}", t.name))
             })?;
         }
-        let ga = self.resolved_ga();
-        ga.validate()?;
+        let mut ga = self.resolved_ga();
         if ga.islands.is_none() {
-            // A new run fills in the default islands (`resolved`); check them
-            // here, so that `--elitism` is refused before anything starts.
-            ga.check_islands(ga.default_islands())?;
+            // A new run fills in the default islands (`resolved`); check with
+            // them, so that `--elitism` or `--local-search on` is refused, or
+            // accepted, before anything starts as the run will breed.
+            ga.islands = Some(ga.default_islands());
         }
+        ga.validate()?;
         Ok(())
     }
 }

@@ -588,3 +588,59 @@ fn a_larger_first_generation_is_evaluated_stored_and_resumed() {
     assert!(err.to_string().contains("first_generation_size"), "{err}");
     assert_eq!(store.list_runs().expect("listed").len(), before);
 }
+
+/// A run with local search (two islands of 8, the last one climbing from
+/// the best) is stored with it, is the same on one thread and on two,
+/// resumes to the same result, and never loses its best: every
+/// generation's best is at least the one before (the bred island keeps its
+/// elites, the search island the best of all).
+#[test]
+fn a_run_with_local_search_is_the_same_at_any_thread_count_resumed_and_never_loses_its_best() {
+    let text = example("quadruped");
+    let mut settings = small_settings(1);
+    settings.ga.islands = Some(2);
+    settings.ga.local_search = Some(true);
+    let (_dir, mut store) = store();
+    let whole = start(&mut store, &text, &settings, &mut Quiet).expect("runs");
+    let stored: EvolveSettings =
+        serde_json::from_str(&store.run(whole.run_id).expect("stored").settings_json)
+            .expect("stored settings read");
+    assert_eq!(stored.ga.local_search, Some(true));
+    for pair in whole.history.windows(2) {
+        assert!(pair[1].stats.best >= pair[0].stats.best, "the best is kept");
+    }
+    let off = EvolveSettings {
+        ga: sinew_ga::GaConfig {
+            local_search: Some(false),
+            ..settings.ga.clone()
+        },
+        ..settings.clone()
+    };
+    let bred = start(&mut store, &text, &off, &mut Quiet).expect("runs");
+    assert_ne!(
+        history_bits(&bred),
+        history_bits(&whole),
+        "the search island changes the run"
+    );
+
+    let two = EvolveSettings {
+        threads: 2,
+        ..settings.clone()
+    };
+    let on_two = start(&mut store, &text, &two, &mut Quiet).expect("runs");
+    assert_eq!(history_bits(&on_two), history_bits(&whole));
+
+    let mut stopper = StopAfter { after: 3, seen: 0 };
+    let partial = start(&mut store, &text, &settings, &mut stopper).expect("runs");
+    assert_eq!(partial.status, RunStatus::Interrupted);
+    let resumed = resume(&mut store, partial.run_id, Some(2), &mut Quiet).expect("resumes");
+    assert_eq!(resumed.best_program, whole.best_program);
+    assert_eq!(history_bits(&resumed), history_bits(&whole));
+
+    // On with one island is refused before anything is written.
+    settings.ga.islands = Some(1);
+    let before = store.list_runs().expect("listed").len();
+    let err = start(&mut store, &text, &settings, &mut Quiet).expect_err("refused");
+    assert!(err.to_string().contains("local_search"), "{err}");
+    assert_eq!(store.list_runs().expect("listed").len(), before);
+}

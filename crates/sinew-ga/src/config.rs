@@ -341,6 +341,16 @@ pub struct GaConfig {
     /// one-point; sinew's runs fill in [`DEFAULT_CROSSOVER_KIND`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub crossover_kind: Option<CrossoverKind>,
+    /// With islands: the last island climbs from the generation's best by
+    /// edits that keep the timing of the rest of the program, instead of
+    /// breeding ([`local_search_island`](crate::local_search_island)).
+    /// `Some(true)` needs at least 2 islands. `None` (the default here, and
+    /// in runs stored before this setting) means off, and sinew's runs fill
+    /// in off: measured no better than breeding every island
+    /// (`experiments/2026-12-24-local-search`). See
+    /// [`resolved_local_search`](Self::resolved_local_search).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub local_search: Option<bool>,
 }
 
 impl Default for GaConfig {
@@ -366,6 +376,7 @@ impl Default for GaConfig {
             islands: None,
             migration_interval: 10,
             crossover_kind: None,
+            local_search: None,
         }
     }
 }
@@ -400,6 +411,13 @@ impl GaConfig {
             });
         }
         self.check_islands(self.resolved_islands())?;
+        if self.resolved_local_search() && self.resolved_islands() < 2 {
+            return Err(GaConfigError::out_of_range(
+                "local_search",
+                "off with one island (it takes the last island: set islands to 2 or more)",
+                "on",
+            ));
+        }
         LinearScaling::new(self.linear_scaling_multiplier)?;
         TournamentSelection::new(self.tournament_size)?;
         check_rate("crossover_rate", self.crossover_rate)?;
@@ -478,6 +496,12 @@ impl GaConfig {
     #[must_use]
     pub fn resolved_islands(&self) -> usize {
         self.islands.unwrap_or(1)
+    }
+
+    /// Whether the last island is the local search: `local_search`, else off.
+    #[must_use]
+    pub fn resolved_local_search(&self) -> bool {
+        self.local_search.unwrap_or(false)
     }
 
     /// What breeding does with a clone: `clones`, else [`ClonePolicy::Keep`].

@@ -13,7 +13,10 @@
 //! Migration draws nothing. Then the islands are bred one after another, in
 //! order, each with [`next_generation`] on its own slice, from the one
 //! generator: the result is a pure function of the inputs and the generator
-//! state, as with one island.
+//! state, as with one island. With [`GaConfig::local_search`] the last island
+//! is not bred: it is made last, by
+//! [`local_search_island`](crate::local_search_island) from the best of the
+//! whole generation.
 
 use core::ops::Range;
 
@@ -24,6 +27,7 @@ use crate::config::GaConfig;
 use crate::error::GaError;
 use crate::fitness::rank_order;
 use crate::genome::Genome;
+use crate::local_search::local_search_island;
 use crate::sampler::GeneSampler;
 
 /// The index range of island `i` of `count` in a generation of `size`:
@@ -76,9 +80,14 @@ where
     let size = parents.len();
     let mut pool = parents.to_vec();
     let mut pool_fitness = fitness.to_vec();
-    if migrates(generation, config.migration_interval) {
+    // The local search island, when there is one, is the last; it stays out
+    // of the ring, so the bred islands keep their own families (it climbs
+    // from the best of them all anyway).
+    let searching = config.resolved_local_search();
+    let bred = if searching { count - 1 } else { count };
+    if bred >= 2 && migrates(generation, config.migration_interval) {
         // Every island's best and worst are found before any migrant moves.
-        let ends: Vec<(usize, usize)> = (0..count)
+        let ends: Vec<(usize, usize)> = (0..bred)
             .map(|i| {
                 let range = island_range(i, count, size);
                 let order = rank_order(&fitness[range.clone()]);
@@ -86,19 +95,20 @@ where
             })
             .collect();
         for (i, &(best, _)) in ends.iter().enumerate() {
-            let (_, worst) = ends[(i + 1) % count];
+            let (_, worst) = ends[(i + 1) % bred];
             pool[worst] = parents[best].clone();
             pool_fitness[worst] = fitness[best];
         }
     }
     let mut next = Vec::with_capacity(size);
-    for i in 0..count {
+    for i in 0..bred {
         let range = island_range(i, count, size);
         // `first_generation_size` is left as it is: breeding never reads
         // it, and it is at least the whole population, so at least an island.
         let island = GaConfig {
             population_size: range.len(),
             islands: Some(1),
+            local_search: None,
             ..config.clone()
         };
         next.extend(next_generation(
@@ -108,6 +118,19 @@ where
             sampler,
             rng,
         )?);
+    }
+    if searching {
+        // The generation's best (ties: the lower index), from the parents as
+        // they were scored, before any migrant moved.
+        let best = &parents[rank_order(fitness)[0]];
+        let range = island_range(count - 1, count, size);
+        next.extend(local_search_island(
+            best,
+            range.len(),
+            config.length_bounds()?,
+            sampler,
+            rng,
+        ));
     }
     Ok(next)
 }
@@ -142,6 +165,40 @@ mod tests {
         }
         assert!(!migrates(0, 10) && !migrates(9, 10) && migrates(10, 10) && migrates(20, 10));
         assert!(!migrates(10, 0));
+    }
+
+    #[test]
+    fn with_local_search_the_last_island_climbs_from_the_generations_best() {
+        let (parents, fitness) = population(40);
+        let sampler = OpcodeSampler::new(9, 1.0 / 3.0).expect("sampler");
+        let off = GaConfig {
+            population_size: 40,
+            islands: Some(4),
+            ..GaConfig::default()
+        };
+        let on = GaConfig {
+            local_search: Some(true),
+            ..off.clone()
+        };
+        let (mut a, mut b) = (SinewRng::from_seed(5), SinewRng::from_seed(5));
+        let bred = next_generation_of_islands(&off, &parents, &fitness, 3, &sampler, &mut a)
+            .expect("breeds");
+        let searched = next_generation_of_islands(&on, &parents, &fitness, 3, &sampler, &mut b)
+            .expect("breeds");
+        // The first three islands breed exactly as without local search.
+        assert_eq!(searched[..30], bred[..30]);
+        // The last holds the generation's best first, then mutants of it.
+        let best = &parents[crate::fitness::rank_order(&fitness)[0]];
+        assert_eq!(&searched[30], best);
+        assert!(searched[31..].iter().all(|m| m != best));
+        assert_ne!(searched[30..], bred[30..]);
+        // On with one island is refused, naming the setting.
+        let alone = GaConfig {
+            islands: Some(1),
+            ..on.clone()
+        };
+        let err = alone.validate().expect_err("needs two islands");
+        assert!(err.to_string().contains("local_search"), "{err}");
     }
 
     #[test]
@@ -229,5 +286,31 @@ mod tests {
                 "island {to} holds island {i}'s best"
             );
         }
+        // With local search the last island (holding the best of all, 103)
+        // is out of the ring: the three bred islands migrate among
+        // themselves, and the last climbs from the best.
+        let searching = GaConfig {
+            local_search: Some(true),
+            ..config.clone()
+        };
+        let ring = next_generation_of_islands(
+            &searching,
+            &parents,
+            &fitness,
+            5,
+            &sampler,
+            &mut SinewRng::from_seed(1),
+        )
+        .expect("breeds");
+        let best = &parents[33];
+        assert!(
+            !ring[..30].contains(best),
+            "no migrant from the search island"
+        );
+        for i in 0..3 {
+            let to = (i + 1) % 3;
+            assert!(ring[to * 10..(to + 1) * 10].contains(&parents[i * 10 + 3]));
+        }
+        assert_eq!(&ring[30], best);
     }
 }

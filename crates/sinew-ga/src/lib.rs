@@ -22,7 +22,8 @@
 //!
 //! With [`GaConfig::islands`], [`next_generation_of_islands`] splits the
 //! generation into islands bred apart, each by [`next_generation`], with a
-//! ring migration now and then.
+//! ring migration now and then, and with [`GaConfig::local_search`] the last
+//! island climbs from the generation's best ([`local_search_island`]).
 //!
 //! [`Evolution`] wraps both, owning the configuration, the generator and the
 //! current [`Population`]; [`Evolution::step`] takes an evaluation closure.
@@ -89,6 +90,10 @@
 //!
 //! [`SinewRng::chance`](sinew_rng::SinewRng::chance) consumes no draw when the
 //! probability is exactly 0 or 1.
+//!
+//! With islands, each island draws as above in turn; with local search the
+//! last island draws after every bred one, in the order its module gives
+//! ([`local_search_island`]).
 #![warn(missing_docs)]
 
 mod bounds;
@@ -102,6 +107,7 @@ mod fitness;
 mod generation_stats;
 mod genome;
 mod islands;
+mod local_search;
 mod mutation;
 mod population;
 mod sampler;
@@ -122,6 +128,7 @@ pub use fitness::{compare_fitness, rank_order};
 pub use generation_stats::{GenerationStats, best_index};
 pub use genome::{Genome, OpcodeGenome};
 pub use islands::{island_range, migrates, next_generation_of_islands};
+pub use local_search::{MAX_EDITS, local_search_island};
 pub use mutation::{
     InsertMutation, MutationRates, MutationScope, Mutator, RemoveMutation, ReplaceMutation,
     SwapMutation,

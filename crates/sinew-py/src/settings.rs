@@ -113,6 +113,10 @@ pub fn settings_args(
             }
             "elitism" => input.options.elitism = opt(v, "elitism", "an integer >= 0")?,
             "islands" => input.options.islands = opt(v, "islands", "an integer >= 1")?,
+            "local_search" => {
+                let on: Option<bool> = opt(v, "local_search", "True or False")?;
+                input.options.local_search = on.map(|b| if b { "on" } else { "off" }.to_owned());
+            }
             "crossover_kind" => {
                 input.options.crossover_kind =
                     opt(v, "crossover_kind", "\"one-point\" or \"aligned\"")?;
