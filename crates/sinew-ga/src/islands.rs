@@ -123,10 +123,10 @@ where
         // The generation's best (ties: the lower index), from the parents as
         // they were scored, before any migrant moved.
         let best = &parents[rank_order(fitness)[0]];
-        let range = island_range(count - 1, count, size);
+        // The last island is what the bred ones left of the generation.
         next.extend(local_search_island(
             best,
-            range.len(),
+            size - next.len(),
             config.length_bounds()?,
             sampler,
             rng,

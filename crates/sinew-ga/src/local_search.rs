@@ -81,16 +81,34 @@ where
     let mut island = Vec::with_capacity(size);
     island.push(best.clone());
     while island.len() < size {
-        let mut mutant = best.clone();
-        for _ in 0..MAX_CLONE_ROUNDS {
-            edit(&mut mutant, bounds, sampler, rng);
-            if canonical(&mutant, sampler) != plays_as {
-                break;
-            }
-        }
-        island.push(mutant);
+        island.push(timed_mutant(best, &plays_as, bounds, sampler, rng));
     }
     island
+}
+
+/// One mutant of `parent` (whose [`canonical`] form is `plays_as`): rounds
+/// of 1 to [`MAX_EDITS`] timing-safe edits until it plays differently, at
+/// most [`MAX_CLONE_ROUNDS`] rounds. The one home of the edits, for the
+/// local search island and the repertoire alike.
+pub(crate) fn timed_mutant<G, S>(
+    parent: &G,
+    plays_as: &G,
+    bounds: LengthBounds,
+    sampler: &S,
+    rng: &mut SinewRng,
+) -> G
+where
+    G: Genome,
+    S: GeneSampler<G::Gene> + ?Sized,
+{
+    let mut mutant = parent.clone();
+    for _ in 0..MAX_CLONE_ROUNDS {
+        edit(&mut mutant, bounds, sampler, rng);
+        if canonical(&mutant, sampler) != *plays_as {
+            break;
+        }
+    }
+    mutant
 }
 
 /// One mutant's round: 1 to [`MAX_EDITS`] edits of `genome`.
@@ -133,7 +151,7 @@ where
 
 /// `genome` with every gene replaced by its [`GeneSampler::canonical`] one:
 /// equal for two genomes exactly when they play the same.
-fn canonical<G, S>(genome: &G, sampler: &S) -> G
+pub(crate) fn canonical<G, S>(genome: &G, sampler: &S) -> G
 where
     G: Genome,
     S: GeneSampler<G::Gene> + ?Sized,
@@ -244,6 +262,79 @@ mod tests {
             }
         }
         assert!(replaced > 0 && shifted > 0 && period > 0);
+    }
+
+    /// What one edit of `genome` must give, read from a clone of the
+    /// generator in the documented draw order; `None` unless that generator
+    /// draws a single edit.
+    fn expected_single_edit(
+        genome: &[u32],
+        bounds: LengthBounds,
+        s: &OpcodeSampler,
+        mut probe: SinewRng,
+    ) -> Option<(u64, Vec<u32>)> {
+        if probe.range_inclusive(1, MAX_EDITS) != 1 {
+            return None;
+        }
+        let kind = probe.below(4);
+        let mut out = genome.to_vec();
+        let len = out.len();
+        match kind {
+            0 | 1 if len > 0 => {
+                let at = probe.index(len);
+                out[at] = s.sample(&mut probe);
+            }
+            2 if len >= 2 => {
+                let at = probe.index(len - 1);
+                out.swap(at, at + 1);
+            }
+            3 if len < bounds.max() || len > bounds.min() => {
+                let append = probe.chance(0.5);
+                if (append && len < bounds.max()) || len <= bounds.min() {
+                    out.push(s.sample(&mut probe));
+                } else {
+                    out.pop();
+                }
+            }
+            _ => {}
+        }
+        Some((kind, out))
+    }
+
+    #[test]
+    fn one_edit_is_exactly_what_the_draw_order_says() {
+        // For every seed whose first draw asks for one edit: the edit of each
+        // kind, at the drawn place, with the drawn gene, for a program well
+        // inside its bounds, at its longest, at its shortest, of one op-code
+        // and empty.
+        let s = sampler();
+        let cases: [(Vec<u32>, (usize, usize)); 5] = [
+            (best(), (1, 64)),
+            (best(), (1, best().len())),
+            (best(), (best().len(), 64)),
+            (vec![7], (1, 1)),
+            (Vec::new(), (0, 4)),
+        ];
+        let mut kinds = [0usize; 4];
+        for (genome, (lo, hi)) in cases {
+            let bounds = LengthBounds::new(lo, hi).expect("bounds");
+            for seed in 0..400 {
+                let rng = SinewRng::from_seed(seed);
+                let Some((kind, expected)) = expected_single_edit(&genome, bounds, &s, rng.clone())
+                else {
+                    continue;
+                };
+                kinds[usize::try_from(kind).expect("small")] += 1;
+                let mut edited = genome.clone();
+                super::edit(&mut edited, bounds, &s, &mut rng.clone());
+                assert_eq!(
+                    edited, expected,
+                    "seed {seed}, kind {kind}, {genome:?} in {lo}..={hi}"
+                );
+                assert!(bounds.contains(edited.len()) || edited.len() == genome.len());
+            }
+        }
+        assert!(kinds.iter().all(|&k| k > 20), "every kind drawn: {kinds:?}");
     }
 
     #[test]
