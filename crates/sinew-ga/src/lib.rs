@@ -110,6 +110,7 @@ mod islands;
 mod local_search;
 mod mutation;
 mod population;
+mod repertoire;
 mod sampler;
 mod scaling;
 mod selection;
@@ -134,6 +135,7 @@ pub use mutation::{
     SwapMutation,
 };
 pub use population::Population;
+pub use repertoire::{Archive, Axis, Elite, Insertion, MAX_CELLS};
 pub use sampler::{GeneSampler, OpcodeSampler};
 pub use scaling::{FitnessScaling, LinearScaling, NoScaling};
 pub use selection::{RankSelection, RouletteWheelSelection, Selection, TournamentSelection};
