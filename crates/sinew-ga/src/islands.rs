@@ -185,7 +185,9 @@ mod tests {
             .expect("breeds");
         let searched = next_generation_of_islands(&on, &parents, &fitness, 3, &sampler, &mut b)
             .expect("breeds");
-        // The first three islands breed exactly as without local search.
+        // The first three islands breed exactly as without local search,
+        // and the search island fills the generation.
+        assert_eq!(searched.len(), 40);
         assert_eq!(searched[..30], bred[..30]);
         // The last holds the generation's best first, then mutants of it.
         let best = &parents[crate::fitness::rank_order(&fitness)[0]];

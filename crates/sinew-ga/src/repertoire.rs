@@ -335,6 +335,12 @@ mod tests {
         assert_eq!(a.cell(7.0), Some(3), "above: the last cell");
         assert_eq!(a.cell(f64::INFINITY), Some(3));
         assert_eq!(a.cell(f64::NAN), None);
+        let wide = Axis::new("stride", 2.0, 6.0, 4).expect("axis");
+        assert_eq!(wide.cell(2.9), Some(0));
+        assert_eq!(wide.cell(3.0), Some(1));
+        assert_eq!(wide.cell(4.5), Some(2));
+        assert_eq!(wide.cell(5.99), Some(3));
+        assert!((wide.centre(1) - 3.5).abs() < 1e-12);
         assert!((a.centre(0) - 0.125).abs() < 1e-12);
         assert!((a.centre(3) - 0.875).abs() < 1e-12);
         for bad in [
@@ -376,6 +382,7 @@ mod tests {
         let mut g = grid();
         assert!(g.is_empty());
         assert_eq!(g.insert(vec![1], 0.5, vec![0.1, 0.6]), Insertion::Filled);
+        assert!(!g.is_empty());
         assert_eq!(g.insert(vec![2], 0.4, vec![0.15, 0.7]), Insertion::Kept);
         assert_eq!(g.insert(vec![3], 0.5, vec![0.1, 0.6]), Insertion::Kept);
         assert_eq!(g.elite(0).expect("filled").genome, vec![1]);
@@ -400,6 +407,17 @@ mod tests {
             "terms below the floor add 0"
         );
         assert_eq!(g.best().map(|(i, _)| i), Some(9));
+        // The best need not be the last filled; on a tie, the lower index.
+        g.insert(vec![7], 2.0, vec![0.0, 0.5]);
+        assert_eq!(g.best().map(|(i, _)| i), Some(0));
+        g.insert(vec![8], 2.5, vec![0.5, 1.0]);
+        assert_eq!(g.best().map(|(i, _)| i), Some(5));
+        g.insert(vec![9], 2.5, vec![0.9, 0.6]);
+        assert_eq!(
+            g.best().map(|(i, _)| i),
+            Some(5),
+            "a tie keeps the lower index"
+        );
     }
 
     #[test]
