@@ -13,7 +13,7 @@ use crate::generation_stats::GenerationStats;
 use crate::genome::Genome;
 use crate::islands::next_generation_of_islands;
 use crate::population::Population;
-use crate::sampler::GeneSampler;
+use crate::sampler::{GeneSampler, canonical_genome};
 
 /// Everything needed to resume an [`Evolution`] bit for bit (with the same
 /// configuration and sampler).
@@ -205,14 +205,7 @@ where
         let mut stats = GenerationStats::compute(generation, individuals, &fitness, evaluations)?;
         stats.diversity = individuals
             .iter()
-            .map(|g| {
-                G::from_genes(
-                    g.genes()
-                        .iter()
-                        .map(|x| self.sampler.canonical(x.clone()))
-                        .collect(),
-                )
-            })
+            .map(|g| canonical_genome(g, &self.sampler))
             .collect::<std::collections::BTreeSet<_>>()
             .len();
         let next_number = generation.checked_add(1);

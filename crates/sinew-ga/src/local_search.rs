@@ -51,7 +51,7 @@ use sinew_rng::SinewRng;
 use crate::bounds::LengthBounds;
 use crate::clones::MAX_CLONE_ROUNDS;
 use crate::genome::Genome;
-use crate::sampler::GeneSampler;
+use crate::sampler::{GeneSampler, canonical_genome};
 
 /// The most edits one mutant of the local search gets: 3. One op-code's
 /// change mostly scores like its parent (the clone policy's measurement,
@@ -77,7 +77,7 @@ where
     if size == 0 {
         return Vec::new();
     }
-    let plays_as = canonical(best, sampler);
+    let plays_as = canonical_genome(best, sampler);
     let mut island = Vec::with_capacity(size);
     island.push(best.clone());
     while island.len() < size {
@@ -86,7 +86,8 @@ where
     island
 }
 
-/// One mutant of `parent` (whose [`canonical`] form is `plays_as`): rounds
+/// One mutant of `parent` (whose canonical form, [`GeneSampler::canonical`]
+/// gene by gene, is `plays_as`): rounds
 /// of 1 to [`MAX_EDITS`] timing-safe edits until it plays differently, at
 /// most [`MAX_CLONE_ROUNDS`] rounds. The one home of the edits, for the
 /// local search island and the repertoire alike.
@@ -104,7 +105,7 @@ where
     let mut mutant = parent.clone();
     for _ in 0..MAX_CLONE_ROUNDS {
         edit(&mut mutant, bounds, sampler, rng);
-        if canonical(&mutant, sampler) != *plays_as {
+        if canonical_genome(&mutant, sampler) != *plays_as {
             break;
         }
     }
@@ -149,27 +150,12 @@ where
     }
 }
 
-/// `genome` with every gene replaced by its [`GeneSampler::canonical`] one:
-/// equal for two genomes exactly when they play the same.
-pub(crate) fn canonical<G, S>(genome: &G, sampler: &S) -> G
-where
-    G: Genome,
-    S: GeneSampler<G::Gene> + ?Sized,
-{
-    G::from_genes(
-        genome
-            .genes()
-            .iter()
-            .map(|g| sampler.canonical(g.clone()))
-            .collect(),
-    )
-}
-
 #[cfg(test)]
 mod tests {
-    use super::{MAX_EDITS, canonical, local_search_island};
+    use super::{MAX_EDITS, local_search_island};
     use crate::bounds::LengthBounds;
     use crate::genome::Genome;
+    use crate::sampler::canonical_genome;
     use crate::sampler::{GeneSampler, OpcodeSampler};
     use sinew_rng::SinewRng;
 
@@ -199,7 +185,7 @@ mod tests {
             assert_eq!(island.len(), 30);
             assert_eq!(island[0], best(), "the best comes first, unchanged");
             for mutant in &island[1..] {
-                assert_ne!(canonical(mutant, &s), canonical(&best(), &s));
+                assert_ne!(canonical_genome(mutant, &s), canonical_genome(&best(), &s));
                 assert!(bounds.contains(mutant.len()));
             }
         }

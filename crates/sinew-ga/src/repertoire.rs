@@ -31,8 +31,9 @@ use sinew_rng::SinewRng;
 use crate::bounds::LengthBounds;
 use crate::error::GaConfigError;
 use crate::genome::Genome;
-use crate::local_search::{canonical, timed_mutant};
+use crate::local_search::timed_mutant;
 use crate::sampler::GeneSampler;
+use crate::sampler::canonical_genome;
 
 /// The most cells a grid may have: 65,536. A grid is stored with its run,
 /// and a blend space of more gaits than this is no use to a game.
@@ -177,16 +178,16 @@ impl<G: Genome> Archive<G> {
         &self.axes
     }
 
-    /// Cells in the grid, filled or not.
+    /// Cells in the grid, filled or not, `1..=`[`MAX_CELLS`].
     #[must_use]
-    pub fn len(&self) -> usize {
+    pub fn cell_count(&self) -> usize {
         self.cells.len()
     }
 
-    /// `true` when no cell is filled.
+    /// Cells holding an elite, `0..=cell_count()`.
     #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.cells.iter().all(Option::is_none)
+    pub fn filled_count(&self) -> usize {
+        self.filled().count()
     }
 
     /// The flat index of the cell of `descriptors` (one per axis), or
@@ -232,7 +233,7 @@ impl<G: Genome> Archive<G> {
     /// The share of cells filled, `0..=1`.
     #[must_use]
     pub fn coverage(&self) -> f64 {
-        self.filled().count() as f64 / self.cells.len() as f64
+        self.filled_count() as f64 / self.cell_count() as f64
     }
 
     /// The QD-score: the sum over filled cells of `fitness − floor`, each
@@ -301,7 +302,7 @@ impl<G: Genome> Archive<G> {
         (0..count)
             .map(|_| {
                 let parent = parents[rng.index(parents.len())];
-                let plays_as = canonical(parent, sampler);
+                let plays_as = canonical_genome(parent, sampler);
                 timed_mutant(parent, &plays_as, bounds, sampler, rng)
             })
             .collect()
@@ -357,14 +358,14 @@ mod tests {
     #[test]
     fn cells_are_row_major_and_their_coordinates_round_trip() {
         let g = grid();
-        assert_eq!(g.len(), 10);
+        assert_eq!(g.cell_count(), 10);
         assert_eq!(g.cell_of(&[0.1, 0.6]), Some(0));
         assert_eq!(g.cell_of(&[0.1, 1.2]), Some(1));
         assert_eq!(g.cell_of(&[0.3, 0.6]), Some(2));
         assert_eq!(g.cell_of(&[0.95, 1.4]), Some(9));
         assert_eq!(g.cell_of(&[0.5]), None, "one descriptor per axis");
         assert_eq!(g.cell_of(&[f64::NAN, 1.0]), None);
-        for i in 0..g.len() {
+        for i in 0..g.cell_count() {
             let c = g.coordinates(i);
             let d: Vec<f64> = g.axes().iter().zip(&c).map(|(a, &k)| a.centre(k)).collect();
             assert_eq!(g.cell_of(&d), Some(i));
@@ -380,9 +381,9 @@ mod tests {
     #[test]
     fn a_cell_keeps_its_best_and_ties_keep_the_incumbent() {
         let mut g = grid();
-        assert!(g.is_empty());
+        assert_eq!(g.filled_count(), 0);
         assert_eq!(g.insert(vec![1], 0.5, vec![0.1, 0.6]), Insertion::Filled);
-        assert!(!g.is_empty());
+        assert_eq!(g.filled_count(), 1);
         assert_eq!(g.insert(vec![2], 0.4, vec![0.15, 0.7]), Insertion::Kept);
         assert_eq!(g.insert(vec![3], 0.5, vec![0.1, 0.6]), Insertion::Kept);
         assert_eq!(g.elite(0).expect("filled").genome, vec![1]);

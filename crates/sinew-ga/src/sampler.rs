@@ -3,6 +3,7 @@
 use sinew_rng::SinewRng;
 
 use crate::error::{GaConfigError, check_rate};
+use crate::genome::Genome;
 
 /// A source of random genes, used for the initial population, the constructive
 /// and replacing mutators, and padding short children.
@@ -19,6 +20,24 @@ pub trait GeneSampler<T> {
     fn canonical(&self, gene: T) -> T {
         gene
     }
+}
+
+/// `genome` with every gene replaced by its [`GeneSampler::canonical`] one:
+/// equal for two genomes exactly when they play the same. What the
+/// generation's diversity counts, and what a timing-safe mutant must differ
+/// from its parent in.
+pub(crate) fn canonical_genome<G, S>(genome: &G, sampler: &S) -> G
+where
+    G: Genome,
+    S: GeneSampler<G::Gene> + ?Sized,
+{
+    G::from_genes(
+        genome
+            .genes()
+            .iter()
+            .map(|g| sampler.canonical(g.clone()))
+            .collect(),
+    )
 }
 
 impl<T, F: Fn(&mut SinewRng) -> T> GeneSampler<T> for F {
