@@ -420,7 +420,7 @@ pub struct SettingsArgs {
     #[arg(long, value_name = "FILE.toml", help_heading = TASK)]
     pub config: Option<PathBuf>,
 
-    /// Programs per generation, over all islands (>= 2). [default: 240, four islands of 60]
+    /// Programs per generation, over all islands (>= 2). [default: 480, eight islands of 60]
     #[arg(long, short = 'n', value_name = "N", help_heading = BUDGET)]
     pub population: Option<usize>,
     /// Generations to evaluate, counting the random first one (>= 1): they

@@ -32,7 +32,7 @@ pub struct SettingsOptions {
     pub preset: Option<String>,
     /// The task: `walk`, `jump` or `climb`. Default walk.
     pub task: Option<String>,
-    /// Programs per generation over all islands, `>= 2`. Default 240. A population too
+    /// Programs per generation over all islands, `>= 2`. Default 480. A population too
     /// small for the base's elitism lowers elitism to half the population.
     pub population: Option<usize>,
     /// Generations to evaluate, `>= 1` (the first is generation 0). Default 50.
@@ -73,7 +73,7 @@ pub struct SettingsOptions {
     /// Best programs copied unchanged into the next generation, `< population`.
     pub elitism: Option<usize>,
     /// Islands bred apart, `>= 1` (`ga.islands`). Default: one per 60
-    /// programs of the population, at least 1 (4 at the default 240;
+    /// programs of the population, at least 1 (8 at the default 480;
     /// `sinew_ga::GaConfig::default_islands`).
     pub islands: Option<usize>,
     /// Which crossover: `aligned` (both parents cut at the same index, the

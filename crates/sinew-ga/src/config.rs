@@ -225,7 +225,7 @@ pub const DEFAULT_CONDITIONAL_RATIO: f64 = 0.15;
 
 /// The programs per island of sinew's runs: a run that sets no `islands`
 /// breeds its population as `population_size / 60` islands (at least one),
-/// so the default 240 is four islands of 60 ([`GaConfig::default_islands`]).
+/// so the default 480 is eight islands of 60 ([`GaConfig::default_islands`]).
 /// Chosen on the generated training half: at 12,000 evaluations, four
 /// islands of 60 kept every body's worst seed within 0.7 of its best, one
 /// population of 240 did so on 5 of 8 bodies
@@ -245,7 +245,10 @@ pub const DEFAULT_CROSSOVER_KIND: CrossoverKind = CrossoverKind::Aligned;
 #[serde(deny_unknown_fields, default)]
 pub struct GaConfig {
     /// Individuals per generation, over all islands, `>= 2` (crossover
-    /// works on pairs); default 240.
+    /// works on pairs); default 480 (eight islands of 60). Chosen on the
+    /// generated training half against 240: +12 % median fitness at the same
+    /// spread between seeds, and better on every summary line of the held-out
+    /// half (`experiments/2026-12-24-larger-budget`).
     pub population_size: usize,
     /// Random programs drawn and evaluated in generation 0,
     /// `>= population_size`; `None` (the default) means `population_size`,
@@ -356,7 +359,7 @@ pub struct GaConfig {
 impl Default for GaConfig {
     fn default() -> Self {
         Self {
-            population_size: 240,
+            population_size: 480,
             first_generation_size: None,
             elitism: 2,
             selection: SelectionKind::Tournament,
@@ -623,8 +626,8 @@ mod tests {
     fn defaults_are_valid_and_match_the_docs() {
         let c = GaConfig::default();
         assert_eq!(c.validate(), Ok(()));
-        assert_eq!(c.population_size, 240);
-        assert_eq!(c.default_islands(), 4, "four islands of 60");
+        assert_eq!(c.population_size, 480);
+        assert_eq!(c.default_islands(), 8, "eight islands of 60");
         assert_eq!(c.elitism, 2);
         assert_eq!(c.selection, SelectionKind::Tournament);
         assert_eq!(c.tournament_size, 3);
@@ -651,6 +654,7 @@ mod tests {
     #[test]
     fn islands_leave_every_island_room_for_a_child() {
         let c = GaConfig {
+            population_size: 240,
             elitism: 2,
             ..GaConfig::default()
         };
@@ -673,6 +677,7 @@ mod tests {
             assert_eq!(c.default_islands(), islands, "population {n}");
         }
         let too_many = GaConfig {
+            population_size: 240,
             elitism: 60,
             ..GaConfig::default()
         };
@@ -714,13 +719,13 @@ mod tests {
     #[test]
     fn first_generation_size_defaults_to_the_population_and_may_not_be_smaller() {
         let mut c = GaConfig::default();
-        assert_eq!(c.resolved_first_generation_size(), 240);
-        c.first_generation_size = Some(240);
+        assert_eq!(c.resolved_first_generation_size(), 480);
+        c.first_generation_size = Some(480);
         assert_eq!(c.validate(), Ok(()));
         c.first_generation_size = Some(600);
         assert_eq!(c.validate(), Ok(()));
         assert_eq!(c.resolved_first_generation_size(), 600);
-        let err = rejected(|c| c.first_generation_size = Some(239));
+        let err = rejected(|c| c.first_generation_size = Some(479));
         assert_eq!(field_of(&err), "first_generation_size");
         assert!(err.to_string().contains(">= population_size"), "{err}");
     }

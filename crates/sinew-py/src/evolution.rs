@@ -67,7 +67,7 @@ impl PyEvolution {
 impl PyEvolution {
     /// Starts a new run on `creature` (a `Creature`) with the settings the
     /// keywords give (see `sinew evolve --help`; e.g. `task="walk"`,
-    /// `population=240`, `generations=50`, `seed=1`, `max_tilt=60` or
+    /// `population=480`, `generations=50`, `seed=1`, `max_tilt=60` or
     /// `"off"`, `config="run.toml"`), recorded in `store` (a path, or None
     /// for memory).
     #[new]
