@@ -172,6 +172,27 @@ checkpoint, so Ctrl-C or a crash loses at most the generation in flight, and
 not depend on --threads. See docs/evolution.md for every setting.")]
     #[command(display_order = 1)]
     Evolve(Box<EvolveArgs>),
+    /// Evolve a repertoire: the best walk of each speed (MAP-Elites), a family of gaits for a blend space.
+    #[command(after_help = "Examples:
+  sinew repertoire examples/creatures/quadruped.toml -o quadruped-gaits.json
+  sinew repertoire examples/creatures/biped.toml --speed-cells 8 --style height --style-cells 3
+
+A repertoire run plays programs as `sinew evolve` does (the same task,
+scoring and flags) but keeps the best walk of each cell of a grid over the
+steady speed, a Froude speed v / sqrt(g h0) (h0: the starting height of the
+centre of mass) from 0 to the square root of the Froude limit, and
+optionally a style (height: the mean height of the centre of mass over its
+starting height; airborne: the share of steps off the ground). Generation 0
+is random; every later one is --population mutants of elites drawn from the
+filled cells, each 1 to 3 edits that keep the timing of the rest of the
+program. At the end every elite is played for 20 s and the table shows how
+it moves and whether it keeps its pace (keep: the pace after 5 s over the
+pace before). -o writes every cell, its program and its measures as JSON.
+
+Not yet stored in the run store: a repertoire lives in the file -o writes.
+See docs/repertoire.md.")]
+    #[command(display_order = 1)]
+    Repertoire(Box<RepertoireArgs>),
     /// List, show and export the runs in a run store.
     #[command(subcommand)]
     #[command(display_order = 2)]
@@ -380,6 +401,44 @@ pub struct EvolveArgs {
     pub quiet: bool,
 }
 
+/// `sinew repertoire ...`
+#[derive(Debug, clap::Args)]
+pub struct RepertoireArgs {
+    /// The creature file (TOML).
+    pub creature: PathBuf,
+    /// Every setting of the run, as `sinew evolve` takes them: the task and
+    /// scoring (a steady walk), --population (programs a generation),
+    /// --generations, --seed, --threads.
+    #[command(flatten)]
+    pub settings: SettingsArgs,
+    /// Cells along the speed axis (1 to 256). [default: 10]
+    #[arg(long, value_name = "N", help_heading = REPERTOIRE)]
+    pub speed_cells: Option<usize>,
+    /// The top of the speed axis, a Froude speed v / sqrt(g h0), above 0; a
+    /// faster walk lands in the last cell. [default: the square root of the
+    /// Froude limit, 0.71 at 0.5; 1 with --max-froude off]
+    #[arg(long, value_name = "V", allow_negative_numbers = true, help_heading = REPERTOIRE)]
+    pub max_speed: Option<f64>,
+    /// A style axis beside the speed: `height` (the mean height of the
+    /// centre of mass over its start, 0.4 to 1.2) or `airborne` (the share
+    /// of steps off the ground, 0 to 0.3). [default: none, speed alone]
+    #[arg(long, value_name = "height|airborne", value_parser = ["height", "airborne"], help_heading = REPERTOIRE)]
+    pub style: Option<String>,
+    /// Cells along the style axis (1 to 256). [default: 3]
+    #[arg(long, value_name = "M", help_heading = REPERTOIRE)]
+    pub style_cells: Option<usize>,
+    /// Write every filled cell (its program, speed, fitness and motion) and
+    /// the history as JSON. Checked before the run starts.
+    #[arg(long, short = 'o', value_name = "REPERTOIRE.json", help_heading = OUTPUT)]
+    pub output: Option<PathBuf>,
+    /// Print the same JSON on stdout instead of the table.
+    #[arg(long, help_heading = OUTPUT)]
+    pub json: bool,
+    /// No progress: only the summary line and the table.
+    #[arg(long, short = 'q', help_heading = OUTPUT)]
+    pub quiet: bool,
+}
+
 /// The settings of an evolution run, as flags: each overrides `--config`,
 /// which overrides the defaults. The Python package's `Evolution` keyword
 /// arguments are these, by the same names.
@@ -495,6 +554,7 @@ const BUDGET: &str = "Budget";
 const GA: &str = "GA";
 const TERRAIN: &str = "Terrain";
 const OUTPUT: &str = "Store and output";
+const REPERTOIRE: &str = "Repertoire grid";
 
 impl SettingsArgs {
     /// The flags as the front end's input: the options, the terrains and `--config`.

@@ -74,6 +74,9 @@ pub enum EvolveError {
     /// A generation was told its fitness before it was asked for, or after the run finished.
     #[error("{0}")]
     OutOfTurn(&'static str),
+    /// A repertoire run's settings or grid cannot make a repertoire.
+    #[error("repertoire: {0}")]
+    Repertoire(String),
     /// An outside evaluator (a cluster) failed to evaluate a generation.
     #[error("evaluation failed: {0}")]
     Evaluator(String),

@@ -5,9 +5,10 @@
 //! population order. Each rayon worker holds one [`Evaluator`], whose
 //! simulation buffers are reused from program to program.
 
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
-use sinew_core::{Creature, Evaluator, Task};
+use sinew_core::{Creature, Evaluation, Evaluator, Task};
 
 use crate::error::EvolveError;
 
@@ -58,7 +59,22 @@ pub(crate) fn evaluate_with(
     task: &dyn Task,
     programs: &[Vec<u32>],
 ) -> Vec<f64> {
-    let fitness: Vec<AtomicU64> = programs.iter().map(|_| AtomicU64::new(0)).collect();
+    evaluate_kept(pool, template, task, programs, |e| e.fitness)
+}
+
+/// What `keep` takes from each program's [`Evaluation`], in order: the
+/// queue of [`evaluate_with`] (which keeps the fitness alone), for callers
+/// that need the run's measures too (a repertoire places each program by
+/// its motion). Each result lands in its program's own slot, so the order
+/// of the results does not depend on which worker played what.
+pub(crate) fn evaluate_kept<T: Send + Sync>(
+    pool: &rayon::ThreadPool,
+    template: &Evaluator,
+    task: &dyn Task,
+    programs: &[Vec<u32>],
+    keep: impl Fn(Evaluation) -> T + Sync,
+) -> Vec<T> {
+    let slots: Vec<OnceLock<T>> = programs.iter().map(|_| OnceLock::new()).collect();
     let next = AtomicUsize::new(0);
     pool.broadcast(|_| {
         let mut evaluator = template.clone();
@@ -69,12 +85,15 @@ pub(crate) fn evaluate_with(
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 (i < programs.len()).then_some(i)
             },
-            |i, e| fitness[i].store(e.fitness.to_bits(), Ordering::Relaxed),
+            // The counter hands each index out once, so each slot is set once.
+            |i, e| {
+                let _ = slots[i].set(keep(e));
+            },
         );
     });
-    // `broadcast` has joined every worker, so every store is visible here.
-    fitness
+    // `broadcast` has joined every worker, and the queue plays every program.
+    slots
         .into_iter()
-        .map(|f| f64::from_bits(f.into_inner()))
+        .map(|slot| slot.into_inner().expect("the queue plays every program"))
         .collect()
 }

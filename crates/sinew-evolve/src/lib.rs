@@ -14,6 +14,8 @@
 //!   [`PopulationEvaluator`] (a cluster) with the same result.
 //! - [`Driver`]: the same run one generation at a time, `ask` then `tell`,
 //!   for callers that evaluate programs themselves (the Python package).
+//! - [`Repertoire`]: a repertoire run (MAP-Elites): the best walk of each
+//!   cell of a [`Grid`] over the steady speed and a style.
 //! - [`RunStats`], [`percentile`], [`Bins`] and [`measure_generations`]: the
 //!   statistics of a stored run's populations (percentiles, histograms on one
 //!   set of bins per run, program length, the motion measures of each
@@ -26,6 +28,7 @@ mod evaluate;
 mod grounds;
 mod option_list;
 mod options;
+mod repertoire;
 mod run;
 mod run_stats;
 mod settings;
@@ -36,6 +39,9 @@ pub use evaluate::{evaluate_population, thread_pool};
 pub use grounds::Grounds;
 pub use option_list::{OptionScope, OptionSpec, OptionValue};
 pub use options::{ApplyError, OptionError, SettingsOptions};
+pub use repertoire::{
+    Cell, Descriptor, Grid, MAX_AXIS_CELLS, PLAY_SECONDS, Repertoire, RepertoireGeneration,
+};
 pub use run::{
     Driver, GenerationReport, LocalEvaluator, Observer, Outcome, PopulationEvaluator, Told,
     best_generation, creature_hash, extend, extend_with, resume, resume_with, start, start_with,

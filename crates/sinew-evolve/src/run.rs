@@ -87,7 +87,10 @@ pub fn best_generation(history: &[GenerationRecord]) -> Option<&GenerationRecord
 /// Where a run's random op-codes come from: the paper's rule with
 /// `ga.nothing_ratio`, and for a creature with senses its conditional
 /// op-codes drawn with `ga.conditional_ratio` when that is set.
-fn opcode_sampler(creature: &Creature, ga: &GaConfig) -> Result<OpcodeSampler, EvolveError> {
+pub(crate) fn opcode_sampler(
+    creature: &Creature,
+    ga: &GaConfig,
+) -> Result<OpcodeSampler, EvolveError> {
     let sampler = OpcodeSampler::new(creature.opcode_count(), ga.nothing_ratio)
         .map_err(sinew_ga::GaError::from)?;
     let Some(ratio) = ga.conditional_ratio else {

@@ -9,6 +9,7 @@ mod export;
 mod plot;
 pub mod program;
 mod render;
+mod repertoire;
 mod report_text;
 pub mod run;
 mod runs;
@@ -108,6 +109,7 @@ pub fn run(argv: Vec<OsString>) -> CliResult {
             }
             None => evolve::run(&args, None),
         },
+        Command::Repertoire(args) => repertoire::run(&args),
         Command::Runs(command) => runs::run(&command),
         Command::Serve {
             store,
