@@ -75,11 +75,32 @@ fn a_repertoire_fills_cells_of_different_speeds_with_walks_that_score_as_stored(
         speeds.windows(2).all(|w| w[0] < w[1]),
         "cell order is speed order: {speeds:?}"
     );
+    // Each program that filled a cell was counted once.
+    let filled: usize = r.history().iter().map(|g| g.new_cells).sum();
+    assert_eq!(filled, last.filled);
+    assert!(
+        r.history().iter().any(|g| g.improved > 0),
+        "{:?}",
+        r.history()
+    );
+    assert_eq!(r.settings().ga.population_size, 40);
+    assert_eq!(r.grid(), &Grid::default());
     // The cells' replays: the scored playback again, and one of 20 s.
+    let long = EvolveSettings {
+        seconds: Some(sinew_evolve::PLAY_SECONDS),
+        ..r.settings().clone()
+    }
+    .build_task();
     let cells = r.cells();
     assert_eq!(cells.len(), last.filled);
     for c in &cells {
+        let scored = evaluate(r.creature(), &c.opcodes, task.as_ref());
+        let closure = scored.report.closure.expect("a walk's loop closed");
+        assert_eq!(c.pace, closure.advance / closure.span_seconds);
         assert!(c.pace > 0.0, "{c:?}");
+        assert_eq!(c.motion, scored.report.motion);
+        let played = evaluate(r.creature(), &c.opcodes, long.as_ref());
+        assert_eq!(c.long_motion, played.report.motion);
         assert!(c.long_motion.persistence.is_some(), "{c:?}");
     }
 }
@@ -97,6 +118,12 @@ fn the_archive_is_the_same_at_any_thread_count() {
     assert_eq!(one.archive(), two.archive());
     assert_eq!(one.history(), two.history());
     assert_eq!(one.archive().axes().len(), 2);
+    assert_eq!(one.grid(), &grid);
+    let height = &one.archive().axes()[1];
+    assert_eq!(
+        (height.name.as_str(), height.low, height.high, height.cells),
+        ("height", 0.4, 1.2, 3)
+    );
     assert!(one.archive().filled_count() >= 2, "{:?}", one.history());
     // Another seed is another run.
     let other = played(
@@ -138,6 +165,16 @@ fn the_speed_axis_ends_at_the_froude_limit_unless_given() {
     };
     let a = &axes(&small_settings(), &given)[0];
     assert_eq!((a.high, a.cells), (0.4, 4));
+    let airborne = Grid {
+        style: Some(Descriptor::Airborne),
+        style_cells: 5,
+        ..Grid::default()
+    };
+    let a = &axes(&small_settings(), &airborne)[1];
+    assert_eq!(
+        (a.name.as_str(), a.low, a.high, a.cells),
+        ("airborne", 0.0, 0.3, 5)
+    );
 }
 
 #[test]
